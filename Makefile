@@ -11,8 +11,10 @@ demo: setup
 	$(CARGO) build --release -p gaitlab
 	bash scripts/demo.sh
 
-# Every test of the workspace.
+# Every test of the workspace (the report's browser tests need Chromium:
+# installed here when apt-get can, else they skip with a message).
 test: setup
+	@bash scripts/setup-browser.sh
 	$(CARGO) test --workspace
 
 # Benchmarks that print their figures (quoted in the README).

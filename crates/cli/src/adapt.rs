@@ -5,10 +5,12 @@
 use std::path::PathBuf;
 
 use lab::adaptation::{self, online};
+use lab::evaluate::Evaluator;
+use lab::external::ManualTrial;
 use lab::progress::TrialsProgress;
 use lab::sensitivity::dataset::{self, Dataset};
 use lab::solution_trials::StoredTrial;
-use lab::table::{Table, Value};
+use lab::table::{Table, Value, rounded};
 use lab::{Store, config::Contexts};
 use serde_json::json;
 
@@ -40,6 +42,11 @@ pub struct Args {
     /// Trials run at once [default: every core].
     #[arg(long, value_name = "N")]
     pub(crate) workers: Option<usize>,
+    /// The trials are run by hand (a robot without a software link): each
+    /// parameter set to run is printed, and the operator types the measured
+    /// features or gives a JSON file of them (docs/external-trials.md).
+    #[arg(long, conflicts_with = "workers")]
+    pub(crate) manual: bool,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -51,12 +58,17 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let requirements = adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(lab_error)?;
     let options = args.identification.options(&dataset.variable)?;
     let trials = Trials::of(&store)?;
-    let context = features::Context::from([(name.clone(), unknown)]);
-    trials.check(std::slice::from_ref(&context), &format!("--context {}", args.context))?;
-    let evaluator = trials.evaluator(workers)?;
+    let evaluator: Box<dyn Evaluator> = if args.manual {
+        // Prompts go to stderr, so that stdout holds the report (or JSON) alone.
+        Box::new(ManualTrial::for_setup(&trials.setup, std::io::BufReader::new(std::io::stdin()), std::io::stderr()))
+    } else {
+        let context = features::Context::from([(name.clone(), unknown)]);
+        trials.evaluator(&[context], &format!("--context {}", args.context), workers)?
+    };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
-    let result = online::adapt(&mut store, &dataset, unknown, &options, &requirements, args.naive, &evaluator, &mut progress)
-        .map_err(lab_error)?;
+    let result =
+        online::adapt(&mut store, &dataset, unknown, &options, &requirements, args.naive, evaluator.as_ref(), &mut progress)
+            .map_err(lab_error)?;
     let report = Report { store: &store, dataset: &dataset, result: &result, duration: trials.setup.trial.duration };
     if args.json {
         println!("{}", report.json(&requirements, &options)?);
@@ -150,7 +162,7 @@ impl Report<'_> {
             r.identified.distance,
             if r.identified.outcome_matched { "" } else { "; no row had the same outcome" }
         );
-        let describe = |params: Vec<(String, f64)>| params.iter().map(|(id, v)| format!("{id} = {v:.4}")).collect::<Vec<_>>().join(", ");
+        let describe = |params: Vec<(String, f64)>| params.iter().map(|(id, v)| format!("{id} = {}", rounded(*v, 4))).collect::<Vec<_>>().join(", ");
         out += &format!(
             "3. chosen solution x* = solution {} (front {}), requirements {} ({}){}:\n   {}\n",
             r.selection.solution,

@@ -8,11 +8,12 @@ use std::path::PathBuf;
 use lab::Store;
 use lab::adaptation::evaluation::{self, EvalEnd, EvalPlan};
 use lab::progress::TrialsProgress;
-use lab::sensitivity::dataset;
+use lab::evaluate::Evaluator;
+use lab::sensitivity::dataset::{self, Dataset};
 
 use crate::CliError;
 use crate::adapt::check_variable;
-use crate::common::{IdentificationArgs, Trials, context_list, lab_error, min_speed, print_and_save, workers};
+use crate::common::{IdentificationArgs, Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save};
 use crate::error::usage;
 use crate::explore::store_error;
 
@@ -39,20 +40,24 @@ pub struct Args {
     /// m/s: the second success rate counts walks at least this fast.
     #[arg(long, value_name = "V", default_value_t = 0.0075)]
     pub(crate) min_speed: f64,
-    /// Trials run at once [default: every core]. Results do not depend on it.
-    #[arg(long, value_name = "N")]
-    pub(crate) workers: Option<usize>,
+    #[command(flatten)]
+    pub(crate) run: RunArgs,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
+    args.run.run(|| prepare(&args), |(mut store, dataset, plan), evaluator| finish(&args, &mut store, &dataset, &plan, evaluator))?;
+    Ok(())
+}
+
+/// Everything checked; the store, D_s and the plan, and the trials.
+fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError> {
     let unknown_contexts = context_list(&args.unknown, "--unknown")?;
     let reduced = match &args.reduced {
         Some(text) => Some(lab::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?),
         None => None,
     };
     let min_speed = min_speed(Some(args.min_speed))?.expect("given");
-    let workers = workers(args.workers)?;
-    let mut store = Store::open_existing(&args.store).map_err(store_error)?;
+    let store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(lab_error)?;
     let name = unknown_contexts[0].keys().next().expect("one variable").clone();
     check_variable(&dataset, &name, &args.unknown, "--unknown")?;
@@ -66,8 +71,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
         dataset.restricted(values).map_err(lab_error)?;
     }
     let trials = Trials::of(&store)?;
-    trials.check(&unknown_contexts, &format!("--unknown {}", args.unknown))?;
-    let evaluator = trials.evaluator(workers)?;
     let plan = EvalPlan {
         unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
         requirements,
@@ -77,16 +80,23 @@ pub fn run(args: Args) -> Result<(), CliError> {
         min_speed,
         seed: trials.setup.seed,
     };
+    let what = format!("--unknown {}", args.unknown);
+    Ok(Prepared { input: (store, dataset, plan), trials, contexts: unknown_contexts, what, workers: None })
+}
+
+fn finish(args: &Args, store: &mut Store, dataset: &Dataset, plan: &EvalPlan, evaluator: &dyn Evaluator) -> Result<(), CliError> {
+    let options = &plan.options;
     eprintln!(
-        "adapt-eval: {} unknown values × {} requirements × {} approaches on {workers} worker(s); D_s: {} solutions × {} contexts",
+        "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
         plan.unknown.len(),
         plan.requirements.len(),
         evaluation::approaches(plan.oracle).len(),
+        evaluator.workers(),
         dataset.solutions.len(),
         dataset.data.contexts().len()
     );
     let mut progress = TrialsProgress::terminal("adapt-eval");
-    let EvalEnd::Complete(result) = evaluation::evaluate(&mut store, &dataset, &plan, &evaluator, &mut progress).map_err(lab_error)?
+    let EvalEnd::Complete(result) = evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(lab_error)?
     else {
         return Err(CliError::Failed(anyhow::anyhow!("the evaluation stopped before its end")));
     };
@@ -94,7 +104,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         "identification: c_s = {}, c_d = {}, mode {}; random baseline seeded from the experiment's seed {}\n",
         options.min_successes,
         options.dispersion_ratio,
-        evaluation::settings_key(&options).rsplit('=').next().unwrap_or(""),
+        evaluation::settings_key(options).rsplit('=').next().unwrap_or(""),
         plan.seed
     );
     print_and_save(&result.tables(), &args.store)?;

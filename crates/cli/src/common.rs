@@ -1,18 +1,19 @@
-//! What the commands after `explore` share: error mapping, worker counts,
-//! the store's MuJoCo trials, and printing/saving result tables.
+//! What the commands share: error mapping, worker counts, the trials of an
+//! experiment and who runs them, and printing/saving result tables.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use features::Context;
-use lab::evaluate::{ErrorShape, ThreadPoolEvaluator};
+use lab::backend::BackendError;
+use lab::evaluate::Evaluator;
 use lab::setup::TrialSetup;
 use lab::table::Table;
 use lab::{LabError, Store, Vocabulary};
 
 use crate::CliError;
 use crate::error::usage;
-use crate::explore::store_error;
+use crate::explore::{backend_error, store_error};
 
 pub fn lab_error(error: LabError) -> CliError {
     match error {
@@ -39,38 +40,100 @@ pub fn min_speed(value: Option<f64>) -> Result<Option<f64>, CliError> {
     }
 }
 
-/// `NAME=VALUES` (see `lab::context_list`) → one context per value (check
-/// them with [`Trials::check`]).
+/// `NAME=VALUES` (see `lab::context_list`) → one context per value (the
+/// evaluator checks them: [`Trials::evaluator`]).
 pub fn context_list(text: &str, flag: &str) -> Result<Vec<Context>, CliError> {
     let (name, values) = lab::context_list::parse_named(text, flag).map_err(usage)?;
     Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
 }
 
-/// The store's robot, loaded, with its setup.
+/// The trials of an experiment, run by its backend: MuJoCo, or the external
+/// worker processes the config declares (they log beside the store).
 pub struct Trials {
     pub setup: TrialSetup,
-    pub robot: sim::Robot,
+    logs: PathBuf,
+    /// The config or store they come from, for messages.
+    source: PathBuf,
 }
 
 impl Trials {
-    /// Loads what the store's exploration ran, so that later trials are the same trials.
+    /// The trials of `setup` (from `source`) for a command writing `store`.
+    pub fn new(setup: TrialSetup, source: &Path, store: &Path) -> Trials {
+        Trials { setup, logs: lab::external::log_folder(store), source: source.to_owned() }
+    }
+
+    /// What the store's exploration ran, so that later trials are the same trials.
     pub fn of(store: &Store) -> Result<Trials, CliError> {
         let setup = TrialSetup::from_store(store, &Vocabulary::builtin()).map_err(lab_error)?;
-        let robot =
-            lab::backend::load_setup_robot(&setup).map_err(|e| usage(format!("{}: {e}", store.path().display())))?;
-        Ok(Trials { setup, robot })
+        Ok(Trials::new(setup, store.path(), store.path()))
     }
 
-    /// Checks that the robot's simulator accepts every context; `what`
-    /// (e.g. `--contexts slope=0:12:1`) prefixes the message.
-    pub fn check(&self, contexts: &[Context], what: &str) -> Result<(), CliError> {
-        lab::backend::check_contexts(&self.robot, contexts).map_err(|e| usage(format!("{what}: {e}")))
+    /// The evaluator of `workers` workers once `contexts` are checked (a
+    /// context the backend refuses is reported as given in `what`, e.g.
+    /// `--contexts slope=0:12:1`).
+    pub fn evaluator(&self, contexts: &[Context], what: &str, workers: usize) -> Result<Box<dyn Evaluator>, CliError> {
+        lab::backend::evaluator(&self.setup, contexts, workers, &self.logs).map_err(|error| match error {
+            BackendError::Context(message) => usage(format!("{what}: {message}")),
+            error => backend_error(&self.source, error),
+        })
     }
 
-    pub fn evaluator(&self, workers: usize) -> Result<ThreadPoolEvaluator<impl Fn(&[f64], &Context) -> features::TrialOutcome + Sync + '_>, CliError> {
-        let shape = ErrorShape::catalog(self.setup.trial.duration, self.setup.trial.penalty);
-        ThreadPoolEvaluator::new(workers, lab::backend::setup_trial(&self.robot, self.setup.clone()), shape)
-            .map_err(|e| CliError::Failed(anyhow!("cannot start {workers} worker threads: {e}")))
+    /// The same trials run by MPI rank `rank`: external workers log apart.
+    #[cfg(feature = "mpi")]
+    pub fn for_rank(self, rank: usize) -> Trials {
+        Trials { logs: self.logs.join(format!("rank-{rank}")), ..self }
+    }
+}
+
+/// A batch command ready to run: its own input and the trials it will run,
+/// in `contexts`, checked as given in `what`.
+pub struct Prepared<S> {
+    pub input: S,
+    pub trials: Trials,
+    pub contexts: Vec<Context>,
+    pub what: String,
+    /// Workers when `--workers` is not given (explore's config may say), else every core.
+    pub workers: Option<usize>,
+}
+
+impl<S> Prepared<S> {
+    pub fn evaluator(&self, workers: usize) -> Result<Box<dyn Evaluator>, CliError> {
+        self.trials.evaluator(&self.contexts, &self.what, workers)
+    }
+}
+
+/// Who runs a batch command's trials: worker threads or processes here, or
+/// the ranks of an MPI job.
+#[derive(clap::Args, Clone, Debug)]
+pub struct RunArgs {
+    /// Trials run at once [default: explore's config `workers`, else every
+    /// core]. Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub(crate) workers: Option<usize>,
+    /// Run as one rank of an MPI job (`mpirun -n N gaitlab COMMAND … --mpi`):
+    /// rank 0 runs the command and its store, the other N−1 ranks run
+    /// trials. Results do not depend on it (docs/mpi.md).
+    #[cfg(feature = "mpi")]
+    #[arg(long, conflicts_with = "workers")]
+    pub(crate) mpi: bool,
+}
+
+impl RunArgs {
+    /// `prepare` (every check, before anything is written), then `finish`
+    /// with the evaluator. Under `--mpi` every rank prepares, rank 0
+    /// finishes and the others serve trials; they get `None`.
+    pub fn run<S, T>(
+        &self,
+        prepare: impl FnOnce() -> Result<Prepared<S>, CliError>,
+        finish: impl FnOnce(S, &dyn Evaluator) -> Result<T, CliError>,
+    ) -> Result<Option<T>, CliError> {
+        #[cfg(feature = "mpi")]
+        if self.mpi {
+            return crate::mpi::run(prepare, finish);
+        }
+        let prepared = prepare()?;
+        let evaluator = prepared.evaluator(workers(self.workers.or(prepared.workers))?)?;
+        finish(prepared.input, evaluator.as_ref()).map(Some)
     }
 }
 

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use features::Context;
 use lab::correlation::choice::{Rule, Weights};
 use lab::correlation::{self, ChoiceSettings};
+use lab::table::rounded;
 use lab::{Store, Vocabulary};
 
 use crate::CliError;
@@ -110,7 +111,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 } else if p.dropped_low + p.dropped_high == 0 {
                     format!("range [{}, {}] kept (no always-failing outer bin)", range.0, range.1)
                 } else {
-                    format!("range [{}, {}] → [{:.4}, {:.4}]", range.0, range.1, p.min, p.max)
+                    format!("range [{}, {}] → [{}, {}]", range.0, range.1, rounded(p.min, 4), rounded(p.max, 4))
                 }
             })
             .unwrap_or_default();
@@ -135,7 +136,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             written.config.display(),
             written.params.display(),
             written.best_trial,
-            written.fixed.iter().map(|(id, v)| format!("{id} = {v:.4}")).collect::<Vec<_>>().join(", ")
+            written.fixed.iter().map(|(id, v)| format!("{id} = {}", rounded(*v, 4))).collect::<Vec<_>>().join(", ")
         );
         println!("  gaitlab explore {}", written.config.display());
     }

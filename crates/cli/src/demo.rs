@@ -78,7 +78,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 
     stage("2. Sensitivity: every solution of every slope's Pareto front walks on every explored slope (D_s)");
     let sensitivity: crate::sensitivity::Args = command(with_workers(strings(&["sensitivity", &store_text])))?;
-    let (summary, input) = crate::sensitivity::execute(&sensitivity)?;
+    let (summary, input) = crate::sensitivity::execute(&sensitivity)?.expect("a local run finishes here");
     crate::sensitivity::print_summary(&summary, &store);
     let tables = input.tables();
     for table in &tables {

@@ -5,12 +5,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use lab::evaluate::{ErrorShape, Evaluator};
+use lab::evaluate::Evaluator;
 use lab::explore::ExploreEnd;
 use lab::progress::Progress;
 use lab::{Experiment, Store, Vocabulary};
 
 use crate::CliError;
+use crate::common::{Prepared, RunArgs, Trials};
 use crate::error::usage;
 
 #[derive(clap::Args)]
@@ -21,50 +22,8 @@ pub struct Args {
     /// same config is resumed; one of another config is refused.
     #[arg(long, value_name = "FILE")]
     store: Option<PathBuf>,
-    /// Trials run at once [default: the config's `workers`, else every core].
-    /// Results do not depend on it.
-    #[arg(long, value_name = "N")]
-    workers: Option<usize>,
-    /// Run as one rank of an MPI job (`mpirun -n N gaitlab explore CONFIG --mpi`):
-    /// rank 0 runs the optimizer and the store, the other N−1 ranks run trials.
-    /// Results do not depend on it (docs/mpi.md).
-    #[cfg(feature = "mpi")]
-    #[arg(long, conflicts_with = "workers")]
-    mpi: bool,
-}
-
-/// What every process of an exploration loads: the config and the robot
-/// (once; every trial thread or MPI worker rank of the process shares it).
-#[cfg_attr(not(feature = "mpi"), allow(dead_code))]
-struct Loaded {
-    experiment: Experiment,
-    robot: sim::Robot,
-}
-
-#[cfg_attr(not(feature = "mpi"), allow(dead_code))]
-impl Loaded {
-    fn config(path: &Path) -> Result<Experiment, CliError> {
-        lab::config::load(path, &Vocabulary::builtin()).map_err(usage)
-    }
-
-    fn robot(path: &Path, experiment: Experiment) -> Result<Loaded, CliError> {
-        let robot = lab::backend::load_robot(&experiment).map_err(|e| usage(format!("{}: {e}", path.display())))?;
-        Ok(Loaded { experiment, robot })
-    }
-
-    fn error_shape(&self) -> ErrorShape {
-        ErrorShape::catalog(self.experiment.trial.duration, self.experiment.trial.penalty)
-    }
-}
-
-#[cfg(feature = "mpi")]
-impl crate::mpi::TrialSource for Loaded {
-    fn trial(&self, params: &[f64], context: &features::Context) -> features::TrialOutcome {
-        lab::backend::sim_trial(&self.robot, &self.experiment)(params, context)
-    }
-    fn error_shape(&self) -> ErrorShape {
-        Loaded::error_shape(self)
-    }
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 /// `runs/<config stem>.sqlite`, relative to the working directory.
@@ -88,24 +47,18 @@ pub(crate) fn backend_error(source: &Path, error: lab::backend::BackendError) ->
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    #[cfg(feature = "mpi")]
-    if args.mpi {
-        let setup = || Loaded::robot(&args.config, Loaded::config(&args.config)?);
-        return crate::mpi::run(setup, |loaded, evaluator| explore_with(&args, &loaded.experiment, evaluator));
-    }
-    // Everything is checked before the store file is created.
-    let experiment = Loaded::config(&args.config)?;
-    let workers = match args.workers.or(experiment.workers) {
-        Some(0) => return Err(usage("--workers must be at least 1")),
-        Some(workers) => workers,
-        None => std::thread::available_parallelism().map_or(1, usize::from),
-    };
-    // The config's backend decides who runs the trials: MuJoCo threads, or
-    // external worker processes logging beside the store.
-    let logs = lab::external::log_folder(&store_path(&args));
-    let evaluator = lab::backend::evaluator(&lab::setup::TrialSetup::of(&experiment), &experiment.contexts.points, workers, &logs)
-        .map_err(|e| backend_error(&args.config, e))?;
-    explore_with(&args, &experiment, evaluator.as_ref())
+    args.run.run(|| prepare(&args), |experiment, evaluator| explore_with(&args, &experiment, evaluator))?;
+    Ok(())
+}
+
+/// The config, checked, and its trials (MuJoCo's robot, or the config's
+/// external backend, logging beside the store); nothing is written yet.
+fn prepare(args: &Args) -> Result<Prepared<Experiment>, CliError> {
+    let experiment = lab::config::load(&args.config, &Vocabulary::builtin()).map_err(usage)?;
+    let trials = Trials::new(lab::setup::TrialSetup::of(&experiment), &args.config, &store_path(args));
+    let contexts = experiment.contexts.points.clone();
+    let workers = experiment.workers;
+    Ok(Prepared { input: experiment, trials, contexts, what: args.config.display().to_string(), workers })
 }
 
 /// Opens (or resumes) the store and explores into it with `evaluator`.

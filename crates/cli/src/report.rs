@@ -1,8 +1,9 @@
 //! `gaitlab report STORE [--out DIR] [--open]`: figures and one offline
 //! `index.html` of everything a run store holds, with 3D replays of each
-//! front's fastest walk (re-simulated here: the report crate never runs
-//! trials).
+//! front's fastest walk and of the adaptation's choices (re-simulated here:
+//! the report crate never runs trials).
 
+mod adaptation;
 mod gather;
 mod replays;
 
@@ -12,6 +13,7 @@ use anyhow::anyhow;
 use lab::Store;
 
 use crate::CliError;
+use crate::common::lab_error;
 use crate::error::usage;
 use crate::explore::store_error;
 
@@ -40,9 +42,10 @@ fn default_out(store: &Path) -> PathBuf {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let mut data = gather::report(&store)?;
+    let adaptation = lab::adaptation::stored::read(&store).map_err(lab_error)?;
+    let mut data = gather::report(&store, adaptation.as_ref())?;
     if !args.no_replay {
-        let (found, notes) = replays::fronts_best(&store, &data)?;
+        let (found, notes) = replays::replays(&store, &data, adaptation.as_ref())?;
         data.replays = found;
         data.notes.extend(notes);
     }

@@ -9,7 +9,7 @@ use lab::sensitivity::{self, Plan, Summary};
 use lab::{Store, config::Contexts};
 
 use crate::CliError;
-use crate::common::{Trials, context_list, lab_error, min_speed, print_and_save, workers};
+use crate::common::{Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save};
 use crate::explore::store_error;
 
 #[derive(clap::Args)]
@@ -24,35 +24,42 @@ pub struct Args {
     /// tested, and a success must reach it (thesis: 0.0075 for slopes).
     #[arg(long, value_name = "V")]
     pub(crate) min_speed: Option<f64>,
-    /// Trials run at once [default: every core]. Results do not depend on it.
-    #[arg(long, value_name = "N")]
-    pub(crate) workers: Option<usize>,
+    #[command(flatten)]
+    pub(crate) run: RunArgs,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (summary, input) = execute(&args)?;
-    print_summary(&summary, &args.store);
-    print_and_save(&input.tables(), &args.store)
+    if let Some((summary, input)) = execute(&args)? {
+        print_summary(&summary, &args.store);
+        print_and_save(&input.tables(), &args.store)?;
+    }
+    Ok(())
 }
 
-/// Runs (or resumes) the sensitivity analysis; D_s's state and the tables' input.
-pub(crate) fn execute(args: &Args) -> Result<(Summary, ReportInput), CliError> {
+/// Runs (or resumes) the sensitivity analysis; D_s's state and the tables'
+/// input (none on an MPI worker rank).
+pub(crate) fn execute(args: &Args) -> Result<Option<(Summary, ReportInput)>, CliError> {
+    args.run.run(
+        || prepare(args),
+        |(mut store, plan), evaluator| {
+            let mut progress = TrialsProgress::terminal("sensitivity");
+            let summary = sensitivity::run(&mut store, &plan, evaluator, &mut progress).map_err(lab_error)?;
+            let input = sensitivity::report_input(&store).map_err(lab_error)?;
+            Ok((summary, input))
+        },
+    )
+}
+
+fn prepare(args: &Args) -> Result<Prepared<(Store, Plan)>, CliError> {
     let contexts = match &args.contexts {
         Some(text) => context_list(text, "--contexts")?,
         None => Vec::new(),
     };
     let plan = Plan { min_speed: min_speed(args.min_speed)?, contexts };
-    let workers = workers(args.workers)?;
-    let mut store = Store::open_existing(&args.store).map_err(store_error)?;
+    let store = Store::open_existing(&args.store).map_err(store_error)?;
     let trials = Trials::of(&store)?;
-    if let Some(text) = &args.contexts {
-        trials.check(&plan.contexts, &format!("--contexts {text}"))?;
-    }
-    let evaluator = trials.evaluator(workers)?;
-    let mut progress = TrialsProgress::terminal("sensitivity");
-    let summary = sensitivity::run(&mut store, &plan, &evaluator, &mut progress).map_err(lab_error)?;
-    let input = sensitivity::report_input(&store).map_err(lab_error)?;
-    Ok((summary, input))
+    let what = format!("--contexts {}", args.contexts.as_deref().unwrap_or_default());
+    Ok(Prepared { contexts: plan.contexts.clone(), input: (store, plan), trials, what, workers: None })
 }
 
 pub(crate) fn print_summary(summary: &Summary, store: &Path) {

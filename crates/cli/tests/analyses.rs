@@ -2,23 +2,15 @@
 //! exploration (configs/quick.toml at 8 × 3, 2-s trials): sensitivity,
 //! correlate, and their refusals of bad input (exit 2, nothing written).
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-fn gaitlab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitlab")).current_dir(dir).args(args).output().expect("gaitlab runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use common::{gaitlab, small_quick, text, usage_error};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-analyses-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("analyses", name)
 }
 
 /// The tiny exploration, made once per test binary; each test copies it.
@@ -26,17 +18,8 @@ fn explored() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
         let dir = scratch("explored");
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-        let quick = std::fs::read_to_string(root.join("configs/quick.toml")).unwrap();
-        let base = root.join("params/cpg-darwin-default.toml").canonicalize().unwrap();
-        let config = quick
-            .replace("\"../params/cpg-darwin-default.toml\"", &format!("{:?}", base.display().to_string()))
-            .replace("population = 16", "population = 8")
-            .replace("generations = 6", "generations = 3")
-            .replace("duration = 5.0", "duration = 2.0");
-        std::fs::write(dir.join("tiny.toml"), config).unwrap();
-        let output = gaitlab(&dir, &["explore", "tiny.toml", "--store", "tiny.sqlite", "--workers", "2"]);
-        assert!(output.status.success(), "{}", text(&output.stderr));
+        std::fs::rename(small_quick(&dir), dir.join("tiny.toml")).unwrap();
+        common::ok(&gaitlab(&dir, &["explore", "tiny.toml", "--store", "tiny.sqlite", "--workers", "2"]));
         dir.join("tiny.sqlite")
     })
 }
@@ -47,11 +30,6 @@ fn copy_store(name: &str) -> (PathBuf, PathBuf) {
     let store = dir.join("tiny.sqlite");
     std::fs::copy(explored(), &store).unwrap();
     (dir, store)
-}
-
-fn usage_error(output: &Output) -> String {
-    assert_eq!(output.status.code(), Some(2), "stdout: {}\nstderr: {}", text(&output.stdout), text(&output.stderr));
-    text(&output.stderr)
 }
 
 /// Number of tables whose name starts with `prefix`.

@@ -2,52 +2,16 @@
 //! MuJoCo trials: bad configs, a SIGKILL mid-run and its resumption, refusal
 //! of a foreign store, CSV export.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn gaitlab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitlab")).current_dir(dir).args(args).output().expect("gaitlab runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use common::{committed_generations, dump, gaitlab, small_quick, text};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-explore-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// configs/quick.toml made smaller (8 × 3, 2-s trials: 72 trials, seconds),
-/// written into `dir` with its base parameter file found from there.
-fn small_quick(dir: &Path) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let quick = std::fs::read_to_string(root.join("configs/quick.toml")).unwrap();
-    let base = root.join("params/cpg-darwin-default.toml").canonicalize().unwrap();
-    let config = quick
-        .replace("\"../params/cpg-darwin-default.toml\"", &format!("{:?}", base.display().to_string()))
-        .replace("population = 16", "population = 8")
-        .replace("generations = 6", "generations = 3")
-        .replace("duration = 5.0", "duration = 2.0");
-    assert_ne!(config, quick);
-    let path = dir.join("small.toml");
-    std::fs::write(&path, config).unwrap();
-    path
-}
-
-fn dump(store: &Path) -> String {
-    let store = lab::Store::open_existing(store).unwrap();
-    lab::store::deterministic_dump(store.connection()).unwrap()
-}
-
-fn committed_generations(store: &Path) -> usize {
-    lab::Store::open_existing(store)
-        .ok()
-        .and_then(|s| s.connection().query_row("SELECT count(*) FROM generations", [], |r| r.get::<_, i64>(0)).ok())
-        .unwrap_or(0) as usize
+    common::scratch("explore", name)
 }
 
 #[test]

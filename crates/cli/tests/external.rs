@@ -3,36 +3,22 @@
 //! 2, nothing created), and a SIGKILL mid-run (the workers exit, the rerun
 //! resumes to the uninterrupted store).
 
+mod common;
+
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
-}
+use common::{committed_generations, count, dump, gaitlab, ok, root, text};
 
 fn fixtures() -> PathBuf {
     root().join("crates/lab/tests/fixtures/external")
 }
 
-fn gaitlab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitlab")).current_dir(dir).args(args).output().expect("gaitlab runs")
-}
-
-fn ok(output: &Output) {
-    assert!(output.status.success(), "{}\n{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-external-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn dump(store: &Path) -> String {
-    let store = lab::Store::open_existing(store).unwrap();
-    lab::store::deterministic_dump(store.connection()).unwrap()
+    common::scratch("external", name)
 }
 
 /// The first fenced block of `language` after `marker` in the doc.
@@ -60,19 +46,25 @@ fn the_documented_worker_runs_the_documented_config_with_1_and_2_workers() {
     assert!(dir.join("two.workers/worker-1.log").is_file(), "each worker logs beside the store");
 }
 
+fn example() -> PathBuf {
+    root().join("examples/external/experiment.toml")
+}
+
+/// The shipped example explored once per test binary (3 slopes × 12 × 5).
+fn explored_example() -> &'static Path {
+    static STORE: OnceLock<PathBuf> = OnceLock::new();
+    STORE.get_or_init(|| {
+        let dir = scratch("example");
+        ok(&gaitlab(&dir, &["explore", &example().display().to_string(), "--store", "example.sqlite", "--workers", "2"]));
+        dir.join("example.sqlite")
+    })
+}
+
 #[test]
 fn the_example_explores_and_a_bad_backend_exits_2_creating_nothing() {
-    let dir = scratch("example");
-    let example = root().join("examples/external/experiment.toml");
-    let output = gaitlab(&dir, &["explore", &example.display().to_string(), "--store", "example.sqlite", "--workers", "2"]);
-    ok(&output);
-    let fronts: i64 = lab::Store::open_existing(&dir.join("example.sqlite"))
-        .unwrap()
-        .connection()
-        .query_row("SELECT count(*) FROM fronts", [], |r| r.get(0))
-        .unwrap();
-    assert!(fronts > 0);
-
+    assert!(count(explored_example(), "SELECT count(*) FROM fronts") > 0);
+    let dir = scratch("bad");
+    let example = example();
     let text = std::fs::read_to_string(&example).unwrap().replace("[\"python3\", \"worker.py\"]", "[\"python4\", \"worker.py\"]");
     let bad = example.with_file_name("bad-test-config.toml");
     let bad = dir.join(bad.file_name().unwrap());
@@ -94,13 +86,6 @@ fn processes_with(marker: &str) -> Vec<String> {
         .map(|bytes| String::from_utf8_lossy(&bytes).replace('\0', " "))
         .filter(|cmdline| cmdline.contains(marker))
         .collect()
-}
-
-fn committed_generations(store: &Path) -> i64 {
-    lab::Store::open_existing(store)
-        .ok()
-        .and_then(|s| s.connection().query_row("SELECT count(*) FROM generations", [], |r| r.get(0)).ok())
-        .unwrap_or(0)
 }
 
 #[test]
@@ -140,4 +125,45 @@ fn a_killed_external_run_leaves_no_workers_and_resumes_to_the_uninterrupted_stor
     }
     ok(&gaitlab(&dir, &["explore", "analytic.toml", "--store", "killed.sqlite", "--workers", "1"]));
     assert_eq!(dump(&dir.join("whole.sqlite")), dump(&dir.join("killed.sqlite")));
+}
+
+/// The phases after exploration read the backend from the store: D_s keeps
+/// the worker's own features (here `cost_of_transport`, not a MuJoCo
+/// feature), adapt-eval chooses by them, and an operator can run the
+/// adaptation's trials by hand.
+#[test]
+fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store() {
+    let dir = scratch("later");
+    std::fs::copy(explored_example(), dir.join("example.sqlite")).unwrap();
+    let stdout = ok(&gaitlab(&dir, &["sensitivity", "example.sqlite", "--contexts", "slope=7.5", "--workers", "2"]));
+    assert!(stdout.contains("Θ_s: slope=0, slope=5, slope=7.5, slope=10"), "{stdout}");
+    assert!(dir.join("example.workers/worker-1.log").is_file(), "the store's workers log beside it");
+    std::fs::write(dir.join("cheap.toml"), "hierarchy = [\"cost_of_transport\", \"v_mean\"]\nweights = [0.8, 1.0]\n").unwrap();
+    let args = ["adapt-eval", "example.sqlite", "--unknown", "slope=2.5,8", "--requirements", "speed,cheap.toml", "--c-s", "3"];
+    ok(&gaitlab(&dir, &args));
+    let summary = std::fs::read_to_string(dir.join("example.adapt-eval-summary.csv")).unwrap();
+    assert_eq!(summary.lines().filter(|l| l.starts_with("cheap.toml,")).count(), 3, "ID, random, naive: {summary}");
+
+    // The operator walks x_id, then x*, and types what was measured.
+    let mut operator = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .current_dir(&dir)
+        .args(["adapt", "example.sqlite", "--context", "slope=3", "--requirements", "cheap.toml", "--c-s", "3", "--manual"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // walked? v_mean, cost_of_transport, slip; twice.
+    operator.stdin.take().unwrap().write_all(b"y\n0.2\n0.9\n0.05\ny\n0.25\n0.7\n\n").unwrap();
+    let output = operator.wait_with_output().unwrap();
+    let report = ok(&output);
+    let prompts = text(&output.stderr);
+    assert_eq!(prompts.matches("== a trial to run on the robot: 10 s, context slope=3").count(), 2, "{prompts}");
+    assert!(prompts.contains("cost_of_transport (1, blank = not measured): "), "{prompts}");
+    assert!(report.contains("identified context θ_id: slope="), "{report}");
+    assert!(report.contains("4. its trial at slope=3: walked the whole 10 s (b*)"), "{report}");
+    assert!(report.contains("| cost_of_transport") && report.contains(" 0.7000 |"), "the typed b* is reported: {report}");
+    // The typed trials are stored: the same command asks nothing again.
+    let again = ok(&gaitlab(&dir, &["adapt", "example.sqlite", "--context", "slope=3", "--requirements", "cheap.toml", "--c-s", "3", "--manual"]));
+    assert_eq!(again.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>(), report.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>());
 }

@@ -107,21 +107,12 @@ pub fn evaluator(
         return Ok(Box::new(crate::external::ExternalEvaluator::start(backend, &setup.trial, workers, logs)?));
     }
     let robot = load_setup_robot(setup)?;
-    check_contexts(&robot, contexts)?;
-    let shape = crate::evaluate::ErrorShape::catalog(setup.trial.duration, setup.trial.penalty);
+    check_contexts(&robot, contexts).map_err(|e| BackendError::Context(e.to_string()))?;
+    let shape = setup.error_shape();
     let (settings, controller) = (settings(setup), setup.controller);
     // The evaluator owns the robot; its trial threads share it.
     let trial = move |params: &[f64], context: &Context| sim::run_trial(&robot, controller, params, context, &settings);
     let evaluator =
         crate::ThreadPoolEvaluator::new(workers, trial, shape).map_err(|source| BackendError::Threads { workers, source })?;
     Ok(Box::new(evaluator))
-}
-
-/// The trial setup of the experiment stored in `store`, whichever backend
-/// explored it (MuJoCo's robot and controller come from `vocabulary`).
-pub fn stored_setup(store: &crate::Store, vocabulary: &crate::Vocabulary) -> Result<TrialSetup, crate::LabError> {
-    match crate::external::stored_setup(store)? {
-        Some(setup) => Ok(setup),
-        None => TrialSetup::from_store(store, vocabulary),
-    }
 }

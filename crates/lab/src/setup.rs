@@ -6,11 +6,13 @@
 use std::path::PathBuf;
 
 use control::ControllerKind;
+use features::FeatureInfo;
 use rusqlite::OptionalExtension;
 use serde::Deserialize;
 
 use crate::config::{Experiment, RobotChoice, TrialSpec, Vocabulary};
 use crate::error::{LabError, sql};
+use crate::evaluate::ErrorShape;
 use crate::store::Store;
 
 #[derive(Clone)]
@@ -46,6 +48,24 @@ struct TrialSpecJson {
 }
 
 impl TrialSetup {
+    /// The features its trials report: the external backend's declared
+    /// ones, else the built-in catalog.
+    pub fn catalog(&self) -> &'static [FeatureInfo] {
+        match &self.robot {
+            RobotChoice::External(backend) => backend.catalog(),
+            _ => features::catalog(),
+        }
+    }
+
+    /// What one of its trials that could not run reports.
+    pub fn error_shape(&self) -> ErrorShape {
+        ErrorShape {
+            feature_names: self.catalog().iter().map(|f| f.name).collect(),
+            duration: self.trial.duration,
+            penalty: self.trial.penalty,
+        }
+    }
+
     pub fn of(experiment: &Experiment) -> Self {
         TrialSetup {
             robot: experiment.robot.clone(),
@@ -55,9 +75,12 @@ impl TrialSetup {
         }
     }
 
-    /// The setup of the experiment stored in `store`; its controller must be
-    /// one `vocabulary` knows.
+    /// The setup of the experiment stored in `store`, whichever backend
+    /// explored it; a MuJoCo controller must be one `vocabulary` knows.
     pub fn from_store(store: &Store, vocabulary: &Vocabulary) -> Result<Self, LabError> {
+        if let Some(setup) = crate::external::stored_setup(store)? {
+            return Ok(setup);
+        }
         let text: Option<String> = store
             .connection()
             .query_row("SELECT experiment FROM run WHERE id = 1", [], |row| row.get(0))
@@ -67,11 +90,6 @@ impl TrialSetup {
         let text = text.ok_or_else(|| LabError::usage(format!("{path} holds no experiment; run `gaitlab explore` first")))?;
         let value: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}")))?;
-        if value["robot"].get("external").is_some() {
-            return Err(LabError::usage(format!(
-                "{path} was explored with an external trial backend; this command runs MuJoCo trials only"
-            )));
-        }
         let canonical: Canonical = serde_json::from_value(value)
             .map_err(|e| LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}")))?;
         let controller = vocabulary.controller(&canonical.controller).ok_or_else(|| {

@@ -34,7 +34,7 @@ impl Value {
         match self {
             Value::Empty => String::new(),
             Value::Int(v) => v.to_string(),
-            Value::Real(v, decimals) => format!("{v:.decimals$}"),
+            Value::Real(v, decimals) => rounded(*v, *decimals),
             Value::Text(text) => text.replace('|', "\\|"),
         }
     }
@@ -50,6 +50,22 @@ impl Value {
 
     fn is_number(&self) -> bool {
         matches!(self, Value::Int(_) | Value::Real(..))
+    }
+}
+
+/// `v` with `decimals` decimals, or more for a small non-zero value, so
+/// that it keeps two significant digits (a RonQ of 0.00027 is not 0.000);
+/// below 1e-6, in scientific notation.
+pub fn rounded(v: f64, decimals: usize) -> String {
+    let magnitude = v.abs();
+    if magnitude == 0.0 || !v.is_finite() || magnitude >= 10f64.powi(1 - decimals as i32) {
+        format!("{v:.decimals$}")
+    } else if magnitude < 1e-6 {
+        format!("{v:.1e}")
+    } else {
+        let needed = (-magnitude.log10()).ceil() as usize + 1;
+        let decimals = needed.max(decimals);
+        format!("{v:.decimals$}")
     }
 }
 
@@ -140,6 +156,17 @@ pub fn file_safe(label: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_values_keep_two_significant_digits() {
+        assert_eq!(rounded(0.1193, 4), "0.1193");
+        assert_eq!(rounded(12.5, 1), "12.5");
+        assert_eq!(rounded(0.00027, 3), "0.00027");
+        assert_eq!(rounded(-0.005, 3), "-0.0050");
+        assert_eq!(rounded(0.0, 3), "0.000");
+        assert_eq!(rounded(3e-9, 4), "3.0e-9");
+        assert_eq!(rounded(f64::NAN, 2), "NaN");
+    }
 
     fn table() -> Table {
         let mut table = Table::new("demo", "A demo", vec!["front".into(), "slope=0".into(), "avg".into()]);

@@ -205,3 +205,45 @@ fn the_tables_of_hand_made_runs() {
     assert_eq!(cells("naive")[4], Value::Real(0.0, 1));
     assert_eq!(identification.rows[0][..3], [Value::Real(0.5, 2), Value::Real(1.0, 2), Value::Real(0.5, 2)]);
 }
+
+#[test]
+fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adaptations() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-stored");
+    let EvalEnd::Complete(result) = evaluate(&path, &experiment, 2, true, &mut Quiet) else { panic!("stopped") };
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    let speed = named("speed", &data.data);
+    let evaluator = evaluator(2, &experiment, toy_trial);
+    let adapted = online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet).unwrap();
+    // At an unknown value adapt-eval evaluated too: the same decision, now also an online one.
+    let at3 = online::adapt(&mut store, &data, 3.0, &options(), &speed, false, &evaluator, &mut Quiet).unwrap();
+
+    let stored = lab::adaptation::stored::read(&store).unwrap().expect("adaptation results");
+    assert_eq!(stored.variable, "slope");
+    let evaluation = stored.evaluation.expect("adapt-eval's results");
+    assert_eq!(evaluation.settings, evaluation::settings_key(&options()));
+    assert!(evaluation.other_settings.is_empty());
+    assert_eq!((&evaluation.requirements, &evaluation.torque), (&result.requirements, &result.torque));
+    // The same identifications and final trials, in the store's order (the
+    // plan asks for slope 3 twice; the store holds it once).
+    let ordered = |results: &DatasetResults| {
+        let mut results = results.clone();
+        results.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
+        results.identifications.dedup();
+        results.runs.sort_by(|a, b| (a.unknown, a.requirements, a.approach).partial_cmp(&(b.unknown, b.requirements, b.approach)).unwrap());
+        results.runs.dedup();
+        results
+    };
+    let read: Vec<DatasetResults> = evaluation.datasets.iter().map(|(_, r)| ordered(r)).collect();
+    assert_eq!(read, result.results.iter().map(ordered).collect::<Vec<_>>());
+    let sampled: Vec<&Vec<f64>> = evaluation.datasets.iter().map(|(s, _)| s).collect();
+    assert_eq!(sampled, [&(0..=8).map(f64::from).collect::<Vec<_>>(), &vec![0.0, 4.0, 8.0]]);
+
+    let [first, online] = &stored.online[..] else { panic!("two online adaptations: {:?}", stored.online) };
+    assert_eq!((first.unknown, first.chosen.solution_id, &first.naive), (3.0, at3.selection.solution as i64, &None));
+    assert_eq!((online.unknown, online.requirements.as_str()), (5.0, "speed"));
+    assert_eq!(online.identified, adapted.identified.context.value());
+    assert_eq!((online.chosen.solution_id, &online.chosen.trial), (adapted.selection.solution as i64, &adapted.final_trial));
+    let (naive, naive_trial) = adapted.naive.unwrap();
+    assert_eq!(online.naive.as_ref().map(|n| (n.solution_id, &n.trial)), Some((naive.solution as i64, &naive_trial)));
+}

@@ -90,7 +90,7 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
 
     // The later phase reads the backend from the store, not from the config.
     let mut store = Store::open_existing(&external).unwrap();
-    let setup = lab::backend::stored_setup(&store, &lab::Vocabulary::builtin()).unwrap();
+    let setup = lab::setup::TrialSetup::from_store(&store, &lab::Vocabulary::builtin()).unwrap();
     assert!(matches!(setup.robot, lab::config::RobotChoice::External(_)));
     let evaluator = lab::backend::evaluator(&setup, &plan.contexts, 2, &dir.join("logs")).unwrap();
     let summary = sensitivity::run(&mut store, &plan, evaluator.as_ref(), &mut Quiet).unwrap();
@@ -130,7 +130,7 @@ mod later_phases {
 
     /// The evaluator a later command gets for `store`: from what the store recorded.
     fn stored_evaluator(store: &Store, contexts: &[Context], dir: &Path) -> Box<dyn Evaluator> {
-        let setup = lab::backend::stored_setup(store, &lab::Vocabulary::builtin()).unwrap();
+        let setup = lab::setup::TrialSetup::from_store(store, &lab::Vocabulary::builtin()).unwrap();
         lab::backend::evaluator(&setup, contexts, 2, &dir.join("logs")).unwrap()
     }
 
@@ -217,7 +217,7 @@ mod later_phases {
         let last = answer_file(&dir, "final.json", &toy_trial(&params(automatic.selection.solution), &slope5[0]));
         let input = format!("{}\n{}\n", id.display(), last.display());
         let mut store = Store::open_existing(&manual_store).unwrap();
-        let setup = lab::backend::stored_setup(&store, &lab::Vocabulary::builtin()).unwrap();
+        let setup = lab::setup::TrialSetup::from_store(&store, &lab::Vocabulary::builtin()).unwrap();
         let operator = ManualTrial::for_setup(&setup, input.as_bytes(), Vec::new());
         let manual = online::adapt(&mut store, &data, 5.0, &options(), &speed, false, &operator, &mut Quiet).unwrap();
         assert_eq!((manual.identified.clone(), manual.selection.clone()), (automatic.identified.clone(), automatic.selection.clone()));

@@ -393,6 +393,8 @@
     state.target = null;
     state.distance = 2.6 * state.scene.size;
     const replay = state.scene.replay;
+    // Also when called from a script: the list shows the walk drawn.
+    ui.select.value = String(index);
     ui.scrub.max = String(replay.times.length - 1);
     ui.outcome.textContent = replay.outcome;
     draw();

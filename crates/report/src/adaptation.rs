@@ -29,9 +29,12 @@ pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, Report
             dir,
             "adaptation-identification",
             "Identified vs real context",
-            "Each unknown context (x) and the sampled context the identification trial matched (y). Grey lines \
-             are the sampled contexts Θ_s, the only values identification can return; on the diagonal the \
-             identification is exact.",
+            &format!(
+                "Each unknown context (x) and the sampled context the identification trial matched (y). Grey \
+                 lines are the sampled contexts Θ_s, the only values identification can return; on the diagonal \
+                 the identification is exact. {}",
+                adaptation.basis
+            ),
         )?);
     }
     if !adaptation.evaluation.is_empty() {
@@ -40,8 +43,12 @@ pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, Report
             dir,
             "adaptation-evaluation",
             "Adaptation: success rate and speed",
-            "Per requirement preset, the share of unknown contexts each approach walked through and its average \
-             speed over all of them (falls penalized). The Wilcoxon tests below compare the approaches pair by pair.",
+            &format!(
+                "Per requirement preset, the share of unknown contexts each approach walked through and its \
+                 average speed over all of them (falls penalized). The Wilcoxon tests below compare the approaches \
+                 pair by pair. {}",
+                adaptation.basis
+            ),
         )?);
     }
     Ok(figures)
@@ -90,7 +97,7 @@ fn identification_panel<DB: DrawingBackend>(
     let values = variable.points.iter().flat_map(|&(a, b)| [a, b]).chain(variable.sampled.iter().copied());
     let range = style::padded_range(values);
     let mut chart = ChartBuilder::on(area)
-        .caption(&variable.name, text(PANEL_TITLE_SIZE))
+        .caption(format!("{}, {}", variable.name, variable.dataset), text(PANEL_TITLE_SIZE))
         .margin(14)
         .x_label_area_size(52)
         .y_label_area_size(78)
@@ -104,8 +111,8 @@ fn identification_panel<DB: DrawingBackend>(
         .y_desc(format!("identified {label}"))
         .x_labels(8)
         .y_labels(8)
-        .x_label_formatter(&|v| style::number(*v))
-        .y_label_formatter(&|v| style::number(*v))
+        .x_label_formatter(&|v| style::tick(*v, range.end - range.start))
+        .y_label_formatter(&|v| style::tick(*v, range.end - range.start))
         .label_style(text(TICK_SIZE))
         .axis_desc_style(text(LABEL_SIZE))
         .draw()?;
@@ -157,12 +164,17 @@ impl<'a> EvaluationPlot<'a> {
     fn cell(&self, preset: usize, approach: usize) -> Option<&EvaluationCell> {
         self.cells.iter().find(|c| c.preset == self.presets[preset] && c.approach == self.approaches[approach])
     }
+
+    /// Many bars stack the two panels, so that a bar keeps room for its value.
+    fn stacked(&self) -> bool {
+        self.presets.len() * self.approaches.len() > 8
+    }
 }
 
 impl Plot for EvaluationPlot<'_> {
     fn size(&self) -> (u32, u32) {
-        let width = (self.presets.len() * self.approaches.len()) as u32 * 48 + 200;
-        (2 * width.max(520), 600)
+        let width = ((self.presets.len() * self.approaches.len()) as u32 * 72 + 200).max(520);
+        if self.stacked() { (width, 1060) } else { (2 * width, 600) }
     }
 
     fn draw<DB: DrawingBackend>(
@@ -179,7 +191,7 @@ impl Plot for EvaluationPlot<'_> {
             .map(|(i, a)| Entry { label: a.clone(), color: colors[i], glyph: Glyph::Marker(Marker::Square) })
             .collect();
         legend::strip(&legend_area, &entries)?;
-        let panels = panels.split_evenly((1, 2));
+        let panels = panels.split_evenly(if self.stacked() { (2, 1) } else { (1, 2) });
         self.bars(&panels[0], "success rate", |c| c.success_rate.map(|r| r * 100.0), "success rate (%)", &colors)?;
         let speed_label = axis_label("average v_mean", self.speed_unit);
         self.bars(&panels[1], "average speed", |c| c.mean_speed, &speed_label, &colors)
@@ -223,19 +235,21 @@ impl EvaluationPlot<'_> {
                 let label = integer_label(v);
                 label.parse::<usize>().ok().and_then(|i| presets.get(i).cloned()).unwrap_or_default()
             })
-            .y_label_formatter(&|v| style::number(*v))
+            .y_label_formatter(&|v| style::tick(*v, span))
             .label_style(text(TICK_SIZE))
             .axis_desc_style(text(LABEL_SIZE))
             .draw()?;
         let width = 0.8 / n as f64;
+        // Each value at its bar's end: above a positive bar, below a negative one.
         let above = text(TICK_SIZE).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let below = text(TICK_SIZE).pos(Pos::new(HPos::Center, VPos::Top));
         for p in 0..presets.len() {
             for (a, color) in colors.iter().enumerate().take(n) {
                 let Some(v) = self.cell(p, a).and_then(&value) else { continue };
                 let left = p as f64 - 0.4 + a as f64 * width;
                 chart.draw_series([Rectangle::new([(left + 0.02, 0.0), (left + width - 0.02, v)], color.filled())])?;
-                let top = v.max(0.0) + 0.01 * span;
-                chart.draw_series([Text::new(style::number(v), (left + width / 2.0, top), above.clone())])?;
+                let (at, style) = if v < 0.0 { (v - 0.01 * span, &below) } else { (v + 0.01 * span, &above) };
+                chart.draw_series([Text::new(style::number(v), (left + width / 2.0, at), style.clone())])?;
             }
         }
         Ok(())

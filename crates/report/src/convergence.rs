@@ -166,6 +166,7 @@ fn configure<DB: DrawingBackend>(
     chart: &mut XyChart<'_, DB>,
     y_label: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let y = chart.y_range();
     chart
         .configure_mesh()
         .light_line_style(WHITE)
@@ -176,7 +177,7 @@ fn configure<DB: DrawingBackend>(
         .x_labels(12)
         .y_labels(8)
         .x_label_formatter(&integer_label)
-        .y_label_formatter(&|v| style::number(*v))
+        .y_label_formatter(&|v| style::tick(*v, y.end - y.start))
         .label_style(text(TICK_SIZE))
         .axis_desc_style(text(LABEL_SIZE))
         .draw()

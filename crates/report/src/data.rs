@@ -151,7 +151,10 @@ pub struct Correlation {
 /// The adaptation phase and its evaluation.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Adaptation {
-    /// Per context variable: identified vs real (Figs. 7.1–7.3).
+    /// What was evaluated and how (the captions' last sentence), e.g. the
+    /// unknown contexts and the identification settings.
+    pub basis: String,
+    /// Per context variable and dataset: identified vs real (Figs. 7.1–7.3).
     pub identification: Vec<IdentifiedVariable>,
     /// Success rate and average speed per approach × requirement preset.
     pub evaluation: Vec<EvaluationCell>,
@@ -166,6 +169,9 @@ pub struct IdentifiedVariable {
     /// Context variable, e.g. `friction`.
     pub name: String,
     pub unit: String,
+    /// The dataset identification chose among, for the panel title, e.g.
+    /// `D_s` or `D_s reduced to 0, 4`.
+    pub dataset: String,
     /// The sampled contexts Θ_s (the values identification can return).
     pub sampled: Vec<f64>,
     /// (real, identified) per unknown context.
@@ -176,7 +182,8 @@ pub struct IdentifiedVariable {
 pub struct EvaluationCell {
     /// e.g. `ID`, `random`, `naive`.
     pub approach: String,
-    /// Requirement preset, e.g. `speed`.
+    /// Requirement preset, e.g. `speed` (with the dataset where several
+    /// were evaluated, e.g. `speed, reduced:0,4`).
     pub preset: String,
     pub trials: usize,
     pub success_rate: Option<f64>,

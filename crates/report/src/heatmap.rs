@@ -145,7 +145,7 @@ impl HeatMap<'_> {
             .disable_x_axis()
             .axis_style(AXIS)
             .y_labels(6)
-            .y_label_formatter(&|v| style::number(*v))
+            .y_label_formatter(&|v| style::tick(*v, high - low))
             .label_style(text(TICK_SIZE))
             .draw()?;
         const STEPS: usize = 64;

@@ -79,6 +79,7 @@ pub(crate) fn page(report: &Report, figures: &Figures, replay_json: &str) -> Str
         &figures.adaptation,
         "No adaptation evaluation in this store (run `gaitlab adapt-eval`).",
     );
+    identification_table(&mut html, report);
     wilcoxon_table(&mut html, report);
     replay_section(&mut html, report);
     notes(&mut html, report);
@@ -223,6 +224,34 @@ fn section(html: &mut String, id: &str, name: &str, figures: &[Figure], absent: 
         );
     }
     html.push_str("</section>\n");
+}
+
+/// The identification figure's points, as numbers.
+fn identification_table(html: &mut String, report: &Report) {
+    let Some(adaptation) = &report.adaptation else { return };
+    let variables: Vec<_> = adaptation.identification.iter().filter(|v| !v.points.is_empty()).collect();
+    if variables.is_empty() {
+        return;
+    }
+    html.push_str(
+        "<section id=\"identification\">\n<h3>Identified contexts</h3>\n<details><summary>each unknown context and \
+         the sampled context identification chose</summary>\n<table>\n<thead><tr><th>variable, dataset</th>\
+         <th>real</th><th>identified</th><th>error</th></tr></thead>\n<tbody>\n",
+    );
+    for variable in variables {
+        for &(real, identified) in &variable.points {
+            let _ = writeln!(
+                html,
+                "<tr><td>{}, {}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                escape(&variable.name),
+                escape(&variable.dataset),
+                number(real),
+                number(identified),
+                number(identified - real)
+            );
+        }
+    }
+    html.push_str("</tbody>\n</table>\n</details>\n</section>\n");
 }
 
 fn wilcoxon_table(html: &mut String, report: &Report) {

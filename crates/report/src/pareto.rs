@@ -137,6 +137,7 @@ impl FrontPlot<'_> {
                 style::padded_range(all.iter().map(|p| p.0)),
                 style::padded_range(all.iter().map(|p| p.1)),
             )?;
+        let (x, y) = (chart.x_range(), chart.y_range());
         let direction = |o: &Objective| if o.maximize { "higher is better" } else { "lower is better" };
         chart
             .configure_mesh()
@@ -147,8 +148,8 @@ impl FrontPlot<'_> {
             .y_desc(format!("{}, {}", oy.label(), direction(oy)))
             .x_labels(7)
             .y_labels(7)
-            .x_label_formatter(&|v| style::number(*v))
-            .y_label_formatter(&|v| style::number(*v))
+            .x_label_formatter(&|v| style::tick(*v, x.end - x.start))
+            .y_label_formatter(&|v| style::tick(*v, y.end - y.start))
             .label_style(text(TICK_SIZE))
             .axis_desc_style(text(LABEL_SIZE))
             .draw()?;

@@ -145,9 +145,22 @@ pub(crate) fn number(x: f64) -> String {
     if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
 }
 
+/// A tick label on an axis spanning `span`: plotters places ticks at
+/// start + k·step, so zero can come out as ±1e-17.
+pub(crate) fn tick(v: f64, span: f64) -> String {
+    number(if v.abs() < 1e-9 * span { 0.0 } else { v })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tick_at_zero_off_by_rounding_is_zero() {
+        assert_eq!(tick(-0.15 + 3.0 * 0.05, 0.2), "0");
+        assert_eq!(tick(0.05, 0.2), "0.05");
+        assert_eq!(tick(2e-12, 1e-11), "2.00e-12");
+    }
 
     #[test]
     fn numbers_are_short_and_keep_three_significant_digits() {

@@ -45,6 +45,8 @@ fn a_full_study_draws_every_figure_as_png_and_svg_and_embeds_them() {
         "id=\"replay-canvas\"",
         "id=\"gaitlab-replays\"",
         "Wilcoxon signed-rank tests",
+        "<th>variable, dataset</th>",
+        "<tr><td>friction, D_s</td>",
         "<td>ID vs random</td><td>20</td><td>4.0e-4</td><td>yes</td>",
         "<td>undefined</td><td>no</td>",
         "a note for the reader",

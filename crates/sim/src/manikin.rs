@@ -257,8 +257,8 @@ pub(crate) fn mjcf(size: Size) -> String {
         head_centre = (CHIN - HIP) * h + head_radius,
     );
     for (side, mirror) in [("l", 1.0), ("r", -1.0)] {
-        write_leg(w, size, side, mirror);
-        write_arm(w, size, side, mirror);
+        write_limb(w, side, m, &leg(h, mirror), &foot(size, side, mirror));
+        write_limb(w, side, m, &arm(h, mirror), "");
     }
     let _ = writeln!(w, "    </body>\n  </worldbody>\n  <actuator>");
     for role in ROLES {
@@ -278,19 +278,90 @@ fn role_is_arm(role: Role) -> bool {
     )
 }
 
-/// Hip (yaw, roll, pitch in one body, all through the hip centre), knee,
-/// ankle (pitch, roll in the foot body). Axes carry the role convention
-/// (see `models/icub.xml`): roll and yaw mirrored, ankle pitch about −y.
-fn write_leg(w: &mut String, size: Size, side: &str, mirror: f64) {
-    let Size { height: h, mass: m } = size;
+/// A joint of a limb link: its name after the side prefix, axis and range
+/// (rad). Axes carry the role convention (see `models/icub.xml`): roll and
+/// yaw mirrored, pitch of ankle, shoulder and elbow about −y.
+struct Joint {
+    name: &'static str,
+    axis: [f64; 3],
+    range: &'static str,
+}
+
+/// A capsule link of a limb: its body (name after the side prefix, position
+/// in the parent), the joints that move it, its Winter segment, length and
+/// radius (m), and the capsule's ends as fractions of the length.
+struct Link {
+    name: &'static str,
+    pos: [f64; 3],
+    joints: Vec<Joint>,
+    segment: &'static Segment,
+    length: f64,
+    radius: f64,
+    capsule: [f64; 2],
+}
+
+/// A limb of the manikin of mass `mass`: its links, each the child of the
+/// one before, with `end` (MJCF text: the foot) inside the last.
+fn write_limb(w: &mut String, side: &str, mass: f64, links: &[Link], end: &str) {
+    for (depth, link) in links.iter().enumerate() {
+        let pad = " ".repeat(6 + 2 * depth);
+        let [x, y, z] = link.pos;
+        let _ = writeln!(w, r#"{pad}<body name="{side}_{}" pos="{x} {y} {z}">"#, link.name);
+        for Joint { name, axis: [ax, ay, az], range } in &link.joints {
+            let _ = writeln!(w, r#"{pad}  <joint name="{side}_{name}" axis="{ax} {ay} {az}" range="{range}"/>"#);
+        }
+        let link_mass = link.segment.mass * mass;
+        let [ix, iy, iz] = inertia(link_mass, link.length, link.segment, link.radius);
+        let com = link.segment.com * link.length;
+        let _ = writeln!(w, r#"{pad}  <inertial pos="0 0 -{com}" mass="{link_mass}" diaginertia="{ix} {iy} {iz}"/>"#);
+        let [top, bottom] = link.capsule.map(|f| f * link.length);
+        let _ = writeln!(w, r#"{pad}  <geom name="{side}_{}" type="capsule" fromto="0 0 -{top} 0 0 -{bottom}" size="{}"/>"#, link.name, link.radius);
+    }
+    w.push_str(end);
+    for depth in (0..links.len()).rev() {
+        let _ = writeln!(w, "{}</body>", " ".repeat(6 + 2 * depth));
+    }
+}
+
+/// Hip (yaw, roll, pitch in one body, all through the hip centre) and
+/// knee; the foot hangs from the shank.
+fn leg(h: f64, mirror: f64) -> [Link; 2] {
     let (thigh, shank) = ((HIP - KNEE) * h, (KNEE - ANKLE) * h);
+    [
+        Link {
+            name: "thigh",
+            pos: [0.0, mirror * HIP_WIDTH * h / 4.0, 0.0],
+            joints: vec![
+                Joint { name: "hip_yaw", axis: [0.0, 0.0, mirror], range: "-0.8 0.8" },
+                Joint { name: "hip_roll", axis: [mirror, 0.0, 0.0], range: "-0.5 0.8" },
+                Joint { name: "hip_pitch", axis: [0.0, 1.0, 0.0], range: "-2.0 0.5" },
+            ],
+            segment: &THIGH,
+            length: thigh,
+            radius: THIGH_RADIUS * h,
+            capsule: [0.1, 0.85],
+        },
+        Link {
+            name: "shank",
+            pos: [0.0, 0.0, -thigh],
+            joints: vec![Joint { name: "knee", axis: [0.0, 1.0, 0.0], range: "0 2.3" }],
+            segment: &SHANK,
+            length: shank,
+            radius: SHANK_RADIUS * h,
+            capsule: [0.1, 0.85],
+        },
+    ]
+}
+
+/// The foot body, inside the shank: ankle pitch and roll, the sole box and
+/// its four corner spheres.
+fn foot(size: Size, side: &str, mirror: f64) -> String {
+    let Size { height: h, mass: m } = size;
+    let shank = (KNEE - ANKLE) * h;
     let (foot_length, foot_width, ankle) = (FOOT_LENGTH * h, FOOT_WIDTH * h, ANKLE * h);
-    let hip_y = mirror * HIP_WIDTH * h / 4.0;
-    let (thigh_mass, shank_mass, foot_mass) = (THIGH.mass * m, SHANK.mass * m, FOOT.mass * m);
-    let [tx, ty, tz] = inertia(thigh_mass, thigh, &THIGH, THIGH_RADIUS * h);
-    let [sx, sy, sz] = inertia(shank_mass, shank, &SHANK, SHANK_RADIUS * h);
-    // Foot: Winter's radius of gyration about the transverse and vertical
-    // axes; about its long axis a box of foot width × ankle height.
+    let foot_mass = FOOT.mass * m;
+    // Winter's radius of gyration about the transverse and vertical axes;
+    // about its long axis a box of foot width × ankle height.
     let foot_transverse = foot_mass * (FOOT.gyration * foot_length).powi(2);
     let foot_long = foot_mass * (foot_width * foot_width + ankle * ankle) / 12.0;
     // Sole: from the heel (HEEL·length behind the ankle) to the toes.
@@ -299,19 +370,8 @@ fn write_leg(w: &mut String, size: Size, side: &str, mirror: f64) {
     let (front, back) = (sole_centre + 0.45 * foot_length, sole_centre - 0.45 * foot_length);
     let across = 0.45 * foot_width;
     let corner_z = -ankle + corner_radius;
-    let _ = write!(
-        w,
-        r#"      <body name="{side}_thigh" pos="0 {hip_y} 0">
-        <joint name="{side}_hip_yaw" axis="0 0 {mirror}" range="-0.8 0.8"/>
-        <joint name="{side}_hip_roll" axis="{mirror} 0 0" range="-0.5 0.8"/>
-        <joint name="{side}_hip_pitch" axis="0 1 0" range="-2.0 0.5"/>
-        <inertial pos="0 0 -{thigh_com}" mass="{thigh_mass}" diaginertia="{tx} {ty} {tz}"/>
-        <geom name="{side}_thigh" type="capsule" fromto="0 0 -{thigh_top} 0 0 -{thigh_bottom}" size="{thigh_radius}"/>
-        <body name="{side}_shank" pos="0 0 -{thigh}">
-          <joint name="{side}_knee" axis="0 1 0" range="0 2.3"/>
-          <inertial pos="0 0 -{shank_com}" mass="{shank_mass}" diaginertia="{sx} {sy} {sz}"/>
-          <geom name="{side}_shank" type="capsule" fromto="0 0 -{shank_top} 0 0 -{shank_bottom}" size="{shank_radius}"/>
-          <body name="{side}_foot" pos="0 0 -{shank}">
+    format!(
+        r#"          <body name="{side}_foot" pos="0 0 -{shank}">
             <joint name="{side}_ankle_pitch" axis="0 -1 0" range="-0.9 0.9"/>
             <joint name="{side}_ankle_roll" axis="{neg_mirror} 0 0" range="-0.5 0.5"/>
             <inertial pos="{sole_centre} 0 -{half_ankle}" mass="{foot_mass}" diaginertia="{foot_long} {foot_transverse} {foot_transverse}"/>
@@ -321,57 +381,41 @@ fn write_leg(w: &mut String, size: Size, side: &str, mirror: f64) {
             <geom name="{side}_sole_bl" class="corner" pos="{back} {across} {corner_z}"/>
             <geom name="{side}_sole_br" class="corner" pos="{back} -{across} {corner_z}"/>
           </body>
-        </body>
-      </body>
 "#,
         neg_mirror = -mirror,
-        thigh_com = THIGH.com * thigh,
-        thigh_top = 0.1 * thigh,
-        thigh_bottom = 0.85 * thigh,
-        thigh_radius = THIGH_RADIUS * h,
-        shank_com = SHANK.com * shank,
-        shank_top = 0.1 * shank,
-        shank_bottom = 0.85 * shank,
-        shank_radius = SHANK_RADIUS * h,
         half_ankle = ankle / 2.0,
         half_length = foot_length / 2.0,
         half_width = foot_width / 2.0,
-    );
+    )
 }
 
-/// Shoulder pitch (about −y: positive = forward) and roll (positive = away
-/// from the body), elbow (about −y: positive = bent).
-fn write_arm(w: &mut String, size: Size, side: &str, mirror: f64) {
-    let Size { height: h, mass: m } = size;
-    let (upper_arm, forearm) = (UPPER_ARM * h, FOREARM * h);
-    let shoulder_y = mirror * (SHOULDER_WIDTH * h / 2.0 - UPPER_ARM_RADIUS * h);
-    let (upper_mass, fore_mass) = (UPPER_ARM_SEGMENT.mass * m, FOREARM_HAND.mass * m);
-    let [ux, uy, uz] = inertia(upper_mass, upper_arm, &UPPER_ARM_SEGMENT, UPPER_ARM_RADIUS * h);
-    let [fx, fy, fz] = inertia(fore_mass, forearm, &FOREARM_HAND, FOREARM_RADIUS * h);
-    let _ = write!(
-        w,
-        r#"      <body name="{side}_upper_arm" pos="0 {shoulder_y} {shoulder_z}">
-        <joint name="{side}_shoulder_pitch" axis="0 -1 0" range="-1.0 2.5"/>
-        <joint name="{side}_shoulder_roll" axis="{mirror} 0 0" range="0 2.5"/>
-        <inertial pos="0 0 -{upper_com}" mass="{upper_mass}" diaginertia="{ux} {uy} {uz}"/>
-        <geom name="{side}_upper_arm" type="capsule" fromto="0 0 -{upper_top} 0 0 -{upper_bottom}" size="{upper_radius}"/>
-        <body name="{side}_forearm" pos="0 0 -{upper_arm}">
-          <joint name="{side}_elbow" axis="0 -1 0" range="0 2.3"/>
-          <inertial pos="0 0 -{fore_com}" mass="{fore_mass}" diaginertia="{fx} {fy} {fz}"/>
-          <geom name="{side}_forearm" type="capsule" fromto="0 0 -{fore_top} 0 0 -{fore_bottom}" size="{fore_radius}"/>
-        </body>
-      </body>
-"#,
-        shoulder_z = (SHOULDER - HIP) * h,
-        upper_com = UPPER_ARM_SEGMENT.com * upper_arm,
-        upper_top = 0.1 * upper_arm,
-        upper_bottom = 0.9 * upper_arm,
-        upper_radius = UPPER_ARM_RADIUS * h,
-        fore_com = FOREARM_HAND.com * forearm,
-        fore_top = 0.1 * forearm,
-        fore_bottom = 1.2 * forearm,
-        fore_radius = FOREARM_RADIUS * h,
-    );
+/// Shoulder pitch (positive = forward) and roll (positive = away from the
+/// body), elbow (positive = bent).
+fn arm(h: f64, mirror: f64) -> [Link; 2] {
+    let upper_arm = UPPER_ARM * h;
+    [
+        Link {
+            name: "upper_arm",
+            pos: [0.0, mirror * (SHOULDER_WIDTH * h / 2.0 - UPPER_ARM_RADIUS * h), (SHOULDER - HIP) * h],
+            joints: vec![
+                Joint { name: "shoulder_pitch", axis: [0.0, -1.0, 0.0], range: "-1.0 2.5" },
+                Joint { name: "shoulder_roll", axis: [mirror, 0.0, 0.0], range: "0 2.5" },
+            ],
+            segment: &UPPER_ARM_SEGMENT,
+            length: upper_arm,
+            radius: UPPER_ARM_RADIUS * h,
+            capsule: [0.1, 0.9],
+        },
+        Link {
+            name: "forearm",
+            pos: [0.0, 0.0, -upper_arm],
+            joints: vec![Joint { name: "elbow", axis: [0.0, -1.0, 0.0], range: "0 2.3" }],
+            segment: &FOREARM_HAND,
+            length: FOREARM * h,
+            radius: FOREARM_RADIUS * h,
+            capsule: [0.1, 1.2],
+        },
+    ]
 }
 
 /// `stand`: a flat-footed crouch (hip pitch −0.3, knee 0.6, ankle pitch

@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 
 use lab::Store;
+use lab::adaptation::stored::StoredAdaptation;
 use lab::store::{FrontValues, GenerationRow, GenerationStat};
 use report::{
     ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity, Spread, Totals,
@@ -13,7 +14,7 @@ use crate::CliError;
 use crate::common::lab_error;
 use crate::explore::store_error;
 
-pub(crate) fn report(store: &Store) -> Result<Report, CliError> {
+pub(crate) fn report(store: &Store, adaptation: Option<&StoredAdaptation>) -> Result<Report, CliError> {
     let objectives = objectives(store)?;
     let features: Vec<String> = objectives.iter().map(|o| o.feature.clone()).collect();
     let contexts = store.contexts().map_err(store_error)?;
@@ -30,9 +31,7 @@ pub(crate) fn report(store: &Store) -> Result<Report, CliError> {
         fronts: contexts.iter().map(|c| front(c.context_id, &c.label, &fronts)).collect(),
         sensitivity: sensitivity(store, &objectives)?,
         correlation: correlation(store, &generations, &mut notes),
-        // TODO(adaptation): fill from helper-7's adaptation tables
-        // (`gaitlab adapt` / `adapt-eval`) once the store holds them.
-        adaptation: None,
+        adaptation: adaptation.and_then(|a| super::adaptation::adaptation(a, &mut notes)),
         objectives,
         replays: Vec::new(),
         notes,

@@ -1,74 +1,72 @@
-//! The walks the report replays: each front's fastest solution, run again
-//! with the store's robot, controller and trial settings, recording body
-//! poses. Trials are deterministic, so the replay is the stored trial; a
-//! mismatch is reported as a note rather than hidden.
+//! The walks the report replays: each front's fastest solution and the
+//! adaptation's chosen solutions, run again with the store's robot,
+//! controller and trial settings, recording body poses. Trials are
+//! deterministic, so each replay is its stored trial; a mismatch is
+//! reported as a note rather than hidden.
+
+use std::collections::HashMap;
 
 use features::{Context, TrialOutcome};
 use lab::Store;
+use lab::adaptation::stored::{Choice, StoredAdaptation};
+use lab::setup::TrialSetup;
 use report::{Replay, ReplayGeom, Report, Shape};
 use sim::{ReplayRecording, ReplayShape};
 
 use crate::CliError;
-use crate::common::Trials;
 use crate::explore::store_error;
 
 /// 30 frames per second is smooth enough for a walk; the recorder takes
 /// the first control instant after each frame time.
 const FRAME_PERIOD: f64 = 1.0 / 30.0;
 
-/// One replay per context with a non-empty front, and notes on the walks
-/// that could not be replayed.
-pub(crate) fn fronts_best(store: &Store, data: &Report) -> Result<(Vec<Replay>, Vec<String>), CliError> {
-    if !data.objectives.iter().any(|o| o.feature == "v_mean") {
-        return Ok((
-            Vec::new(),
-            vec!["no replay: the exploration has no v_mean objective to pick the fastest walk".into()],
-        ));
+/// A walk to replay and the stored trial it repeats.
+struct Walk {
+    title: String,
+    trial_params: Vec<f64>,
+    context: Context,
+    /// The stored trial's penalized v_mean (m/s).
+    stored_speed: Option<f64>,
+}
+
+/// The replays, and notes on the walks that could not be replayed.
+pub(crate) fn replays(
+    store: &Store,
+    data: &Report,
+    adaptation: Option<&StoredAdaptation>,
+) -> Result<(Vec<Replay>, Vec<String>), CliError> {
+    let mut notes = Vec::new();
+    let mut walks = fronts_best(store, data, &mut notes)?;
+    if let Some(adaptation) = adaptation {
+        walks.extend(adaptation_choices(store, adaptation)?);
     }
-    let members = store.front_values(&["v_mean".to_string()]).map_err(store_error)?;
-    let contexts = store.contexts().map_err(store_error)?;
-    // The fastest member of each front, as the optimizer saw it.
-    let chosen: Vec<(&lab::store::ContextRow, i64, f64)> = contexts
-        .iter()
-        .filter_map(|context| {
-            members
-                .iter()
-                .filter(|m| m.context_id == context.context_id)
-                .filter_map(|m| Some((m.trial_id, m.values[0]?)))
-                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
-                .map(|(trial, v)| (context, trial, v))
-        })
-        .collect();
-    if chosen.is_empty() {
-        return Ok((Vec::new(), Vec::new()));
+    if walks.is_empty() {
+        return Ok((Vec::new(), notes));
     }
-    let trials = match Trials::of(store) {
-        Ok(trials) => trials,
-        Err(e) => return Ok((Vec::new(), vec![format!("no replay: the store's robot cannot be loaded here: {e}")])),
+    let loaded =
+        TrialSetup::from_store(store, &lab::Vocabulary::builtin()).map_err(|e| e.to_string()).and_then(|setup| {
+            lab::backend::load_setup_robot(&setup).map(|robot| (setup, robot)).map_err(|e| e.to_string())
+        });
+    let (setup, robot) = match loaded {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            notes.push(format!("no replay: the store's robot cannot be loaded here: {e}"));
+            return Ok((Vec::new(), notes));
+        }
     };
     let settings = sim::TrialSettings {
-        duration: trials.setup.trial.duration,
-        control_period: trials.setup.trial.control_period,
-        penalty: trials.setup.trial.penalty,
+        duration: setup.trial.duration,
+        control_period: setup.trial.control_period,
+        penalty: setup.trial.penalty,
     };
-    let params: Vec<Vec<f64>> =
-        chosen.iter().map(|(_, trial, _)| store.trial_params(*trial)).collect::<Result<_, _>>().map_err(store_error)?;
-    // Walks are independent: one thread each (a handful of contexts).
+    // Walks are independent: one thread each (a handful).
     let recorded: Vec<(TrialOutcome, Option<ReplayRecording>)> = std::thread::scope(|scope| {
-        let runs: Vec<_> = chosen
+        let runs: Vec<_> = walks
             .iter()
-            .zip(&params)
-            .map(|((context, _, _), params)| {
-                let (trials, settings) = (&trials, &settings);
+            .map(|walk| {
+                let (robot, settings, controller) = (&robot, &settings, setup.controller);
                 scope.spawn(move || {
-                    sim::run_trial_replay(
-                        &trials.robot,
-                        trials.setup.controller,
-                        params,
-                        &context.values,
-                        settings,
-                        FRAME_PERIOD,
-                    )
+                    sim::run_trial_replay(robot, controller, &walk.trial_params, &walk.context, settings, FRAME_PERIOD)
                 })
             })
             .collect();
@@ -77,23 +75,109 @@ pub(crate) fn fronts_best(store: &Store, data: &Report) -> Result<(Vec<Replay>, 
             .collect()
     });
     let mut replays = Vec::new();
-    let mut notes = Vec::new();
-    for ((context, trial, stored_speed), (outcome, recording)) in chosen.iter().zip(recorded) {
-        let title = format!("{}: fastest solution of the front (trial {trial})", context.label);
+    for (walk, (outcome, recording)) in walks.into_iter().zip(recorded) {
         let Some(recording) = recording else {
-            notes.push(format!("{title} could not be replayed: {}", outcome.reason.unwrap_or_default()));
+            notes.push(format!("{} could not be replayed: {}", walk.title, outcome.reason.unwrap_or_default()));
             continue;
         };
         let replayed = outcome.penalized.get("v_mean").copied().flatten();
-        if replayed.is_none_or(|v| (v - stored_speed).abs() > 1e-9 * stored_speed.abs().max(1.0)) {
+        let same = match (replayed, walk.stored_speed) {
+            (Some(now), Some(stored)) => (now - stored).abs() <= 1e-9 * stored.abs().max(1.0),
+            (now, stored) => now == stored,
+        };
+        if !same {
             notes.push(format!(
-                "{title}: the replay's v_mean {replayed:?} differs from the stored {stored_speed} m/s; \
-                 the robot model or the program changed since the exploration"
+                "{}: the replay's v_mean {replayed:?} differs from the stored {:?} m/s; \
+                 the robot model or the program changed since the trial was stored",
+                walk.title, walk.stored_speed
             ));
         }
-        replays.push(replay(title, &context.values, &outcome, recording));
+        replays.push(replay(walk.title, &walk.context, &outcome, recording));
     }
     Ok((replays, notes))
+}
+
+/// The fastest member of each non-empty front, as the optimizer saw it.
+fn fronts_best(store: &Store, data: &Report, notes: &mut Vec<String>) -> Result<Vec<Walk>, CliError> {
+    if !data.objectives.iter().any(|o| o.feature == "v_mean") {
+        notes.push("no replay of the fronts: the exploration has no v_mean objective to pick the fastest walk".into());
+        return Ok(Vec::new());
+    }
+    let members = store.front_values(&["v_mean".to_string()]).map_err(store_error)?;
+    let mut walks = Vec::new();
+    for context in store.contexts().map_err(store_error)? {
+        let fastest = members
+            .iter()
+            .filter(|m| m.context_id == context.context_id)
+            .filter_map(|m| Some((m.trial_id, m.values[0]?)))
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+        let Some((trial, speed)) = fastest else { continue };
+        walks.push(Walk {
+            title: format!("{}: fastest solution of the front (trial {trial})", context.label),
+            trial_params: store.trial_params(trial).map_err(store_error)?,
+            context: context.values,
+            stored_speed: Some(speed),
+        });
+    }
+    Ok(walks)
+}
+
+/// Each `gaitlab adapt`'s x* (and naive choice); without one, adapt-eval's
+/// ID and naive choices at its middle unknown value under its first
+/// requirements, as an example of what the evaluation compared.
+fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Vec<Walk>, CliError> {
+    let label = |value: f64| format!("{}={value}", adaptation.variable);
+    // (title, unknown value, solution, stored v_mean)
+    let mut chosen: Vec<(String, f64, i64, Option<f64>)> = Vec::new();
+    let speed = |choice: &Choice| choice.trial.penalized.get("v_mean").copied().flatten();
+    for online in &adaptation.online {
+        let at = format!("adapt at {} ({})", label(online.unknown), online.requirements);
+        let x = &online.chosen;
+        let title =
+            format!("{at}: x*, solution {}, chosen for the identified {}", x.solution_id, label(online.identified));
+        chosen.push((title, online.unknown, x.solution_id, speed(x)));
+        if let Some(naive) = &online.naive {
+            chosen.push((
+                format!("{at}: naive choice, solution {}", naive.solution_id),
+                online.unknown,
+                naive.solution_id,
+                speed(naive),
+            ));
+        }
+    }
+    if let Some(evaluation) = adaptation.evaluation.as_ref().filter(|_| chosen.is_empty()) {
+        let results = evaluation.datasets.first().map(|(_, results)| results);
+        let ids = results.map_or(&[][..], |r| &r.identifications[..]);
+        if let (Some(results), Some(middle)) = (results, ids.get(ids.len().saturating_sub(1) / 2)) {
+            let at = format!("adapt-eval at {} ({})", label(middle.unknown), evaluation.requirements[0]);
+            for (approach, name) in [("id", "ID's choice"), ("naive", "naive choice")] {
+                if let Some(run) = results.runs_of(0, approach).find(|run| run.unknown == middle.unknown) {
+                    let title = format!("{at}: {name}, solution {}", run.solution);
+                    chosen.push((title, middle.unknown, run.solution as i64, run.v_mean));
+                }
+            }
+        }
+    }
+    let front_trials: HashMap<i64, i64> = lab::sensitivity::tables::solutions(store.connection())
+        .map_err(|source| store_error(lab::StoreError::Sqlite { path: store.path().into(), source }))?
+        .into_iter()
+        .map(|(solution, _, _, trial)| (solution, trial))
+        .collect();
+    let mut walks: Vec<(i64, Walk)> = Vec::new();
+    for (title, unknown, solution, stored_speed) in chosen {
+        let context = Context::from([(adaptation.variable.clone(), unknown)]);
+        // One walk chosen twice (ID and naive alike) is shown once.
+        if let Some((_, same)) = walks.iter_mut().find(|(s, w)| *s == solution && w.context == context) {
+            same.title.push_str(&format!("; {title}"));
+            continue;
+        }
+        let trial = front_trials.get(&solution).ok_or_else(|| {
+            CliError::Failed(anyhow::anyhow!("{}: solution {solution} is not in D_s", store.path().display()))
+        })?;
+        let trial_params = store.trial_params(*trial).map_err(store_error)?;
+        walks.push((solution, Walk { title, trial_params, context, stored_speed }));
+    }
+    Ok(walks.into_iter().map(|(_, walk)| walk).collect())
 }
 
 fn replay(title: String, context: &Context, outcome: &TrialOutcome, recording: ReplayRecording) -> Replay {

@@ -90,6 +90,22 @@ pub struct DatasetResults {
     pub runs: Vec<Run>,
 }
 
+impl DatasetResults {
+    /// The final trials of `approach` under the requirements at index `requirements`.
+    pub fn runs_of<'a>(&'a self, requirements: usize, approach: &'a str) -> impl Iterator<Item = &'a Run> + 'a {
+        self.runs.iter().filter(move |run| run.requirements == requirements && run.approach == approach)
+    }
+
+    /// The Wilcoxon test's pairs of ID against `other`: per unknown value
+    /// where both are defined, `value` of ID's final trial and of `other`'s.
+    pub fn pairs(&self, requirements: usize, other: &str, value: fn(&Run) -> Option<f64>) -> (Vec<f64>, Vec<f64>) {
+        let pick = |unknown: f64, approach: &str| {
+            self.runs.iter().find(|run| run.requirements == requirements && run.approach == approach && run.unknown == unknown)
+        };
+        self.identifications.iter().filter_map(|i| Some((value(pick(i.unknown, "id")?)?, value(pick(i.unknown, other)?)?))).unzip()
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
     pub variable: String,
@@ -420,14 +436,7 @@ impl Evaluation {
         for (r, name) in self.requirements.iter().enumerate() {
             for (feature, higher, value) in self.measures() {
                 for other in ["random", "naive"] {
-                    let (x, y): (Vec<f64>, Vec<f64>) = results
-                        .identifications
-                        .iter()
-                        .filter_map(|i| {
-                            let pick = |approach| results.runs.iter().find(|run| run.unknown == i.unknown && run.requirements == r && run.approach == approach);
-                            Some((value(pick("id")?)?, value(pick(other)?)?))
-                        })
-                        .unzip();
+                    let (x, y) = results.pairs(r, other, value);
                     let mut row = vec![Value::text(name.clone()), Value::text(feature.clone()), Value::text(format!("ID vs {other}")), Value::Int(x.len() as i64)];
                     match wilcoxon(&x, &y) {
                         Ok(test) => {
@@ -471,7 +480,7 @@ impl Evaluation {
             header,
         );
         for (r, name) in self.requirements.iter().enumerate() {
-            let of = |approach: &'static str| results.runs.iter().filter(move |run| run.requirements == r && run.approach == approach);
+            let of = |approach: &'static str| results.runs_of(r, approach);
             let oracle_v = summarize(of("oracle").map(|run| (run.success, run.v_mean)));
             let oracle_t = summarize(of("oracle").map(|run| (run.success, run.torque)));
             for approach in approaches(self.oracle) {

@@ -7,7 +7,8 @@
 //! - [`requirements`]: presets or a TOML file, checked against D_s;
 //! - [`online`]: one unknown terrain (`gaitlab adapt`);
 //! - [`evaluation`]: many unknown values × requirements × {ID, random,
-//!   naive, oracle} (`gaitlab adapt-eval`) and its tables.
+//!   naive, oracle} (`gaitlab adapt-eval`) and its tables;
+//! - [`stored`]: both read back from the store (for the report).
 //!
 //! Every trial at an unknown context is a solution trial (prefix
 //! `adaptation`, see [`crate::solution_trials`]) keyed by (solution,
@@ -18,6 +19,7 @@
 pub mod evaluation;
 pub mod online;
 pub mod requirements;
+pub mod stored;
 
 use std::collections::HashMap;
 
@@ -61,6 +63,15 @@ fn create_sql() -> String {
             outcome_matched INTEGER NOT NULL,  -- 0/1: compared with B_id rows of the same outcome
             random_theta    REAL,              -- the random baseline's draw (NULL: gaitlab adapt)
             PRIMARY KEY (settings, dataset, test_context_id)
+        );
+        -- Each online adaptation (gaitlab adapt): its choices are the id (and
+        -- naive) rows of adaptation_results, which adapt-eval may share.
+        CREATE TABLE IF NOT EXISTS adaptation_online (
+            settings        TEXT NOT NULL,
+            test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),
+            requirements    TEXT NOT NULL,
+            naive           INTEGER NOT NULL,  -- 0/1: the naive choice walked there too
+            PRIMARY KEY (settings, test_context_id, requirements)
         );",
         TRIALS.create_sql()
     )

@@ -10,7 +10,7 @@ use analysis::{
     select_at_context, select_id_solution, select_solution,
 };
 
-use super::evaluation::Decisions;
+use super::evaluation::{Decisions, settings_key};
 use super::{NamedRequirements, TrialCache, analysis_error, observation};
 use crate::error::LabError;
 use crate::evaluate::Evaluator;
@@ -97,5 +97,13 @@ pub fn adapt(
         decisions.choice("full", context_id, &requirements.name, "naive", None, s.solution);
     }
     decisions.save(store, options)?;
+    // These decisions are this command's (adapt-eval may make the same ones).
+    store
+        .connection()
+        .execute(
+            "INSERT OR REPLACE INTO adaptation_online (settings, test_context_id, requirements, naive) VALUES (?1, ?2, ?3, ?4)",
+            rusqlite::params![settings_key(options), context_id, requirements.name, naive.is_some()],
+        )
+        .map_err(crate::error::sql(store))?;
     Ok(Online { unknown, id_solution, id_trial, identified, selection, final_trial, naive, decision })
 }

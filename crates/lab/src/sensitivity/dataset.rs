@@ -47,7 +47,9 @@ impl Dataset {
             }
         }
         let rows = self.data.rows().iter().filter(|r| keys.contains(&r.context)).cloned().collect();
-        SensitivityData::new(self.data.feature_names().to_vec(), rows).map_err(|e| LabError::usage(e.to_string()))
+        let names = self.data.feature_names().iter().cloned();
+        let features = names.enumerate().map(|(f, name)| (name, self.data.direction(f))).collect();
+        SensitivityData::with_directions(features, rows).map_err(|e| LabError::usage(e.to_string()))
     }
 }
 
@@ -80,22 +82,23 @@ pub fn load(store: &Store) -> Result<Dataset, LabError> {
         None => return Err(super::no_sensitivity(store)),
     };
     let value_of = |id: i64| contexts.iter().find(|(c, _)| *c == id).map(|(_, c)| c[&variable]);
-    let mut feature_names: Vec<String> = features::catalog()
+    // The backend's features (an external one declares its own), in its order.
+    let catalog = crate::external::stored_setup(store)?.map_or(features::catalog(), |setup| setup.catalog());
+    let features: Vec<(String, features::Direction)> = catalog
         .iter()
-        .map(|f| f.name.to_owned())
-        .filter(|name| trials.iter().any(|t| t.penalized.contains_key(name)))
+        .filter(|f| trials.iter().any(|t| t.penalized.contains_key(f.name)))
+        .map(|f| (f.name.to_owned(), f.direction))
         .collect();
-    feature_names.dedup();
     let rows = trials
         .into_iter()
         .map(|t| Row {
             solution: t.solution_id as usize,
             context: ContextKey::new(value_of(t.test_context_id).expect("every trial's context is stored")),
             success: t.success,
-            features: t.penalized.into_iter().filter(|(name, _)| feature_names.contains(name)).collect(),
+            features: t.penalized.into_iter().filter(|(name, _)| features.iter().any(|(f, _)| f == name)).collect(),
         })
         .collect();
-    let data = SensitivityData::new(feature_names, rows).map_err(|e| LabError::Failed(format!("{path}: {e}")))?;
+    let data = SensitivityData::with_directions(features, rows).map_err(|e| LabError::Failed(format!("{path}: {e}")))?;
     let labels: std::collections::HashMap<i64, String> =
         store.contexts()?.into_iter().map(|c| (c.context_id, c.label)).collect();
     let solutions = solutions

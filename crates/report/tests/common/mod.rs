@@ -199,7 +199,14 @@ pub fn adaptation() -> Adaptation {
         p_value: None,
     });
     Adaptation {
-        identification: vec![IdentifiedVariable { name: "friction".into(), unit: "1".into(), sampled, points }],
+        basis: "20 unknown friction values.".into(),
+        identification: vec![IdentifiedVariable {
+            name: "friction".into(),
+            unit: "1".into(),
+            dataset: "D_s".into(),
+            sampled,
+            points,
+        }],
         evaluation,
         tests,
         speed_unit: "m/s".into(),

@@ -1,0 +1,116 @@
+//! adapt-eval's stored results → the report's adaptation section: per
+//! dataset, identified vs real context among its sampled contexts; per
+//! requirements (and dataset) and approach, the success rate and average
+//! speed; the Wilcoxon tests of ID against random and naive, as adapt-eval
+//! prints them.
+
+use lab::adaptation::evaluation::{DatasetResults, Run};
+use lab::adaptation::stored::{StoredAdaptation, StoredEvaluation};
+use lab::analysis::{summarize, wilcoxon};
+use report::{Adaptation, EvaluationCell, IdentifiedVariable, WilcoxonTest};
+
+pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> Option<Adaptation> {
+    let evaluation = stored.evaluation.as_ref()?;
+    if !evaluation.other_settings.is_empty() {
+        notes.push(format!(
+            "adaptation: shown are the evaluations with identification settings {}; the store also holds some with {}",
+            evaluation.settings,
+            evaluation.other_settings.join("; ")
+        ));
+    }
+    let variable = &stored.variable;
+    let unit = sim::context_variables().iter().find(|v| v.name == variable).map_or("", |v| v.unit);
+    let several = evaluation.datasets.len() > 1;
+    let mut adaptation = Adaptation {
+        basis: basis(stored, evaluation),
+        speed_unit: features::feature_info("v_mean").map_or(String::new(), |i| i.unit.to_string()),
+        ..Adaptation::default()
+    };
+    for (sampled, results) in &evaluation.datasets {
+        adaptation.identification.push(IdentifiedVariable {
+            name: variable.clone(),
+            unit: unit.to_string(),
+            dataset: match results.dataset.strip_prefix("reduced:") {
+                Some(values) => format!("D_s reduced to {}", values.replace(',', ", ")),
+                None => "D_s".into(),
+            },
+            sampled: sampled.clone(),
+            points: results.identifications.iter().map(|i| (i.unknown, i.theta_id)).collect(),
+        });
+        for (r, requirements) in evaluation.requirements.iter().enumerate() {
+            let preset = if several && results.dataset != "full" {
+                format!("{requirements}, {}", results.dataset)
+            } else {
+                requirements.clone()
+            };
+            adaptation.evaluation.extend(cells(results, r, &preset));
+            adaptation.tests.extend(tests(results, r, &preset, evaluation.torque.as_deref()));
+        }
+    }
+    Some(adaptation)
+}
+
+/// How the approaches are shown (the thesis's names).
+fn approach_name(approach: &str) -> &str {
+    if approach == "id" { "ID" } else { approach }
+}
+
+/// `… at 11 unknown slope values (0 to 5); identification c_s=3,c_d=0.7,mode=thesis.`
+fn basis(stored: &StoredAdaptation, evaluation: &StoredEvaluation) -> String {
+    let unknown: Vec<f64> =
+        evaluation.datasets.first().map_or(Vec::new(), |(_, r)| r.identifications.iter().map(|i| i.unknown).collect());
+    let range = match unknown.as_slice() {
+        [] => String::new(),
+        [first, .., last] if unknown.len() > 4 => format!(" ({first} to {last})"),
+        few => format!(" ({})", few.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")),
+    };
+    format!(
+        "gaitlab adapt-eval at {} unknown {} values{range}; identification {}.",
+        unknown.len(),
+        stored.variable,
+        evaluation.settings
+    )
+}
+
+fn cells(results: &DatasetResults, requirements: usize, preset: &str) -> Vec<EvaluationCell> {
+    let approaches: Vec<&str> = lab::adaptation::evaluation::approaches(true)
+        .into_iter()
+        .filter(|a| results.runs_of(requirements, a).next().is_some())
+        .collect();
+    approaches
+        .into_iter()
+        .map(|approach| {
+            let summary = summarize(results.runs_of(requirements, approach).map(|run| (run.success, run.v_mean)));
+            EvaluationCell {
+                approach: approach_name(approach).to_string(),
+                preset: preset.to_string(),
+                trials: summary.trials,
+                success_rate: summary.success_rate,
+                mean_speed: summary.mean_all,
+            }
+        })
+        .collect()
+}
+
+/// ID against random and naive on v_mean and the torque objective, as
+/// adapt-eval's Wilcoxon table.
+fn tests(results: &DatasetResults, requirements: usize, preset: &str, torque: Option<&str>) -> Vec<WilcoxonTest> {
+    let v_mean: fn(&Run) -> Option<f64> = |run| run.v_mean;
+    let torque_of: fn(&Run) -> Option<f64> = |run| run.torque;
+    let measures = std::iter::once(("v_mean", v_mean)).chain(torque.map(|t| (t, torque_of)));
+    let mut tests = Vec::new();
+    for (measure, value) in measures {
+        for other in ["random", "naive"] {
+            let (x, y) = results.pairs(requirements, other, value);
+            tests.push(WilcoxonTest {
+                preset: preset.to_string(),
+                measure: measure.to_string(),
+                first: approach_name("id").to_string(),
+                second: other.to_string(),
+                pairs: x.len(),
+                p_value: wilcoxon(&x, &y).ok().map(|test| test.p_value),
+            });
+        }
+    }
+    tests
+}

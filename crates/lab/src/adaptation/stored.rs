@@ -1,0 +1,353 @@
+//! What `gaitlab adapt-eval` and `gaitlab adapt` left in the store, read
+//! back for the report: the evaluation as adapt-eval computed it
+//! ([`DatasetResults`]: identifications and final trials, from which its
+//! success rates and Wilcoxon tests follow), and each online adaptation's
+//! choices.
+//!
+//! Both commands write their decisions into the same tables: adapt-eval's
+//! are the ones with a random baseline; `adaptation_online` names the ones
+//! `gaitlab adapt` made (the same decision when both chose at one context).
+
+use std::collections::{BTreeMap, HashMap};
+
+use features::Context;
+use rusqlite::Connection;
+
+use super::TRIALS;
+use super::evaluation::{DatasetResults, Identification, Run, approaches};
+use crate::error::{LabError, sql};
+use crate::sensitivity::{tables, torque_objective};
+use crate::solution_trials::StoredTrial;
+use crate::store::Store;
+
+/// Everything adaptation stored.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredAdaptation {
+    /// The context variable of the unknown contexts (that of D_s).
+    pub variable: String,
+    pub evaluation: Option<StoredEvaluation>,
+    /// By unknown context, then requirements.
+    pub online: Vec<OnlineAdaptation>,
+}
+
+/// adapt-eval's results under one identification setting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredEvaluation {
+    /// The identification settings (`evaluation::settings_key`) with the
+    /// most evaluated unknown contexts.
+    pub settings: String,
+    /// Other settings the store holds evaluations for (not read).
+    pub other_settings: Vec<String>,
+    /// Requirement names, in the order adapt-eval was given them; a run's
+    /// `requirements` indexes this list.
+    pub requirements: Vec<String>,
+    /// The torque objective's feature, if the exploration had one.
+    pub torque: Option<String>,
+    /// Per dataset (`full` first): the contexts identification chooses
+    /// among (ascending), and the results.
+    pub datasets: Vec<(Vec<f64>, DatasetResults)>,
+}
+
+/// One `gaitlab adapt`: what it chose at an unknown context.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OnlineAdaptation {
+    /// θ_new.
+    pub unknown: f64,
+    pub requirements: String,
+    /// θ_id, the context x* was chosen at.
+    pub identified: f64,
+    /// x* and its trial at θ_new.
+    pub chosen: Choice,
+    /// The naive choice, when it was asked for.
+    pub naive: Option<Choice>,
+}
+
+/// A chosen solution of D_s and its trial at the unknown context.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    pub solution_id: i64,
+    pub trial: StoredTrial,
+}
+
+/// One `adaptation_results` row.
+struct Decision {
+    settings: String,
+    dataset: String,
+    test_context_id: i64,
+    requirements: String,
+    approach: String,
+    theta: Option<f64>,
+    solution_id: i64,
+}
+
+impl Decision {
+    /// The same unknown context, dataset and settings as `other`.
+    fn beside(&self, other: &Decision) -> bool {
+        (&self.settings, &self.dataset, self.test_context_id)
+            == (&other.settings, &other.dataset, other.test_context_id)
+    }
+}
+
+/// One `adaptation_online` row.
+struct OnlineRow {
+    settings: String,
+    test_context_id: i64,
+    requirements: String,
+    naive: bool,
+}
+
+/// One `adaptation_identifications` row.
+struct IdentificationRow {
+    settings: String,
+    dataset: String,
+    test_context_id: i64,
+    id_solution: i64,
+    theta_id: f64,
+    distance: f64,
+}
+
+/// The store's adaptation results; `None` when neither command ran.
+pub fn read(store: &Store) -> Result<Option<StoredAdaptation>, LabError> {
+    let conn = store.connection();
+    if !table_exists(conn, "adaptation_results").map_err(sql(store))? {
+        return Ok(None);
+    }
+    let unknown: HashMap<i64, Context> = TRIALS.contexts(conn).map_err(sql(store))?.into_iter().collect();
+    let Some(variable) = unknown.values().find_map(|c| c.keys().next().cloned()) else { return Ok(None) };
+    let reader = Reader {
+        store,
+        trials: TRIALS
+            .trials(conn)
+            .map_err(sql(store))?
+            .into_iter()
+            .map(|t| ((t.solution_id, t.test_context_id), t))
+            .collect(),
+        decisions: decisions(conn).map_err(sql(store))?,
+        unknown,
+        variable,
+    };
+    Ok(Some(StoredAdaptation {
+        evaluation: reader.evaluation(&identifications(conn).map_err(sql(store))?)?,
+        online: reader.online(&online_rows(conn).map_err(sql(store))?)?,
+        variable: reader.variable,
+    }))
+}
+
+struct Reader<'a> {
+    store: &'a Store,
+    variable: String,
+    unknown: HashMap<i64, Context>,
+    trials: HashMap<(i64, i64), StoredTrial>,
+    decisions: Vec<Decision>,
+}
+
+impl Reader<'_> {
+    fn corrupt(&self, what: String) -> LabError {
+        LabError::Failed(format!("{}: {what}", self.store.path().display()))
+    }
+
+    fn value(&self, test_context_id: i64) -> Result<f64, LabError> {
+        let value = self.unknown.get(&test_context_id).and_then(|c| c.get(&self.variable).copied());
+        value
+            .ok_or_else(|| self.corrupt(format!("adaptation context {test_context_id} has no {} value", self.variable)))
+    }
+
+    fn trial(&self, solution: i64, test_context_id: i64) -> Result<&StoredTrial, LabError> {
+        self.trials.get(&(solution, test_context_id)).ok_or_else(|| {
+            self.corrupt(format!("solution {solution} was chosen at adaptation context {test_context_id}, but its trial there is not stored"))
+        })
+    }
+
+    fn choice(&self, d: &Decision) -> Result<Choice, LabError> {
+        Ok(Choice { solution_id: d.solution_id, trial: self.trial(d.solution_id, d.test_context_id)?.clone() })
+    }
+
+    /// Whether `d` is one of adapt-eval's decisions: its requirements there
+    /// have a random choice.
+    fn evaluated(&self, d: &Decision) -> bool {
+        self.decisions.iter().any(|r| r.approach == "random" && r.beside(d) && r.requirements == d.requirements)
+    }
+
+    fn online(&self, marks: &[OnlineRow]) -> Result<Vec<OnlineAdaptation>, LabError> {
+        let mut online = Vec::new();
+        for mark in marks {
+            let decision = |approach: &str| {
+                self.decisions.iter().find(|d| {
+                    (d.approach.as_str(), d.dataset.as_str(), &d.settings, d.test_context_id, &d.requirements)
+                        == (approach, "full", &mark.settings, mark.test_context_id, &mark.requirements)
+                })
+            };
+            let missing = |approach: &str| {
+                self.corrupt(format!(
+                    "the online adaptation at context {} ({}) has no {approach} decision",
+                    mark.test_context_id, mark.requirements
+                ))
+            };
+            let id = decision("id").ok_or_else(|| missing("id"))?;
+            let naive = if mark.naive { Some(decision("naive").ok_or_else(|| missing("naive"))?) } else { None };
+            online.push(OnlineAdaptation {
+                unknown: self.value(mark.test_context_id)?,
+                requirements: mark.requirements.clone(),
+                identified: id.theta.ok_or_else(|| self.corrupt("an ID decision has no identified context".into()))?,
+                chosen: self.choice(id)?,
+                naive: naive.map(|n| self.choice(n)).transpose()?,
+            });
+        }
+        online.sort_by(|a, b| a.unknown.total_cmp(&b.unknown).then_with(|| a.requirements.cmp(&b.requirements)));
+        Ok(online)
+    }
+
+    fn evaluation(&self, identifications: &[IdentificationRow]) -> Result<Option<StoredEvaluation>, LabError> {
+        // Evaluated unknown contexts per settings; the most wins (ties: the first by name).
+        let random = |i: &IdentificationRow| {
+            self.decisions.iter().find(|d| {
+                d.approach == "random"
+                    && (&d.settings, &d.dataset, d.test_context_id) == (&i.settings, &i.dataset, i.test_context_id)
+            })
+        };
+        let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+        for i in identifications.iter().filter(|i| random(i).is_some()) {
+            *counts.entry(&i.settings).or_default() += 1;
+        }
+        let Some(settings) =
+            counts.iter().max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0))).map(|(s, _)| s.to_string())
+        else {
+            return Ok(None);
+        };
+        let rows: Vec<&Decision> =
+            self.decisions.iter().filter(|d| d.settings == settings && self.evaluated(d)).collect();
+        let mut requirements: Vec<String> = Vec::new();
+        let mut datasets: Vec<String> = Vec::new();
+        for d in &rows {
+            if !requirements.contains(&d.requirements) {
+                requirements.push(d.requirements.clone());
+            }
+            if !datasets.contains(&d.dataset) {
+                datasets.push(d.dataset.clone());
+            }
+        }
+        datasets.sort_by_key(|d| (d != "full", d.clone()));
+        let torque = torque_objective(self.store)?;
+        let order = approaches(true);
+        let mut results = Vec::new();
+        for dataset in datasets {
+            let mut result = DatasetResults { dataset, identifications: Vec::new(), runs: Vec::new() };
+            for i in identifications.iter().filter(|i| i.settings == settings && i.dataset == result.dataset) {
+                let Some(random) = random(i) else { continue };
+                let unknown = self.value(i.test_context_id)?;
+                result.identifications.push(Identification {
+                    unknown,
+                    id_solution: i.id_solution as usize,
+                    id_walked: self.trial(i.id_solution, i.test_context_id)?.success,
+                    theta_id: i.theta_id,
+                    distance: i.distance,
+                    // The random choice's θ is the draw (`adapt` rewriting
+                    // the identification row at this context drops it there).
+                    random_theta: random
+                        .theta
+                        .ok_or_else(|| self.corrupt("a random decision has no drawn context".into()))?,
+                });
+                for d in rows.iter().filter(|d| d.beside(random)) {
+                    let approach = order
+                        .iter()
+                        .find(|a| **a == d.approach)
+                        .ok_or_else(|| self.corrupt(format!("unknown adaptation approach {:?}", d.approach)))?;
+                    let trial = self.trial(d.solution_id, d.test_context_id)?;
+                    result.runs.push(Run {
+                        unknown,
+                        requirements: requirements.iter().position(|r| *r == d.requirements).expect("listed above"),
+                        approach,
+                        theta: d.theta,
+                        solution: d.solution_id as usize,
+                        success: trial.success,
+                        v_mean: trial.penalized.get("v_mean").copied().flatten(),
+                        torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
+                    });
+                }
+            }
+            result.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
+            let rank = |a: &str| order.iter().position(|o| *o == a);
+            result.runs.sort_by(|a, b| {
+                a.unknown
+                    .total_cmp(&b.unknown)
+                    .then(a.requirements.cmp(&b.requirements))
+                    .then(rank(a.approach).cmp(&rank(b.approach)))
+            });
+            let sampled = match result.dataset.strip_prefix("reduced:") {
+                Some(list) => list
+                    .split(',')
+                    .map(|v| v.parse().ok())
+                    .collect::<Option<Vec<f64>>>()
+                    .ok_or_else(|| self.corrupt(format!("unreadable adaptation dataset {:?}", result.dataset)))?,
+                None => self.sampled()?,
+            };
+            results.push((sampled, result));
+        }
+        let other_settings = counts.keys().filter(|s| **s != settings).map(|s| s.to_string()).collect();
+        Ok(Some(StoredEvaluation { settings, other_settings, requirements, torque, datasets: results }))
+    }
+
+    /// Θ_s: the contexts of D_s, ascending.
+    fn sampled(&self) -> Result<Vec<f64>, LabError> {
+        let contexts = tables::TRIALS.contexts(self.store.connection()).map_err(sql(self.store))?;
+        let mut values: Vec<f64> = contexts.into_iter().filter_map(|(_, c)| c.get(&self.variable).copied()).collect();
+        values.sort_by(f64::total_cmp);
+        Ok(values)
+    }
+}
+
+/// In the order they were written (adapt-eval writes the requirements in
+/// the order it was given them).
+fn decisions(conn: &Connection) -> rusqlite::Result<Vec<Decision>> {
+    conn.prepare(
+        "SELECT settings, dataset, test_context_id, requirements, approach, theta, solution_id
+           FROM adaptation_results ORDER BY rowid",
+    )?
+    .query_map([], |r| {
+        Ok(Decision {
+            settings: r.get(0)?,
+            dataset: r.get(1)?,
+            test_context_id: r.get(2)?,
+            requirements: r.get(3)?,
+            approach: r.get(4)?,
+            theta: r.get(5)?,
+            solution_id: r.get(6)?,
+        })
+    })?
+    .collect()
+}
+
+fn table_exists(conn: &Connection, name: &str) -> rusqlite::Result<bool> {
+    conn.query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1", [name], |r| r.get(0))
+}
+
+/// Empty in a store whose adaptations predate the table (the next adapt or
+/// adapt-eval creates it).
+fn online_rows(conn: &Connection) -> rusqlite::Result<Vec<OnlineRow>> {
+    if !table_exists(conn, "adaptation_online")? {
+        return Ok(Vec::new());
+    }
+    conn.prepare("SELECT settings, test_context_id, requirements, naive FROM adaptation_online")?
+        .query_map([], |r| {
+            Ok(OnlineRow { settings: r.get(0)?, test_context_id: r.get(1)?, requirements: r.get(2)?, naive: r.get(3)? })
+        })?
+        .collect()
+}
+
+fn identifications(conn: &Connection) -> rusqlite::Result<Vec<IdentificationRow>> {
+    conn.prepare(
+        "SELECT settings, dataset, test_context_id, id_solution, theta_id, distance
+           FROM adaptation_identifications ORDER BY settings, dataset, test_context_id",
+    )?
+    .query_map([], |r| {
+        Ok(IdentificationRow {
+            settings: r.get(0)?,
+            dataset: r.get(1)?,
+            test_context_id: r.get(2)?,
+            id_solution: r.get(3)?,
+            theta_id: r.get(4)?,
+            distance: r.get(5)?,
+        })
+    })?
+    .collect()
+}
