@@ -106,8 +106,8 @@ impl<S> Prepared<S> {
 /// the ranks of an MPI job.
 #[derive(clap::Args, Clone, Debug)]
 pub struct RunArgs {
-    /// Trials run at once [default: explore's config `workers`, else every
-    /// core]. Results do not depend on it.
+    /// Trials run at once [default: every core, or explore's config
+    /// `workers`]. Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub(crate) workers: Option<usize>,
     /// Run as one rank of an MPI job (`mpirun -n N gaitlab COMMAND … --mpi`):
