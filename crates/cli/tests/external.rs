@@ -144,10 +144,11 @@ fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store
     let summary = std::fs::read_to_string(dir.join("example.adapt-eval-summary.csv")).unwrap();
     assert_eq!(summary.lines().filter(|l| l.starts_with("cheap.toml,")).count(), 3, "ID, random, naive: {summary}");
 
-    // The operator walks x_id, then x*, and types what was measured.
+    // The operator walks x_id, then x*, and types what was measured: at
+    // slope=8 too, where adapt-eval ran the same solutions in simulation.
     let mut operator = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
         .current_dir(&dir)
-        .args(["adapt", "example.sqlite", "--context", "slope=3", "--requirements", "cheap.toml", "--c-s", "3", "--manual"])
+        .args(["adapt", "example.sqlite", "--context", "slope=8", "--requirements", "cheap.toml", "--c-s", "3", "--manual"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -158,12 +159,12 @@ fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store
     let output = operator.wait_with_output().unwrap();
     let report = ok(&output);
     let prompts = text(&output.stderr);
-    assert_eq!(prompts.matches("== a trial to run on the robot: 10 s, context slope=3").count(), 2, "{prompts}");
+    assert_eq!(prompts.matches("== a trial to run on the robot: 10 s, context slope=8").count(), 2, "{prompts}");
     assert!(prompts.contains("cost_of_transport (1, blank = not measured): "), "{prompts}");
     assert!(report.contains("identified context θ_id: slope="), "{report}");
-    assert!(report.contains("4. its trial at slope=3: walked the whole 10 s (b*)"), "{report}");
+    assert!(report.contains("4. its trial at slope=8: walked the whole 10 s (b*)"), "{report}");
     assert!(report.contains("| cost_of_transport") && report.contains(" 0.7000 |"), "the typed b* is reported: {report}");
     // The typed trials are stored: the same command asks nothing again.
-    let again = ok(&gaitlab(&dir, &["adapt", "example.sqlite", "--context", "slope=3", "--requirements", "cheap.toml", "--c-s", "3", "--manual"]));
+    let again = ok(&gaitlab(&dir, &["adapt", "example.sqlite", "--context", "slope=8", "--requirements", "cheap.toml", "--c-s", "3", "--manual"]));
     assert_eq!(again.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>(), report.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>());
 }

@@ -31,6 +31,12 @@ pub trait Evaluator {
 
     /// How many trials run at once.
     fn workers(&self) -> usize;
+
+    /// Whether a person runs the trials (on the physical robot) and types
+    /// the results: such trials are stored apart from the backend's.
+    fn by_operator(&self) -> bool {
+        false
+    }
 }
 
 /// What a trial that could not run reports: its features (all undefined),

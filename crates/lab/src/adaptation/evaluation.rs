@@ -167,7 +167,7 @@ pub fn evaluate(
     }
     let torque = crate::sensitivity::torque_objective(store)?;
     let session = store.begin_session("adapt-eval", evaluator.workers())?;
-    let mut cache = TrialCache::open(store, &dataset.variable, &plan.unknown)?;
+    let mut cache = TrialCache::open(store, &dataset.variable, &plan.unknown, evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
 
     // Stage 1: the identification trials (and, for the oracle, every solution).

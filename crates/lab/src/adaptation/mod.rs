@@ -96,10 +96,17 @@ pub fn observation(trial: &StoredTrial) -> Observation {
     Observation { success: trial.success, features: trial.penalized.clone() }
 }
 
+/// The context variable that keeps an operator's trials (the physical
+/// robot's, typed in) apart from the backend's at the same unknown value:
+/// `operator=1, slope=3` is not `slope=3`.
+pub const OPERATOR: &str = "operator";
+
 /// The adaptation trials of the store: which are stored, and running the
 /// missing ones.
 pub struct TrialCache {
     variable: String,
+    /// The context's other variables: `operator = 1` for an operator's trials.
+    extra: Context,
     /// Unknown value (bits) → its test_context_id.
     ids: HashMap<u64, i64>,
     trials: HashMap<(i64, i64), StoredTrial>,
@@ -107,24 +114,30 @@ pub struct TrialCache {
 
 impl TrialCache {
     /// Creates the adaptation tables if needed and records the unknown
-    /// contexts (one transaction).
-    pub fn open(store: &mut Store, variable: &str, unknown: &[f64]) -> Result<TrialCache, LabError> {
+    /// contexts (one transaction), those of `evaluator`'s trials: an
+    /// operator's are not the backend's.
+    pub fn open(store: &mut Store, variable: &str, unknown: &[f64], evaluator: &dyn Evaluator) -> Result<TrialCache, LabError> {
         let path = store.path().to_owned();
         let fail = |source| LabError::Store(StoreError::Sqlite { path: path.clone(), source });
-        let contexts: Vec<Context> = unknown.iter().map(|&v| Context::from([(variable.to_owned(), v)])).collect();
+        let extra = if evaluator.by_operator() { Context::from([(OPERATOR.to_owned(), 1.0)]) } else { Context::new() };
+        let mut cache = TrialCache { variable: variable.to_owned(), extra, ids: HashMap::new(), trials: HashMap::new() };
+        let contexts: Vec<Context> = unknown.iter().map(|&v| cache.context(v)).collect();
         let tx = store.transaction()?;
         tx.execute_batch(&create_sql()).map_err(fail)?;
         tx.execute("INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.adaptation', ?1)", [SCHEMA_VERSION])
             .map_err(fail)?;
         let ids = TRIALS.ensure_contexts(&tx, &contexts).map_err(fail)?;
         tx.commit().map_err(fail)?;
-        let mut cache = TrialCache {
-            variable: variable.to_owned(),
-            ids: unknown.iter().map(|v| v.to_bits()).zip(ids).collect(),
-            trials: HashMap::new(),
-        };
+        cache.ids = unknown.iter().map(|v| v.to_bits()).zip(ids).collect();
         cache.reload(store)?;
         Ok(cache)
+    }
+
+    /// The context of the trials at `unknown`.
+    fn context(&self, unknown: f64) -> Context {
+        let mut context = self.extra.clone();
+        context.insert(self.variable.clone(), unknown);
+        context
     }
 
     fn reload(&mut self, store: &Store) -> Result<(), LabError> {
@@ -163,7 +176,7 @@ impl TrialCache {
                 solution_id: key.0,
                 test_context_id: key.1,
                 params: params(solution),
-                context: Context::from([(self.variable.clone(), unknown)]),
+                context: self.context(unknown),
             });
         }
         if pending.is_empty() {

@@ -52,7 +52,7 @@ pub fn adapt(
 ) -> Result<Online, LabError> {
     options.validate().map_err(analysis_error)?;
     let data = &dataset.data;
-    let mut cache = TrialCache::open(store, &dataset.variable, &[unknown])?;
+    let mut cache = TrialCache::open(store, &dataset.variable, &[unknown], evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
     let stopped = || LabError::Failed("the adaptation was stopped before its trials ran".to_owned());
 

@@ -146,6 +146,10 @@ impl<R: BufRead + Send, W: Write + Send> Evaluator for ManualTrial<R, W> {
     fn workers(&self) -> usize {
         1
     }
+
+    fn by_operator(&self) -> bool {
+        true
+    }
 }
 
 enum Walked {
@@ -202,7 +206,10 @@ impl<I: BufRead, O: Write> Dialog<'_, I, O> {
     }
 
     fn show_trial(&mut self, parameters: &[Named], values: &[f64], context: &Context, duration: f64) -> Result<(), ManualError> {
-        self.say(&format!("\n== a trial to run on the robot: {duration} s, context {}", Contexts::label(context)))?;
+        // The terrain the operator is told; `operator = 1` only files the trial.
+        let mut terrain = context.clone();
+        terrain.remove(crate::adaptation::OPERATOR);
+        self.say(&format!("\n== a trial to run on the robot: {duration} s, context {}", Contexts::label(&terrain)))?;
         let width = parameters.iter().map(|p| p.name.len()).max().unwrap_or(0);
         for (parameter, value) in parameters.iter().zip(values) {
             self.say(&format!("  {:width$}  {value}  {}", parameter.name, parameter.unit))?;
