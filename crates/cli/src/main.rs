@@ -49,6 +49,7 @@ enum Command {
 }
 
 fn main() {
+    end_quietly_when_stdout_closes();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Trial(args) => trial::run(args),
@@ -65,4 +66,19 @@ fn main() {
         eprintln!("gaitlab: {error}");
         std::process::exit(error.exit_code());
     }
+}
+
+/// `gaitlab … | head`: when the reader closes stdout, print nothing more and
+/// exit with 141 (a process ended by SIGPIPE), as Unix tools do, instead of
+/// panicking. (SIGPIPE itself stays ignored: external workers that die must
+/// not take gaitlab with them.)
+fn end_quietly_when_stdout_closes() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info.payload().downcast_ref::<String>().map_or("", String::as_str);
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info)
+    }));
 }

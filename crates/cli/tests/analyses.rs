@@ -238,3 +238,20 @@ fn demo_runs_the_pipeline_and_reuses_its_store() {
     let again = gaitlab(&dir, &["demo", "--config", "tiny.toml", "--slope", "3"]);
     assert!(text(&again.stdout).contains("sensitivity: every trial already stored"), "{}", text(&again.stdout));
 }
+
+#[test]
+fn a_reader_that_closes_stdout_ends_the_command_quietly() {
+    let (dir, _store) = with_sensitivity("pipe");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .current_dir(&dir)
+        .args(["sensitivity", "tiny.sqlite"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Closed before the command prints (it opens the store and loads the robot first).
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(141), "{}", text(&output.stderr));
+    assert_eq!(text(&output.stderr), "", "no panic message");
+}
