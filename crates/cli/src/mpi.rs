@@ -63,8 +63,13 @@ pub fn run<S, T>(
             }
             Ok((input, local, shape)) => {
                 drop(input);
+                // A trial's own faults come back as outcomes; a panic here is
+                // the backend failing for good (an external worker that cannot
+                // be restarted), which stops a local run with nothing of the
+                // batch stored: here it ends the job, and a rerun resumes.
                 let trial = |params: &[f64], context: &Context| {
-                    local.evaluate(&[params.to_vec()], context, &|_| {}).pop().expect("one result per trial").outcome
+                    let results = mpi.abort_on_panic(|| local.evaluate(&[params.to_vec()], context, &|_| {}));
+                    results.into_iter().next().expect("one result per trial").outcome
                 };
                 mpi.serve(&trial, &shape);
                 Ok(None)
