@@ -49,9 +49,24 @@ enum Command {
 }
 
 fn main() {
-    end_quietly_when_stdout_closes();
+    quiet_panics_for_stops_and_closed_stdout();
     let cli = Cli::parse();
-    let result = match cli.command {
+    // An evaluator that gives up a batch (lab::evaluate::Stopped) ends the
+    // command as an error; every other panic goes on unwinding.
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command))).unwrap_or_else(|payload| {
+        match payload.downcast::<lab::evaluate::Stopped>() {
+            Ok(stopped) => Err(CliError::Failed(anyhow::anyhow!(stopped.0))),
+            Err(payload) => std::panic::resume_unwind(payload),
+        }
+    });
+    if let Err(error) = result {
+        eprintln!("gaitlab: {error}");
+        std::process::exit(error.exit_code());
+    }
+}
+
+fn run(command: Command) -> Result<(), CliError> {
+    match command {
         Command::Trial(args) => trial::run(args),
         Command::Explore(args) => explore::run(args),
         Command::Export(args) => export::run(args),
@@ -61,20 +76,20 @@ fn main() {
         Command::Adapt(args) => adapt::run(args),
         Command::AdaptEval(args) => adapt_eval::run(args),
         Command::Demo(args) => demo::run(args),
-    };
-    if let Err(error) = result {
-        eprintln!("gaitlab: {error}");
-        std::process::exit(error.exit_code());
     }
 }
 
+/// No panic message for a [`lab::evaluate::Stopped`] (main reports it).
 /// `gaitlab … | head`: when the reader closes stdout, print nothing more and
 /// exit with 141 (a process ended by SIGPIPE), as Unix tools do, instead of
 /// panicking. (SIGPIPE itself stays ignored: external workers that die must
 /// not take gaitlab with them.)
-fn end_quietly_when_stdout_closes() {
+fn quiet_panics_for_stops_and_closed_stdout() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
+        if info.payload().is::<lab::evaluate::Stopped>() {
+            return;
+        }
         let message = info.payload().downcast_ref::<String>().map_or("", String::as_str);
         if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
             std::process::exit(141);

@@ -144,11 +144,19 @@ fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store
     let summary = std::fs::read_to_string(dir.join("example.adapt-eval-summary.csv")).unwrap();
     assert_eq!(summary.lines().filter(|l| l.starts_with("cheap.toml,")).count(), 3, "ID, random, naive: {summary}");
 
+    let adapt = ["adapt", "example.sqlite", "--context", "slope=8", "--requirements", "cheap.toml", "--c-s", "3", "--manual"];
+    // An operator who ends the input (Ctrl-D): an error, not a panic, and nothing stored.
+    let ended = Command::new(env!("CARGO_BIN_EXE_gaitlab")).current_dir(&dir).args(adapt).stdin(Stdio::null()).output().unwrap();
+    assert_eq!(ended.status.code(), Some(1));
+    let stderr = text(&ended.stderr);
+    assert!(stderr.ends_with("\ngaitlab: the operator's input ended before the trial's outcome was complete; nothing of it is stored\n"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+
     // The operator walks x_id, then x*, and types what was measured: at
     // slope=8 too, where adapt-eval ran the same solutions in simulation.
     let mut operator = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
         .current_dir(&dir)
-        .args(["adapt", "example.sqlite", "--context", "slope=8", "--requirements", "cheap.toml", "--c-s", "3", "--manual"])
+        .args(adapt)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -165,6 +173,6 @@ fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store
     assert!(report.contains("4. its trial at slope=8: walked the whole 10 s (b*)"), "{report}");
     assert!(report.contains("| cost_of_transport") && report.contains(" 0.7000 |"), "the typed b* is reported: {report}");
     // The typed trials are stored: the same command asks nothing again.
-    let again = ok(&gaitlab(&dir, &["adapt", "example.sqlite", "--context", "slope=8", "--requirements", "cheap.toml", "--c-s", "3", "--manual"]));
+    let again = ok(&gaitlab(&dir, &adapt));
     assert_eq!(again.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>(), report.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>());
 }

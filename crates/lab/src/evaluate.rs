@@ -39,6 +39,21 @@ pub trait Evaluator {
     }
 }
 
+/// Why an evaluator gave up a batch (an operator's input ended; an external
+/// worker cannot be restarted): nothing of the batch is returned, so nothing
+/// of it is stored, and the same command resumes once the cause is fixed.
+/// [`Evaluator::evaluate`] returns results only, so this travels as a
+/// panic's payload ([`Stopped::raise`]); the command line reports it as an
+/// error, without a panic's noise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stopped(pub String);
+
+impl Stopped {
+    pub fn raise(message: String) -> ! {
+        std::panic::panic_any(Stopped(message))
+    }
+}
+
 /// What a trial that could not run reports: its features (all undefined),
 /// duration and penalty mode, as any other failed trial.
 #[derive(Debug, Clone)]

@@ -13,7 +13,7 @@ use super::pool::WorkerPool;
 use super::spec::ExternalBackend;
 use super::worker::StartError;
 use crate::config::TrialSpec;
-use crate::evaluate::{Evaluator, TrialResult};
+use crate::evaluate::{Evaluator, Stopped, TrialResult};
 
 pub struct ExternalEvaluator {
     pool: WorkerPool,
@@ -29,7 +29,7 @@ impl ExternalEvaluator {
 
 impl Evaluator for ExternalEvaluator {
     /// # Panics
-    /// When a worker cannot be restarted (its program vanished, its
+    /// With [`Stopped`] when a worker cannot be restarted (its program vanished, its
     /// handshake now fails): the batch's results are not returned, so
     /// nothing of it is stored, and the same command resumes once the
     /// worker is fixed. A trial's own faults never panic: they are failed
@@ -61,9 +61,9 @@ impl Evaluator for ExternalEvaluator {
             }
         });
         if let Some(error) = fatal.into_inner().expect("fatal lock") {
-            panic!(
+            Stopped::raise(format!(
                 "{error}\nThe trials in flight are not stored; fix the worker and run the same command again to resume."
-            );
+            ));
         }
         results.into_inner().expect("results lock").into_iter().map(|r| r.expect("every trial ran")).collect()
     }

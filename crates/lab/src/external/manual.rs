@@ -16,7 +16,7 @@ use serde_json::{Map, Value};
 
 use super::protocol::Contract;
 use crate::config::{Contexts, RobotChoice, TrialSpec};
-use crate::evaluate::{Evaluator, TrialResult};
+use crate::evaluate::{Evaluator, Stopped, TrialResult};
 use crate::setup::TrialSetup;
 
 /// A name and its unit.
@@ -128,14 +128,15 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
 
 impl<R: BufRead + Send, W: Write + Send> Evaluator for ManualTrial<R, W> {
     /// # Panics
-    /// When the operator's input ends: the batch is not returned, so none
-    /// of it is stored (as with Ctrl-C), and the command can be rerun.
+    /// With [`Stopped`] when the operator's input ends: the batch is not
+    /// returned, so none of it is stored (as with Ctrl-C), and the command
+    /// can be rerun.
     fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync)) -> Vec<TrialResult> {
         batch
             .iter()
             .map(|params| {
                 let started = std::time::Instant::now();
-                let outcome = self.ask(params, context).unwrap_or_else(|error| panic!("{error}"));
+                let outcome = self.ask(params, context).unwrap_or_else(|error| Stopped::raise(error.to_string()));
                 let result = TrialResult { outcome, wall_time: started.elapsed().as_secs_f64() };
                 on_done(&result);
                 result
@@ -223,6 +224,8 @@ impl<I: BufRead, O: Write> Dialog<'_, I, O> {
             write!(self.output, "{prompt}").and_then(|()| self.output.flush()).map_err(|e| ManualError::Io(e.to_string()))?;
             let mut line = String::new();
             if self.input.read_line(&mut line).map_err(|e| ManualError::Io(e.to_string()))? == 0 {
+                // End the prompt's line: the error that follows gets its own.
+                let _ = writeln!(self.output);
                 return Err(ManualError::Closed);
             }
             match parse(line.trim()) {

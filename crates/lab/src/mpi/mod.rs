@@ -34,7 +34,7 @@ use mpi::collective::CommunicatorCollectives;
 use mpi::environment::Universe;
 use mpi::topology::{Communicator, SimpleCommunicator};
 
-use crate::evaluate::ErrorShape;
+use crate::evaluate::{ErrorShape, Stopped};
 pub use evaluator::MpiEvaluator;
 use link::WorldLink;
 
@@ -126,8 +126,12 @@ impl Mpi {
     pub fn abort_on_panic<T>(&self, body: impl FnOnce() -> T) -> T {
         match catch_unwind(AssertUnwindSafe(body)) {
             Ok(value) => value,
-            Err(_) => {
-                // The panic hook has printed the message already.
+            Err(payload) => {
+                // The panic hook has printed the message already, but for a
+                // `Stopped` (the command line prints those itself).
+                if let Some(Stopped(message)) = payload.downcast_ref::<Stopped>() {
+                    eprintln!("gaitlab: {message}");
+                }
                 eprintln!("gaitlab: rank {} on {} panicked: aborting the MPI job", self.rank(), self.host());
                 self.world.abort(PANIC_EXIT_CODE)
             }
