@@ -317,6 +317,31 @@ fn without_an_online_adaptation_adapt_eval_s_middle_choices_are_replayed() {
 }
 
 #[test]
+fn an_operator_s_adaptation_is_replayed_in_simulation_without_a_mismatch_note() {
+    let dir = scratch("report", "operator");
+    std::fs::copy(evaluated(), dir.join("copy.sqlite")).unwrap();
+    // The robot walked x_id and x* (a JSON file of what was measured, for both).
+    let measured: serde_json::Map<String, serde_json::Value> =
+        features::catalog().iter().map(|f| (f.name.to_owned(), serde_json::json!(0.02))).collect();
+    std::fs::write(dir.join("walked.json"), serde_json::json!({ "success": true, "features": measured }).to_string()).unwrap();
+    let mut operator = std::process::Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .current_dir(&dir)
+        .args(["adapt", "copy.sqlite", "--context", "slope=3", "--requirements", "speed", "--c-s", "3", "--manual"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::io::Write::write_all(&mut operator.stdin.take().unwrap(), b"walked.json\nwalked.json\n").unwrap();
+    ok(&operator.wait_with_output().unwrap());
+    succeeds(&dir, &["report", "copy.sqlite"]);
+    let html = std::fs::read_to_string(dir.join("copy-report/index.html")).unwrap();
+    let title = "adapt at slope=3 (speed, the robot's trials typed in by its operator; walked here in simulation): x*, solution ";
+    assert!(html.contains(title), "x* is replayed, marked as the operator's");
+    assert!(!html.contains("differs from the stored"), "the typed trial is not taken for a simulated one");
+}
+
+#[test]
 fn the_default_folder_is_beside_the_store() {
     let dir = scratch("report", "default");
     std::fs::copy(store(), dir.join("copy.sqlite")).unwrap();

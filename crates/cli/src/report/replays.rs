@@ -25,8 +25,17 @@ struct Walk {
     title: String,
     trial_params: Vec<f64>,
     context: Context,
-    /// The stored trial's penalized v_mean (m/s).
-    stored_speed: Option<f64>,
+    stored: Stored,
+}
+
+/// What a replay is checked against.
+#[derive(Clone, Copy)]
+enum Stored {
+    /// A simulated trial's penalized v_mean (m/s): the replay repeats it.
+    Speed(Option<f64>),
+    /// An operator's trial on the robot, typed in (`adapt --manual`): the
+    /// replay is the simulator's walk of the same solution there.
+    ByOperator,
 }
 
 /// The replays, and notes on the walks that could not be replayed.
@@ -81,16 +90,18 @@ pub(crate) fn replays(
             continue;
         };
         let replayed = outcome.penalized.get("v_mean").copied().flatten();
-        let same = match (replayed, walk.stored_speed) {
-            (Some(now), Some(stored)) => (now - stored).abs() <= 1e-9 * stored.abs().max(1.0),
-            (now, stored) => now == stored,
-        };
-        if !same {
-            notes.push(format!(
-                "{}: the replay's v_mean {replayed:?} differs from the stored {:?} m/s; \
-                 the robot model or the program changed since the trial was stored",
-                walk.title, walk.stored_speed
-            ));
+        if let Stored::Speed(stored_speed) = walk.stored {
+            let same = match (replayed, stored_speed) {
+                (Some(now), Some(stored)) => (now - stored).abs() <= 1e-9 * stored.abs().max(1.0),
+                (now, stored) => now == stored,
+            };
+            if !same {
+                notes.push(format!(
+                    "{}: the replay's v_mean {replayed:?} differs from the stored {stored_speed:?} m/s; \
+                     the robot model or the program changed since the trial was stored",
+                    walk.title
+                ));
+            }
         }
         replays.push(replay(walk.title, &walk.context, &outcome, recording));
     }
@@ -116,7 +127,7 @@ fn fronts_best(store: &Store, data: &Report, notes: &mut Vec<String>) -> Result<
             title: format!("{}: fastest solution of the front (trial {trial})", context.label),
             trial_params: store.trial_params(trial).map_err(store_error)?,
             context: context.values,
-            stored_speed: Some(speed),
+            stored: Stored::Speed(Some(speed)),
         });
     }
     Ok(walks)
@@ -127,21 +138,23 @@ fn fronts_best(store: &Store, data: &Report, notes: &mut Vec<String>) -> Result<
 /// requirements, as an example of what the evaluation compared.
 fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Vec<Walk>, CliError> {
     let label = |value: f64| format!("{}={value}", adaptation.variable);
-    // (title, unknown value, solution, stored v_mean)
-    let mut chosen: Vec<(String, f64, i64, Option<f64>)> = Vec::new();
-    let speed = |choice: &Choice| choice.trial.penalized.get("v_mean").copied().flatten();
+    // (title, unknown value, solution, what was stored)
+    let mut chosen: Vec<(String, f64, i64, Stored)> = Vec::new();
+    let simulated = |choice: &Choice| Stored::Speed(choice.trial.penalized.get("v_mean").copied().flatten());
     for online in &adaptation.online {
-        let at = format!("adapt at {} ({})", label(online.unknown), online.requirements);
+        let by = if online.by_operator { ", the robot's trials typed in by its operator; walked here in simulation" } else { "" };
+        let at = format!("adapt at {} ({}{by})", label(online.unknown), online.requirements);
+        let stored = |choice: &Choice| if online.by_operator { Stored::ByOperator } else { simulated(choice) };
         let x = &online.chosen;
         let title =
             format!("{at}: x*, solution {}, chosen for the identified {}", x.solution_id, label(online.identified));
-        chosen.push((title, online.unknown, x.solution_id, speed(x)));
+        chosen.push((title, online.unknown, x.solution_id, stored(x)));
         if let Some(naive) = &online.naive {
             chosen.push((
                 format!("{at}: naive choice, solution {}", naive.solution_id),
                 online.unknown,
                 naive.solution_id,
-                speed(naive),
+                stored(naive),
             ));
         }
     }
@@ -153,7 +166,7 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
             for (approach, name) in [("id", "ID's choice"), ("naive", "naive choice")] {
                 if let Some(run) = results.runs_of(0, approach).find(|run| run.unknown == middle.unknown) {
                     let title = format!("{at}: {name}, solution {}", run.solution);
-                    chosen.push((title, middle.unknown, run.solution as i64, run.v_mean));
+                    chosen.push((title, middle.unknown, run.solution as i64, Stored::Speed(run.v_mean)));
                 }
             }
         }
@@ -164,7 +177,7 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
         .map(|(solution, _, _, trial)| (solution, trial))
         .collect();
     let mut walks: Vec<(i64, Walk)> = Vec::new();
-    for (title, unknown, solution, stored_speed) in chosen {
+    for (title, unknown, solution, stored) in chosen {
         let context = Context::from([(adaptation.variable.clone(), unknown)]);
         // One walk chosen twice (ID and naive alike) is shown once.
         if let Some((_, same)) = walks.iter_mut().find(|(s, w)| *s == solution && w.context == context) {
@@ -175,7 +188,7 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
             CliError::Failed(anyhow::anyhow!("{}: solution {solution} is not in D_s", store.path().display()))
         })?;
         let trial_params = store.trial_params(*trial).map_err(store_error)?;
-        walks.push((solution, Walk { title, trial_params, context, stored_speed }));
+        walks.push((solution, Walk { title, trial_params, context, stored }));
     }
     Ok(walks.into_iter().map(|(_, walk)| walk).collect())
 }

@@ -60,6 +60,8 @@ pub struct OnlineAdaptation {
     pub chosen: Choice,
     /// The naive choice, when it was asked for.
     pub naive: Option<Choice>,
+    /// Its trials were an operator's on the robot (`adapt --manual`).
+    pub by_operator: bool,
 }
 
 /// A chosen solution of D_s and its trial at the unknown context.
@@ -191,6 +193,7 @@ impl Reader<'_> {
                 identified: id.theta.ok_or_else(|| self.corrupt("an ID decision has no identified context".into()))?,
                 chosen: self.choice(id)?,
                 naive: naive.map(|n| self.choice(n)).transpose()?,
+                by_operator: self.unknown.get(&mark.test_context_id).is_some_and(|c| c.contains_key(super::OPERATOR)),
             });
         }
         online.sort_by(|a, b| a.unknown.total_cmp(&b.unknown).then_with(|| a.requirements.cmp(&b.requirements)));
