@@ -115,7 +115,9 @@ pub fn read(store: &Store) -> Result<Option<StoredAdaptation>, LabError> {
         return Ok(None);
     }
     let unknown: HashMap<i64, Context> = TRIALS.contexts(conn).map_err(sql(store))?.into_iter().collect();
-    let Some(variable) = unknown.values().find_map(|c| c.keys().next().cloned()) else { return Ok(None) };
+    // D_s's variable (an operator's contexts also set `operator`).
+    let variable = unknown.values().find_map(|c| c.keys().find(|k| *k != super::OPERATOR).cloned());
+    let Some(variable) = variable else { return Ok(None) };
     let reader = Reader {
         store,
         trials: TRIALS
