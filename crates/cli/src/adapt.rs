@@ -17,7 +17,7 @@ use serde_json::json;
 use crate::CliError;
 use crate::common::{IdentificationArgs, Trials, lab_error, tuned_params, workers};
 use crate::error::usage;
-use crate::explore::store_error;
+use crate::common::store_error;
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]

@@ -15,7 +15,7 @@ use crate::CliError;
 use crate::adapt::check_variable;
 use crate::common::{IdentificationArgs, Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save};
 use crate::error::usage;
-use crate::explore::store_error;
+use crate::common::store_error;
 
 #[derive(clap::Args)]
 pub struct Args {

@@ -13,7 +13,16 @@ use lab::{LabError, Store, Vocabulary};
 
 use crate::CliError;
 use crate::error::usage;
-use crate::explore::{backend_error, store_error};
+
+pub fn store_error(error: lab::StoreError) -> CliError {
+    if error.is_usage() { usage(error) } else { CliError::Failed(anyhow!(error)) }
+}
+
+/// A backend that cannot run `source`'s trials (a config or a store).
+fn backend_error(source: &Path, error: BackendError) -> CliError {
+    let message = format!("{}: {error}", source.display());
+    if error.is_usage() { usage(message) } else { CliError::Failed(anyhow!(message)) }
+}
 
 pub fn lab_error(error: LabError) -> CliError {
     match error {

@@ -13,7 +13,7 @@ use lab::{Store, Vocabulary};
 use crate::CliError;
 use crate::common::{lab_error, print_and_save};
 use crate::error::usage;
-use crate::explore::store_error;
+use crate::common::store_error;
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]

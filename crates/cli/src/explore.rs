@@ -11,7 +11,7 @@ use lab::progress::Progress;
 use lab::{Experiment, Store, Vocabulary};
 
 use crate::CliError;
-use crate::common::{Prepared, RunArgs, Trials};
+use crate::common::{Prepared, RunArgs, Trials, store_error};
 use crate::error::usage;
 
 #[derive(clap::Args)]
@@ -34,16 +34,6 @@ fn default_store(config: &Path) -> PathBuf {
 
 fn store_path(args: &Args) -> PathBuf {
     args.store.clone().unwrap_or_else(|| default_store(&args.config))
-}
-
-pub(crate) fn store_error(error: lab::StoreError) -> CliError {
-    if error.is_usage() { usage(error) } else { CliError::Failed(anyhow!(error)) }
-}
-
-/// A backend that cannot run `source`'s trials (a config or a store).
-pub(crate) fn backend_error(source: &Path, error: lab::backend::BackendError) -> CliError {
-    let message = format!("{}: {error}", source.display());
-    if error.is_usage() { usage(message) } else { CliError::Failed(anyhow!(message)) }
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {

@@ -11,7 +11,7 @@ use lab::export::{ExportError, Table};
 
 use crate::CliError;
 use crate::error::usage;
-use crate::explore::store_error;
+use crate::common::store_error;
 
 #[derive(clap::Args)]
 pub struct Args {

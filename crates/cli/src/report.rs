@@ -15,7 +15,7 @@ use lab::Store;
 use crate::CliError;
 use crate::common::lab_error;
 use crate::error::usage;
-use crate::explore::store_error;
+use crate::common::store_error;
 
 #[derive(clap::Args)]
 pub struct Args {

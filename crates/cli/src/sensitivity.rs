@@ -10,7 +10,7 @@ use lab::{Store, config::Contexts};
 
 use crate::CliError;
 use crate::common::{Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save};
-use crate::explore::store_error;
+use crate::common::store_error;
 
 #[derive(clap::Args)]
 pub struct Args {

@@ -53,11 +53,7 @@ pub fn export(store: &Store, table: Table, out: &mut dyn Write) -> Result<(), Ex
             solution_trials(store.connection(), &layout, out, crate::sensitivity::tables::TRIALS)
         }
         Table::Adaptation | Table::AdaptationTrials => {
-            let exists: bool = store
-                .connection()
-                .query_row("SELECT count(*) FROM sqlite_master WHERE name = 'adaptation_results'", [], |r| r.get(0))
-                .map_err(sql_error)?;
-            if !exists {
+            if !crate::store::table_exists(store.connection(), "adaptation_results").map_err(sql_error)? {
                 let path = store.path().display();
                 return Err(ExportError::Missing(format!(
                     "{path} has no adaptation results; run `gaitlab adapt {path} …` or `gaitlab adapt-eval {path} …` first"

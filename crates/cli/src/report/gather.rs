@@ -12,7 +12,7 @@ use report::{
 
 use crate::CliError;
 use crate::common::lab_error;
-use crate::explore::store_error;
+use crate::common::store_error;
 
 pub(crate) fn report(store: &Store, adaptation: Option<&StoredAdaptation>) -> Result<Report, CliError> {
     let objectives = objectives(store)?;

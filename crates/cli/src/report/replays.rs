@@ -14,7 +14,7 @@ use report::{Replay, ReplayGeom, Report, Shape};
 use sim::{ReplayRecording, ReplayShape};
 
 use crate::CliError;
-use crate::explore::store_error;
+use crate::common::store_error;
 
 /// 30 frames per second is smooth enough for a walk; the recorder takes
 /// the first control instant after each frame time.

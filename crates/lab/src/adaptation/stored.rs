@@ -18,7 +18,7 @@ use super::evaluation::{DatasetResults, Identification, Run, approaches};
 use crate::error::{LabError, sql};
 use crate::sensitivity::{tables, torque_objective};
 use crate::solution_trials::StoredTrial;
-use crate::store::Store;
+use crate::store::{Store, table_exists};
 
 /// Everything adaptation stored.
 #[derive(Debug, Clone, PartialEq)]
@@ -320,10 +320,6 @@ fn decisions(conn: &Connection) -> rusqlite::Result<Vec<Decision>> {
         })
     })?
     .collect()
-}
-
-fn table_exists(conn: &Connection, name: &str) -> rusqlite::Result<bool> {
-    conn.query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1", [name], |r| r.get(0))
 }
 
 /// Empty in a store whose adaptations predate the table (the next adapt or

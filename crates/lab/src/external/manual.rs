@@ -15,7 +15,7 @@ use features::{Context, TrialOutcome};
 use serde_json::{Map, Value};
 
 use super::protocol::Contract;
-use crate::config::{Contexts, RobotChoice, TrialSpec};
+use crate::config::{Contexts, TrialSpec};
 use crate::evaluate::{Evaluator, Stopped, TrialResult};
 use crate::setup::TrialSetup;
 
@@ -57,12 +57,8 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
     pub fn for_setup(setup: &TrialSetup, input: R, output: W) -> Self {
         let parameters =
             setup.controller.params().iter().map(|p| Named { name: p.id.to_owned(), unit: p.unit.to_owned() }).collect();
-        let features = match &setup.robot {
-            RobotChoice::External(backend) => {
-                backend.features.iter().map(|f| Named { name: f.name.clone(), unit: f.unit.clone() }).collect()
-            }
-            _ => features::catalog().iter().map(|f| Named { name: f.name.to_owned(), unit: f.unit.to_owned() }).collect(),
-        };
+        let features =
+            setup.catalog().iter().map(|f| Named { name: f.name.to_owned(), unit: f.unit.to_owned() }).collect();
         ManualTrial::new(parameters, features, &setup.trial, input, output)
     }
 

@@ -35,7 +35,7 @@ pub fn create_sql() -> String {
 
 /// Whether the store has the sensitivity tables.
 pub fn exists(conn: &Connection) -> rusqlite::Result<bool> {
-    conn.query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'sensitivity'", [], |r| r.get(0))
+    crate::store::table_exists(conn, "sensitivity")
 }
 
 /// The stored minimum speed: None when sensitivity never ran, Some(None)

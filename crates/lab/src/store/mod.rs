@@ -23,6 +23,12 @@ pub use read::{ContextRow, ContextTotals, FrontMember, ParameterRow};
 pub use report_read::{FrontValues, GenerationRow, GenerationStat, ObjectiveRow, RunRecord, RunTotals};
 pub use write::{FrontRequest, GenerationRecord};
 
+/// Whether the store has a table of that name (the tables of a phase exist
+/// once its command ran).
+pub fn table_exists(conn: &Connection, name: &str) -> rusqlite::Result<bool> {
+    conn.query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1", [name], |r| r.get(0))
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
     #[error("{path}: {source}")]
@@ -150,11 +156,7 @@ impl Store {
         if tables == 0 {
             return Ok(None);
         }
-        let has_meta: bool = self
-            .conn
-            .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'", [], |row| row.get(0))
-            .map_err(|e| self.error(e))?;
-        if !has_meta {
+        if !table_exists(&self.conn, "meta").map_err(|e| self.error(e))? {
             return Err(StoreError::NotAStore { path: self.path.clone() });
         }
         self.conn
