@@ -38,10 +38,6 @@ fn named(name: &str, data: &analysis::SensitivityData) -> NamedRequirements {
     requirements::parse(name, data).unwrap()
 }
 
-fn count(store: &Path, sql: &str) -> i64 {
-    Store::open_existing(store).unwrap().connection().query_row(sql, [], |r| r.get(0)).unwrap()
-}
-
 #[test]
 fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     let (_dir, experiment, path) = with_sensitivity("adapt-online");

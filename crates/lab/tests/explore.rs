@@ -14,10 +14,6 @@ use lab::progress::Progress;
 use lab::store::{Store, StoreError};
 use rusqlite::Connection;
 
-fn count(store: &std::path::Path, sql: &str) -> i64 {
-    Connection::open(store).unwrap().query_row(sql, [], |row| row.get(0)).unwrap()
-}
-
 #[test]
 fn a_fixed_seed_gives_identical_stores_with_1_and_2_workers() {
     let dir = scratch("workers");

@@ -7,18 +7,13 @@ mod external_common;
 
 use std::ops::ControlFlow;
 
-use common::{scratch, toy_trial};
+use common::{count, scratch, toy_trial};
 use external_common::*;
 use features::Context;
 use lab::explore::{ExploreEnd, GenerationReport, Observer, Silent};
 use lab::sensitivity::{self, Plan};
 use lab::solution_trials::Quiet;
 use lab::store::Store;
-use rusqlite::Connection;
-
-fn count(store: &std::path::Path, sql: &str) -> i64 {
-    Connection::open(store).unwrap().query_row(sql, [], |row| row.get(0)).unwrap()
-}
 
 #[test]
 fn exploring_through_the_analytic_worker_gives_the_in_process_store_with_1_and_2_workers() {

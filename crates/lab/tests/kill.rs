@@ -21,12 +21,6 @@ fn slow_trial(params: &[f64], context: &Context) -> TrialOutcome {
     toy_trial(params, context)
 }
 
-fn committed_generations(store: &Path) -> i64 {
-    let Ok(conn) = Connection::open(store) else { return 0 };
-    conn.busy_timeout(Duration::from_secs(5)).unwrap();
-    conn.query_row("SELECT count(*) FROM generations", [], |r| r.get(0)).unwrap_or(0)
-}
-
 #[test]
 fn a_sigkilled_exploration_resumes_to_the_uninterrupted_store() {
     if let Some(dir) = std::env::var_os(CHILD) {
@@ -46,14 +40,14 @@ fn a_sigkilled_exploration_resumes_to_the_uninterrupted_store() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while committed_generations(&killed) < 5 {
+    while count_so_far(&killed, "SELECT count(*) FROM generations") < 5 {
         assert!(child.try_wait().unwrap().is_none(), "the child ended before it was killed");
         assert!(start.elapsed() < Duration::from_secs(60), "the child made no progress");
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
-    let done = committed_generations(&killed);
+    let done = count_so_far(&killed, "SELECT count(*) FROM generations");
     assert!((5..18).contains(&done), "killed after {done} of 18 generations");
     let unfinished: i64 = Connection::open(&killed)
         .unwrap()

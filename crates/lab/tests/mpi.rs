@@ -109,12 +109,6 @@ fn mpi_exploration_stores_what_a_local_run_stores() {
     assert_ne!(dump(&other_store), dump(&mpi_store));
 }
 
-fn committed_generations(store: &Path) -> i64 {
-    let Ok(conn) = Connection::open(store) else { return 0 };
-    conn.busy_timeout(Duration::from_secs(5)).unwrap();
-    conn.query_row("SELECT count(*) FROM generations", [], |r| r.get(0)).unwrap_or(0)
-}
-
 /// Waits for `child` to end, for at most `limit` (then kills it and fails).
 fn wait_at_most(child: &mut Child, limit: Duration, what: &str) -> ExitStatus {
     let start = Instant::now();
@@ -141,7 +135,7 @@ fn a_killed_worker_ends_the_job_and_a_rerun_resumes_to_the_local_store() {
     let killed = dir.join("killed.sqlite");
     let mut job = mpi_job(&dir, TEST).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
     let start = Instant::now();
-    while committed_generations(&killed) < 4 {
+    while count_so_far(&killed, "SELECT count(*) FROM generations") < 4 {
         assert!(job.try_wait().unwrap().is_none(), "the job ended before a worker was killed");
         assert!(start.elapsed() < Duration::from_secs(60), "the job made no progress");
         std::thread::sleep(Duration::from_millis(5));
@@ -150,7 +144,7 @@ fn a_killed_worker_ends_the_job_and_a_rerun_resumes_to_the_local_store() {
     assert!(Command::new("kill").args(["-KILL", worker.trim()]).status().unwrap().success());
     let status = wait_at_most(&mut job, Duration::from_secs(30), "after a worker was killed");
     assert!(!status.success(), "a job that lost a worker must not report success");
-    let done = committed_generations(&killed);
+    let done = count_so_far(&killed, "SELECT count(*) FROM generations");
     assert!((4..18).contains(&done), "killed after {done} of 18 generations");
 
     let rerun = mpi_job(&dir, TEST).output().unwrap();
@@ -187,7 +181,7 @@ fn a_panic_outside_a_trial_aborts_the_job_instead_of_hanging_it() {
     assert!(!status.success(), "{stderr}");
     assert!(stderr.contains("observer bug on rank 0"), "{stderr}");
     assert!(stderr.contains("rank 0 on") && stderr.contains("panicked: aborting the MPI job"), "{stderr}");
-    assert_eq!(committed_generations(&dir.join("panic.sqlite")), 2, "what was committed stays");
+    assert_eq!(count_so_far(&dir.join("panic.sqlite"), "SELECT count(*) FROM generations"), 2, "what was committed stays");
 }
 
 /// Θ_s = Θ_t ∪ {slope 2}.

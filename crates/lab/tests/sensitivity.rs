@@ -37,10 +37,6 @@ where
     sensitivity::run(&mut store, plan, &evaluator(workers, experiment, trial), observer)
 }
 
-fn count(store: &Path, sql: &str) -> i64 {
-    Connection::open(store).unwrap().query_row(sql, [], |row| row.get(0)).unwrap()
-}
-
 fn copy(from: &Path, to: &Path) -> std::path::PathBuf {
     std::fs::copy(from, to).unwrap();
     to.to_owned()
@@ -153,12 +149,6 @@ fn slow_trial(params: &[f64], context: &Context) -> TrialOutcome {
     toy_trial(params, context)
 }
 
-fn committed(store: &Path) -> i64 {
-    let Ok(conn) = Connection::open(store) else { return 0 };
-    conn.busy_timeout(Duration::from_secs(5)).unwrap();
-    conn.query_row("SELECT count(*) FROM sensitivity_trials", [], |r| r.get(0)).unwrap_or(0)
-}
-
 #[test]
 fn a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s() {
     let wide = plan(&[1.0, 2.0, 3.0, 5.0, 6.0, 7.0]);
@@ -177,14 +167,14 @@ fn a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while committed(&killed) < 24 {
+    while count_so_far(&killed, "SELECT count(*) FROM sensitivity_trials") < 24 {
         assert!(child.try_wait().unwrap().is_none(), "the child ended before it was killed");
         assert!(start.elapsed() < Duration::from_secs(60), "the child made no progress");
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let done = committed(&killed);
+    let done = count_so_far(&killed, "SELECT count(*) FROM sensitivity_trials");
     let total = count(&killed, "SELECT count(*) FROM sensitivity_solutions") * 9;
     assert!(done < total, "killed after {done} of {total} trials");
     assert_eq!(count(&killed, "SELECT count(*) FROM sessions WHERE command = 'sensitivity' AND ended_at IS NULL"), 1);

@@ -147,6 +147,19 @@ pub fn run_silent(experiment: &Experiment, store_path: &Path, workers: usize) ->
     run(experiment, store_path, workers, toy_trial, &mut Silent)
 }
 
+/// One number from the store.
+pub fn count(store: &Path, sql: &str) -> i64 {
+    rusqlite::Connection::open(store).unwrap().query_row(sql, [], |r| r.get(0)).unwrap()
+}
+
+/// One number from a store another process is writing: 0 until the store
+/// and its tables exist.
+pub fn count_so_far(store: &Path, sql: &str) -> i64 {
+    let Ok(conn) = rusqlite::Connection::open(store) else { return 0 };
+    conn.busy_timeout(std::time::Duration::from_secs(5)).unwrap();
+    conn.query_row(sql, [], |r| r.get(0)).unwrap_or(0)
+}
+
 pub fn dump(store_path: &Path) -> String {
     let conn = rusqlite::Connection::open(store_path).unwrap();
     lab::store::deterministic_dump(&conn).unwrap()
