@@ -37,9 +37,8 @@ pub fn load_setup_robot(setup: &TrialSetup) -> Result<sim::Robot, sim::SimError>
     let robot = match &setup.robot {
         RobotChoice::Builtin(name) => sim::Robot::load(name.as_str(), None),
         RobotChoice::File { robot, joint_map } => sim::Robot::load(&robot.to_string_lossy(), joint_map.as_deref()),
-        // Robots that MuJoCo does not run (behind other backends).
-        #[allow(unreachable_patterns)]
-        _ => Err(sim::SimError::Settings("this robot's trials do not run in MuJoCo".to_owned())),
+        // An external backend's robot: MuJoCo does not run it.
+        RobotChoice::External(_) => Err(sim::SimError::Settings("this robot's trials do not run in MuJoCo".to_owned())),
     }?;
     robot.check_controller(setup.controller)?;
     settings(setup).check(&robot)?;
@@ -57,14 +56,8 @@ pub fn sim_trial<'a>(
     robot: &'a sim::Robot,
     experiment: &'a Experiment,
 ) -> impl Fn(&[f64], &Context) -> TrialOutcome + Sync + 'a {
-    setup_trial(robot, TrialSetup::of(experiment))
-}
-
-/// The trial function of a stored setup on `robot`.
-pub fn setup_trial(robot: &sim::Robot, setup: TrialSetup) -> impl Fn(&[f64], &Context) -> TrialOutcome + Sync + '_ {
-    let settings = settings(&setup);
-    let controller = setup.controller;
-    move |params, context| sim::run_trial(robot, controller, params, context, &settings)
+    let settings = trial_settings(experiment);
+    move |params, context| sim::run_trial(robot, experiment.controller, params, context, &settings)
 }
 
 /// Why the trials of a setup cannot run; nothing has run yet.

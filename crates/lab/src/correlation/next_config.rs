@@ -128,9 +128,8 @@ pub fn write(
                 None => config.remove("joint_map"),
             };
         }
-        // Other backends: the stored config's own robot settings stay.
-        #[allow(unreachable_patterns)]
-        _ => {}
+        // An external backend: the stored config's own [backend] stays.
+        RobotChoice::External(_) => {}
     }
     config.insert("base_params".into(), params_name.clone().into());
     let mut params = toml::Table::new();
