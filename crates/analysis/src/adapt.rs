@@ -1,8 +1,9 @@
 //! One adaptation, end to end: D_s → x_id → (trial) → b_new → θ_id → x*.
 
 use crate::{
-    AnalysisError, IdSolution, IdentificationOptions, IdentifiedContext, Normalization, Observation, Requirements,
-    Selection, SensitivityData, identify_context, select_at_context, select_id_solution,
+    AnalysisError, IdSolution, IdentificationOptions, IdentifiedContext, Normalization,
+    Observation, Requirements, Selection, SensitivityData, identify_context, select_at_context,
+    select_id_solution,
 };
 
 /// Everything one adaptation decided, for reports.

@@ -5,8 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::{
-    AnalysisError, ContextKey, IdentificationOptions, Observation, Requirements, SensitivityData, adapt,
-    select_at_context, select_solution,
+    AnalysisError, ContextKey, IdentificationOptions, Observation, Requirements, SensitivityData,
+    adapt, select_at_context, select_solution,
 };
 
 /// ID: the framework itself, identifying the context with one trial of x_id.
@@ -27,19 +27,29 @@ pub fn random_context(data: &SensitivityData, seed: u64) -> ContextKey {
 }
 
 /// Random: Alg. 8 on the rows at a context drawn by [`random_context`].
-pub fn random_choice(data: &SensitivityData, requirements: &Requirements, seed: u64) -> Result<usize, AnalysisError> {
+pub fn random_choice(
+    data: &SensitivityData,
+    requirements: &Requirements,
+    seed: u64,
+) -> Result<usize, AnalysisError> {
     Ok(select_at_context(data, random_context(data, seed), requirements)?.solution)
 }
 
 /// Naive: no identification; Alg. 8 over every row of D_s.
-pub fn naive_choice(data: &SensitivityData, requirements: &Requirements) -> Result<usize, AnalysisError> {
+pub fn naive_choice(
+    data: &SensitivityData,
+    requirements: &Requirements,
+) -> Result<usize, AnalysisError> {
     let all: Vec<usize> = (0..data.rows().len()).collect();
     Ok(select_solution(data, &all, requirements)?.solution)
 }
 
 /// Oracle (the upper bound): Alg. 8 over the true rows of every solution at
 /// the unknown context, which the caller measured and passes as `truth`.
-pub fn oracle_choice(truth: &SensitivityData, requirements: &Requirements) -> Result<usize, AnalysisError> {
+pub fn oracle_choice(
+    truth: &SensitivityData,
+    requirements: &Requirements,
+) -> Result<usize, AnalysisError> {
     match truth.contexts() {
         [context] => Ok(select_at_context(truth, *context, requirements)?.solution),
         contexts => Err(AnalysisError::OracleContexts(contexts.len())),
@@ -65,7 +75,12 @@ mod tests {
                 } else {
                     0.1 + 0.01 * s as f64
                 };
-                rows.push(row(s, c as f64, true, &[("v_mean", Some(v)), ("tau_mean", Some(1.0 + c as f64))]));
+                rows.push(row(
+                    s,
+                    c as f64,
+                    true,
+                    &[("v_mean", Some(v)), ("tau_mean", Some(1.0 + c as f64))],
+                ));
             }
         }
         SensitivityData::new(vec!["v_mean".into(), "tau_mean".into()], rows).unwrap()
@@ -88,7 +103,10 @@ mod tests {
         assert_eq!(first, PINNED);
         let speed = Requirements::preset("speed").unwrap();
         let choice = random_choice(&data, &speed, 5).unwrap();
-        assert_eq!(choice, select_at_context(&data, random_context(&data, 5), &speed).unwrap().solution);
+        assert_eq!(
+            choice,
+            select_at_context(&data, random_context(&data, 5), &speed).unwrap().solution
+        );
     }
 
     #[test]
@@ -97,7 +115,8 @@ mod tests {
         let speed = Requirements::preset("speed").unwrap();
         // v_mean 1 appears for each solution; ties go to the smaller id.
         assert_eq!(naive_choice(&data, &speed).unwrap(), 0);
-        let truth_rows = (0..3).map(|s| row(s, 3.0, true, &[("v_mean", Some([0.1, 0.3, 0.2][s]))])).collect();
+        let truth_rows =
+            (0..3).map(|s| row(s, 3.0, true, &[("v_mean", Some([0.1, 0.3, 0.2][s]))])).collect();
         let truth = SensitivityData::new(vec!["v_mean".into()], truth_rows).unwrap();
         assert_eq!(oracle_choice(&truth, &speed).unwrap(), 1);
         assert_eq!(oracle_choice(&data, &speed), Err(AnalysisError::OracleContexts(4)));
@@ -107,7 +126,8 @@ mod tests {
     fn id_runs_one_trial_of_x_id_and_selects_at_the_identified_context() {
         let data = data();
         let speed = Requirements::preset("speed").unwrap();
-        let options = IdentificationOptions { min_successes: 1, ..IdentificationOptions::friction() };
+        let options =
+            IdentificationOptions { min_successes: 1, ..IdentificationOptions::friction() };
         let mut trials = Vec::new();
         // The unknown context behaves like context 1 of D_s.
         let choice = id_choice(&data, &options, &speed, |solution| {

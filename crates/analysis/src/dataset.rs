@@ -53,14 +53,18 @@ impl SensitivityData {
 
     /// D_s over features with the given directions (for features outside the
     /// catalog).
-    pub fn with_directions(features: Vec<(String, Direction)>, mut rows: Vec<Row>) -> Result<Self, AnalysisError> {
+    pub fn with_directions(
+        features: Vec<(String, Direction)>,
+        mut rows: Vec<Row>,
+    ) -> Result<Self, AnalysisError> {
         if features.is_empty() {
             return Err(AnalysisError::NoFeatures);
         }
         if rows.is_empty() {
             return Err(AnalysisError::EmptyDataset);
         }
-        let (feature_names, directions): (Vec<String>, Vec<Direction>) = features.into_iter().unzip();
+        let (feature_names, directions): (Vec<String>, Vec<Direction>) =
+            features.into_iter().unzip();
         for (i, name) in feature_names.iter().enumerate() {
             if feature_names[..i].contains(name) {
                 return Err(AnalysisError::DuplicateFeature(name.clone()));
@@ -72,9 +76,13 @@ impl SensitivityData {
         for (i, row) in rows.iter().enumerate() {
             check_row(row, &feature_names)?;
             if i > 0 && rows[i - 1].solution == row.solution && rows[i - 1].context == row.context {
-                return Err(AnalysisError::DuplicateRow { solution: row.solution, context: row.context });
+                return Err(AnalysisError::DuplicateRow {
+                    solution: row.solution,
+                    context: row.context,
+                });
             }
-            values.extend(feature_names.iter().map(|name| row.features.get(name).copied().flatten()));
+            values
+                .extend(feature_names.iter().map(|name| row.features.get(name).copied().flatten()));
         }
 
         let mut solutions: Vec<(usize, Range<usize>)> = Vec::new();
@@ -94,7 +102,15 @@ impl SensitivityData {
             by_context[c].push(i);
         }
 
-        Ok(SensitivityData { feature_names, directions, rows, values, solutions, contexts, by_context })
+        Ok(SensitivityData {
+            feature_names,
+            directions,
+            rows,
+            values,
+            solutions,
+            contexts,
+            by_context,
+        })
     }
 
     pub fn feature_names(&self) -> &[String] {
@@ -156,7 +172,10 @@ impl SensitivityData {
 
 fn check_row(row: &Row, feature_names: &[String]) -> Result<(), AnalysisError> {
     if !row.context.value().is_finite() {
-        return Err(AnalysisError::NonFiniteContext { solution: row.solution, value: row.context.value() });
+        return Err(AnalysisError::NonFiniteContext {
+            solution: row.solution,
+            value: row.context.value(),
+        });
     }
     for (name, value) in &row.features {
         if !feature_names.contains(name) {
@@ -184,7 +203,12 @@ pub(crate) mod tests {
     use super::*;
 
     /// A row with the given named feature values.
-    pub(crate) fn row(solution: usize, context: f64, success: bool, features: &[(&str, Option<f64>)]) -> Row {
+    pub(crate) fn row(
+        solution: usize,
+        context: f64,
+        success: bool,
+        features: &[(&str, Option<f64>)],
+    ) -> Row {
         let features = features.iter().map(|(name, v)| (name.to_string(), *v)).collect();
         Row { solution, context: ContextKey::new(context), success, features }
     }
@@ -203,39 +227,57 @@ pub(crate) mod tests {
         let data = SensitivityData::new(names(&["v_mean", "tau_mean"]), rows).unwrap();
         assert_eq!(data.contexts(), [ContextKey::new(0.1), ContextKey::new(0.5)]);
         assert_eq!(data.solutions().collect::<Vec<_>>(), [(3, 0..2), (7, 2..3)]);
-        assert_eq!(data.rows()[0].context, ContextKey::new(0.1), "sorted by context within a solution");
+        assert_eq!(
+            data.rows()[0].context,
+            ContextKey::new(0.1),
+            "sorted by context within a solution"
+        );
         assert_eq!(data.value(0, 0), None, "a missing key is undefined");
         assert_eq!(data.value(0, 1), Some(2.0));
         assert_eq!(data.value(1, 0), Some(-0.4));
         assert_eq!(data.rows_at(ContextKey::new(0.5)).unwrap(), [1, 2]);
         assert_eq!(data.rows_of(7).unwrap(), 2..3);
         assert_eq!(data.direction(0), Direction::Maximize);
-        assert_eq!(data.rows_at(ContextKey::new(0.3)), Err(AnalysisError::UnknownContext(ContextKey::new(0.3))));
+        assert_eq!(
+            data.rows_at(ContextKey::new(0.3)),
+            Err(AnalysisError::UnknownContext(ContextKey::new(0.3)))
+        );
         assert_eq!(data.rows_of(4), Err(AnalysisError::UnknownSolution(4)));
     }
 
     #[test]
     fn invalid_datasets_are_rejected_with_the_culprit() {
         let ok = || vec![row(0, 0.0, true, &[("v_mean", Some(0.1))])];
-        let err = |features: &[&str], rows| SensitivityData::new(names(features), rows).unwrap_err();
+        let err =
+            |features: &[&str], rows| SensitivityData::new(names(features), rows).unwrap_err();
         assert_eq!(err(&["v_mean"], vec![]), AnalysisError::EmptyDataset);
         assert_eq!(err(&[], ok()), AnalysisError::NoFeatures);
-        assert_eq!(err(&["v_mean", "v_mean"], ok()), AnalysisError::DuplicateFeature("v_mean".into()));
+        assert_eq!(
+            err(&["v_mean", "v_mean"], ok()),
+            AnalysisError::DuplicateFeature("v_mean".into())
+        );
         assert_eq!(err(&["b1"], ok()), AnalysisError::UnknownDirection("b1".into()));
         let unknown = err(&["tau_mean"], ok());
-        assert!(unknown.to_string().contains("'v_mean'") && unknown.to_string().contains("[tau_mean]"), "{unknown}");
+        assert!(
+            unknown.to_string().contains("'v_mean'") && unknown.to_string().contains("[tau_mean]"),
+            "{unknown}"
+        );
         let nan = err(&["v_mean"], vec![row(0, 0.0, true, &[("v_mean", Some(f64::NAN))])]);
         assert!(matches!(nan, AnalysisError::NonFiniteValue { .. }), "{nan}");
         let inf = err(&["v_mean"], vec![row(0, f64::INFINITY, true, &[])]);
         assert!(matches!(inf, AnalysisError::NonFiniteContext { .. }), "{inf}");
         let twice = err(&["v_mean"], vec![row(2, 0.0, true, &[]), row(2, -0.0, false, &[])]);
-        assert_eq!(twice, AnalysisError::DuplicateRow { solution: 2, context: ContextKey::new(0.0) });
+        assert_eq!(
+            twice,
+            AnalysisError::DuplicateRow { solution: 2, context: ContextKey::new(0.0) }
+        );
     }
 
     #[test]
     fn custom_features_carry_their_direction() {
         let rows = vec![row(0, 0.0, true, &[("b1", Some(1.0))])];
-        let data = SensitivityData::with_directions(vec![("b1".into(), Direction::Minimize)], rows).unwrap();
+        let data = SensitivityData::with_directions(vec![("b1".into(), Direction::Minimize)], rows)
+            .unwrap();
         assert_eq!(data.direction(data.feature_index("b1").unwrap()), Direction::Minimize);
     }
 }

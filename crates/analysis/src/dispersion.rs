@@ -73,7 +73,11 @@ impl Moments {
 /// O(rows × features): each solution's rows are contiguous in `data`.
 /// Undefined values (`None`) are skipped; a feature's term uses the
 /// contexts where the solution walked and the feature is defined.
-pub fn solution_scores(data: &SensitivityData, norm: &Normalization, mode: IdentificationMode) -> Vec<SolutionScore> {
+pub fn solution_scores(
+    data: &SensitivityData,
+    norm: &Normalization,
+    mode: IdentificationMode,
+) -> Vec<SolutionScore> {
     let features = data.feature_names().len();
     data.solutions()
         .map(|(solution, rows)| {

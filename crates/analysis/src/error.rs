@@ -12,7 +12,9 @@ pub enum AnalysisError {
     EmptyDataset,
     #[error("the sensitivity dataset D_s has no features; give at least one feature name")]
     NoFeatures,
-    #[error("feature '{0}' is listed twice in the sensitivity dataset; each feature name must be unique")]
+    #[error(
+        "feature '{0}' is listed twice in the sensitivity dataset; each feature name must be unique"
+    )]
     DuplicateFeature(String),
     #[error(
         "feature '{0}' is not in the feature catalog, so its direction is unknown; \
@@ -29,23 +31,33 @@ pub enum AnalysisError {
     NonFiniteValue { solution: usize, context: ContextKey, feature: String, value: f64 },
     #[error("row of solution {solution} has context {value}; contexts must be finite")]
     NonFiniteContext { solution: usize, value: f64 },
-    #[error("solution {solution} appears twice at context {context}; D_s holds one trial per (solution, context)")]
+    #[error(
+        "solution {solution} appears twice at context {context}; D_s holds one trial per (solution, context)"
+    )]
     DuplicateRow { solution: usize, context: ContextKey },
-    #[error("requirement feature '{feature}' is not in the sensitivity dataset; allowed: [{allowed}]")]
+    #[error(
+        "requirement feature '{feature}' is not in the sensitivity dataset; allowed: [{allowed}]"
+    )]
     UnknownFeature { feature: String, allowed: String },
-    #[error("requirements have {hierarchy} hierarchy features but {weights} weights; give one weight per feature")]
+    #[error(
+        "requirements have {hierarchy} hierarchy features but {weights} weights; give one weight per feature"
+    )]
     RequirementsLength { hierarchy: usize, weights: usize },
     #[error("requirements have an empty hierarchy; give at least one feature")]
     EmptyRequirements,
     #[error("requirement weight {weight} for '{feature}' is outside (0, 1]")]
     Weight { feature: String, weight: f64 },
-    #[error("requirement feature '{0}' appears twice in the hierarchy; each feature may be filtered once")]
+    #[error(
+        "requirement feature '{0}' appears twice in the hierarchy; each feature may be filtered once"
+    )]
     DuplicateRequirement(String),
     #[error("unknown requirements preset '{name}'; allowed: {allowed}")]
     UnknownPreset { name: String, allowed: String },
     #[error("dispersion ratio cut-off c_d = {0} is outside [0, 1]")]
     DispersionRatio(f64),
-    #[error("no solution of D_s walked without falling in any context; there is no identification solution")]
+    #[error(
+        "no solution of D_s walked without falling in any context; there is no identification solution"
+    )]
     NoSuccessfulSolution,
     #[error("context {0} is not one of the contexts Θ_s of the sensitivity dataset")]
     UnknownContext(ContextKey),

@@ -25,12 +25,20 @@ pub struct IdentificationOptions {
 impl IdentificationOptions {
     /// The thesis's cut-offs for the friction study: c_s = 5, c_d = 0.8.
     pub fn friction() -> Self {
-        IdentificationOptions { min_successes: 5, dispersion_ratio: 0.8, mode: IdentificationMode::Thesis }
+        IdentificationOptions {
+            min_successes: 5,
+            dispersion_ratio: 0.8,
+            mode: IdentificationMode::Thesis,
+        }
     }
 
     /// The thesis's cut-offs for the slope study: c_s = 10, c_d = 0.7.
     pub fn slope() -> Self {
-        IdentificationOptions { min_successes: 10, dispersion_ratio: 0.7, mode: IdentificationMode::Thesis }
+        IdentificationOptions {
+            min_successes: 10,
+            dispersion_ratio: 0.7,
+            mode: IdentificationMode::Thesis,
+        }
     }
 
     pub fn validate(&self) -> Result<(), AnalysisError> {
@@ -137,8 +145,11 @@ mod tests {
     }
 
     fn select(data: &SensitivityData, c_s: usize, c_d: f64) -> IdSolution {
-        let options =
-            IdentificationOptions { min_successes: c_s, dispersion_ratio: c_d, mode: IdentificationMode::Thesis };
+        let options = IdentificationOptions {
+            min_successes: c_s,
+            dispersion_ratio: c_d,
+            mode: IdentificationMode::Thesis,
+        };
         select_id_solution(data, &Normalization::of(data), &options).unwrap()
     }
 
@@ -199,12 +210,16 @@ mod tests {
         let options: IdentificationOptions =
             serde_json::from_str(r#"{"min_successes": 10, "dispersion_ratio": 0.7}"#).unwrap();
         assert_eq!(options, IdentificationOptions::slope());
-        let normalized: IdentificationOptions =
-            serde_json::from_str(r#"{"min_successes": 5, "dispersion_ratio": 0.8, "mode": "normalized"}"#).unwrap();
+        let normalized: IdentificationOptions = serde_json::from_str(
+            r#"{"min_successes": 5, "dispersion_ratio": 0.8, "mode": "normalized"}"#,
+        )
+        .unwrap();
         assert_eq!(normalized.mode, IdentificationMode::Normalized);
         assert!(
-            serde_json::from_str::<IdentificationOptions>(r#"{"min_successes": 5, "dispersion_ratio": 0.8, "c_x": 1}"#)
-                .is_err()
+            serde_json::from_str::<IdentificationOptions>(
+                r#"{"min_successes": 5, "dispersion_ratio": 0.8, "c_x": 1}"#
+            )
+            .is_err()
         );
     }
 }

@@ -59,7 +59,8 @@ pub fn identify_context(
 
     let same_outcome = id.rows.clone().filter(|&r| data.rows()[r].success == observation.success);
     let outcome_matched = same_outcome.clone().next().is_some();
-    let candidates: Vec<usize> = if outcome_matched { same_outcome.collect() } else { id.rows.clone().collect() };
+    let candidates: Vec<usize> =
+        if outcome_matched { same_outcome.collect() } else { id.rows.clone().collect() };
 
     let distance = |r: usize| {
         observed
@@ -111,7 +112,8 @@ mod tests {
     fn identify(observation: &Observation) -> Result<IdentifiedContext, AnalysisError> {
         let data = data();
         let norm = Normalization::of(&data);
-        let options = IdentificationOptions { min_successes: 1, ..IdentificationOptions::friction() };
+        let options =
+            IdentificationOptions { min_successes: 1, ..IdentificationOptions::friction() };
         let id = select_id_solution(&data, &norm, &options).unwrap();
         identify_context(&data, &norm, &id, observation)
     }
@@ -129,13 +131,22 @@ mod tests {
     fn a_fall_is_compared_with_the_contexts_where_x_id_fell() {
         // (0.9, 1.0) matches the fallen context 3 exactly; a success would
         // never be matched to it.
-        assert_eq!(identify(&observe(false, Some(0.9), Some(100.0))).unwrap().context, ContextKey::new(3.0));
-        assert_eq!(identify(&observe(true, Some(0.9), Some(100.0))).unwrap().context, ContextKey::new(2.0));
+        assert_eq!(
+            identify(&observe(false, Some(0.9), Some(100.0))).unwrap().context,
+            ContextKey::new(3.0)
+        );
+        assert_eq!(
+            identify(&observe(true, Some(0.9), Some(100.0))).unwrap().context,
+            ContextKey::new(2.0)
+        );
     }
 
     #[test]
     fn a_fall_where_x_id_never_fell_compares_all_rows() {
-        let rows = vec![row(0, 0.0, true, &[("v_mean", Some(0.0))]), row(0, 1.0, true, &[("v_mean", Some(1.0))])];
+        let rows = vec![
+            row(0, 0.0, true, &[("v_mean", Some(0.0))]),
+            row(0, 1.0, true, &[("v_mean", Some(1.0))]),
+        ];
         let data = SensitivityData::new(vec!["v_mean".into()], rows).unwrap();
         let norm = Normalization::of(&data);
         let id = select_id_solution(&data, &norm, &IdentificationOptions::friction()).unwrap();
@@ -147,9 +158,15 @@ mod tests {
     fn missing_values_cost_the_whole_range_and_unobserved_features_are_skipped() {
         // Only tau_mean observed (1.0 normalized): c4 (tau 100, v_mean None)
         // is at distance 0 since v_mean is not compared at all.
-        assert_eq!(identify(&observe(true, None, Some(100.0))).unwrap().context, ContextKey::new(4.0));
+        assert_eq!(
+            identify(&observe(true, None, Some(100.0))).unwrap().context,
+            ContextKey::new(4.0)
+        );
         // v_mean observed too: c4 pays 1 for its missing v_mean, c2 wins.
-        assert_eq!(identify(&observe(true, Some(0.5), Some(100.0))).unwrap().context, ContextKey::new(2.0));
+        assert_eq!(
+            identify(&observe(true, Some(0.5), Some(100.0))).unwrap().context,
+            ContextKey::new(2.0)
+        );
         let none = identify(&observe(true, None, None)).unwrap_err();
         assert_eq!(none, AnalysisError::NoObservedFeatures { allowed: "v_mean, tau_mean".into() });
     }
@@ -158,6 +175,9 @@ mod tests {
     fn ties_go_to_the_smaller_context() {
         // v_mean 0.25 is equally far from c0 (0.0) and c1 (0.5) on v_mean;
         // tau_mean 25 is equally far from c0 (50) and c1 (0).
-        assert_eq!(identify(&observe(true, Some(0.25), Some(25.0))).unwrap().context, ContextKey::new(0.0));
+        assert_eq!(
+            identify(&observe(true, Some(0.25), Some(25.0))).unwrap().context,
+            ContextKey::new(0.0)
+        );
     }
 }

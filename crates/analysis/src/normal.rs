@@ -51,7 +51,10 @@ mod tests {
         ];
         for (z, expected) in cases {
             let got = normal_sf(z);
-            assert!((got - expected).abs() <= 1e-12 * expected.max(1e-3), "sf({z}) = {got}, expected {expected}");
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected.max(1e-3),
+                "sf({z}) = {got}, expected {expected}"
+            );
         }
     }
 }

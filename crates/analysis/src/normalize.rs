@@ -59,7 +59,10 @@ mod tests {
         let norm = Normalization::of(&data);
         assert_eq!(norm.range(0), Some((-0.3, 0.5)), "the fall's value widens the range");
         assert!((norm.normalize(0, 0.1).unwrap() - 0.5).abs() < 1e-12);
-        assert!((norm.normalize(0, 0.9).unwrap() - 1.5).abs() < 1e-12, "outside D_s maps outside [0, 1]");
+        assert!(
+            (norm.normalize(0, 0.9).unwrap() - 1.5).abs() < 1e-12,
+            "outside D_s maps outside [0, 1]"
+        );
         assert_eq!(norm.normalize(1, 7.0), Some(0.0), "a constant feature maps to 0");
         assert_eq!(norm.normalize(2, 1.0), None, "a feature D_s never defines has no scale");
     }

@@ -30,7 +30,11 @@ pub struct RequirementsFile {
 /// The thesis's presets: (name, hierarchy, weights).
 const PRESETS: [(&str, &[&str], &[f64]); 3] = [
     ("speed", &["v_mean"], &[1.0]),
-    ("balanced-friction", &["tau_total", "v_mean", "fr_global", "traj_error_mean"], &[0.7, 0.7, 0.5, 0.5]),
+    (
+        "balanced-friction",
+        &["tau_total", "v_mean", "fr_global", "traj_error_mean"],
+        &[0.7, 0.7, 0.5, 0.5],
+    ),
     ("balanced-slope", &["tau_mean", "v_mean", "traj_mse", "cop_distance"], &[0.8, 0.7, 0.5, 0.5]),
 ];
 
@@ -39,7 +43,10 @@ impl Requirements {
     /// least one feature, each feature once, weights in (0, 1].
     pub fn new(hierarchy: Vec<String>, weights: Vec<f64>) -> Result<Self, AnalysisError> {
         if hierarchy.len() != weights.len() {
-            return Err(AnalysisError::RequirementsLength { hierarchy: hierarchy.len(), weights: weights.len() });
+            return Err(AnalysisError::RequirementsLength {
+                hierarchy: hierarchy.len(),
+                weights: weights.len(),
+            });
         }
         if hierarchy.is_empty() {
             return Err(AnalysisError::EmptyRequirements);
@@ -60,9 +67,13 @@ impl Requirements {
 
     /// A preset by name: `speed`, `balanced-friction` or `balanced-slope`.
     pub fn preset(name: &str) -> Result<Self, AnalysisError> {
-        let (_, hierarchy, weights) = PRESETS.iter().find(|(n, _, _)| *n == name).ok_or_else(|| {
-            AnalysisError::UnknownPreset { name: name.to_string(), allowed: Self::preset_names().join(", ") }
-        })?;
+        let (_, hierarchy, weights) =
+            PRESETS.iter().find(|(n, _, _)| *n == name).ok_or_else(|| {
+                AnalysisError::UnknownPreset {
+                    name: name.to_string(),
+                    allowed: Self::preset_names().join(", "),
+                }
+            })?;
         Self::new(hierarchy.iter().map(|f| f.to_string()).collect(), weights.to_vec())
     }
 
@@ -71,7 +82,10 @@ impl Requirements {
     }
 
     /// Requirements from a file's contents, validated against D_s.
-    pub fn from_file(file: RequirementsFile, data: &SensitivityData) -> Result<Self, AnalysisError> {
+    pub fn from_file(
+        file: RequirementsFile,
+        data: &SensitivityData,
+    ) -> Result<Self, AnalysisError> {
         let requirements = Self::new(file.hierarchy, file.weights)?;
         requirements.feature_indices(data)?;
         Ok(requirements)
@@ -124,7 +138,8 @@ mod tests {
         assert_eq!(stages("balanced-slope")[2], ("traj_mse".to_string(), 0.5));
         let unknown = Requirements::preset("fast").unwrap_err().to_string();
         assert!(
-            unknown.contains("'fast'") && unknown.contains("speed, balanced-friction, balanced-slope"),
+            unknown.contains("'fast'")
+                && unknown.contains("speed, balanced-friction, balanced-slope"),
             "{unknown}"
         );
     }
@@ -133,21 +148,30 @@ mod tests {
     fn preset_features_are_in_the_catalog() {
         for name in Requirements::preset_names() {
             for stage in Requirements::preset(name).unwrap().stages() {
-                assert!(features::feature_info(&stage.feature).is_some(), "{name}: {}", stage.feature);
+                assert!(
+                    features::feature_info(&stage.feature).is_some(),
+                    "{name}: {}",
+                    stage.feature
+                );
             }
         }
     }
 
     #[test]
     fn a_file_is_validated_against_the_dataset() {
-        let ok =
-            Requirements::from_file(file(r#"{"hierarchy": ["tau_mean", "v_mean"], "weights": [0.8, 1.0]}"#), &data());
+        let ok = Requirements::from_file(
+            file(r#"{"hierarchy": ["tau_mean", "v_mean"], "weights": [0.8, 1.0]}"#),
+            &data(),
+        );
         assert_eq!(ok.unwrap().stages()[1], Requirement { feature: "v_mean".into(), weight: 1.0 });
         let err = |json| Requirements::from_file(file(json), &data()).unwrap_err();
         let missing = err(r#"{"hierarchy": ["traj_mse"], "weights": [0.5]}"#);
         assert_eq!(
             missing,
-            AnalysisError::UnknownFeature { feature: "traj_mse".into(), allowed: "v_mean, tau_mean".into() }
+            AnalysisError::UnknownFeature {
+                feature: "traj_mse".into(),
+                allowed: "v_mean, tau_mean".into()
+            }
         );
         assert_eq!(
             err(r#"{"hierarchy": ["v_mean"], "weights": [0.5, 0.5]}"#),
@@ -166,6 +190,11 @@ mod tests {
             err(r#"{"hierarchy": ["v_mean", "v_mean"], "weights": [1, 1]}"#),
             AnalysisError::DuplicateRequirement("v_mean".into())
         );
-        assert!(serde_json::from_str::<RequirementsFile>(r#"{"hierarchy": [], "weights": [], "order": 1}"#).is_err());
+        assert!(
+            serde_json::from_str::<RequirementsFile>(
+                r#"{"hierarchy": [], "weights": [], "order": 1}"#
+            )
+            .is_err()
+        );
     }
 }

@@ -88,7 +88,8 @@ pub fn select_solution(
     if candidates.is_empty() {
         return Err(AnalysisError::NoCandidates);
     }
-    let mut list: Vec<usize> = candidates.iter().copied().filter(|&r| data.rows()[r].success).collect();
+    let mut list: Vec<usize> =
+        candidates.iter().copied().filter(|&r| data.rows()[r].success).collect();
     let among_falls = list.is_empty();
     if among_falls {
         list = candidates.to_vec();
@@ -97,7 +98,10 @@ pub fn select_solution(
     let mut stages = Vec::with_capacity(features.len());
     for (requirement, &f) in requirements.stages().iter().zip(&features) {
         let direction = data.direction(f);
-        let best = list.iter().filter_map(|&r| data.value(r, f)).min_by(|a, b| better(Some(*a), Some(*b), direction));
+        let best = list
+            .iter()
+            .filter_map(|&r| data.value(r, f))
+            .min_by(|a, b| better(Some(*a), Some(*b), direction));
         let threshold = best.map(|best| threshold(best, requirement.weight, direction));
         if let Some(bound) = threshold {
             // The best row passes its own bound, so the list never empties.
@@ -153,14 +157,18 @@ mod tests {
         let rows = EXAMPLE
             .iter()
             .enumerate()
-            .map(|(i, b)| row(i + 1, 0.0, true, &[("b1", Some(b[0])), ("b2", Some(b[1])), ("b3", Some(b[2]))]))
+            .map(|(i, b)| {
+                row(i + 1, 0.0, true, &[("b1", Some(b[0])), ("b2", Some(b[1])), ("b3", Some(b[2]))])
+            })
             .collect();
-        let features = vec![("b1".into(), Maximize), ("b2".into(), Maximize), ("b3".into(), Minimize)];
+        let features =
+            vec![("b1".into(), Maximize), ("b2".into(), Maximize), ("b3".into(), Minimize)];
         SensitivityData::with_directions(features, rows).unwrap()
     }
 
     fn requirements(hierarchy: &[&str], weights: &[f64]) -> Requirements {
-        Requirements::new(hierarchy.iter().map(|s| s.to_string()).collect(), weights.to_vec()).unwrap()
+        Requirements::new(hierarchy.iter().map(|s| s.to_string()).collect(), weights.to_vec())
+            .unwrap()
     }
 
     /// A deliberately naive re-reading of Alg. 8 over EXAMPLE, to show that
@@ -205,8 +213,12 @@ mod tests {
     #[test]
     fn worked_example_selects_x3() {
         let data = example_data();
-        let selection =
-            select_solution(&data, &[0, 1, 2, 3, 4, 5], &requirements(&["b2", "b1", "b3"], &[0.5, 0.3, 0.6])).unwrap();
+        let selection = select_solution(
+            &data,
+            &[0, 1, 2, 3, 4, 5],
+            &requirements(&["b2", "b1", "b3"], &[0.5, 0.3, 0.6]),
+        )
+        .unwrap();
         assert_eq!(selection.solution, 3);
         let kept: Vec<_> = selection.stages.iter().map(|s| s.kept).collect();
         assert_eq!(kept, [5, 4, 3]);
@@ -243,7 +255,9 @@ mod tests {
         let rows = values
             .iter()
             .enumerate()
-            .map(|(i, &(ok, v))| row(i, 0.0, ok, &[("v_mean", v), ("tau_mean", Some(1.0 + i as f64))]))
+            .map(|(i, &(ok, v))| {
+                row(i, 0.0, ok, &[("v_mean", v), ("tau_mean", Some(1.0 + i as f64))])
+            })
             .collect();
         SensitivityData::new(vec!["v_mean".into(), "tau_mean".into()], rows).unwrap()
     }
@@ -263,7 +277,9 @@ mod tests {
     fn negative_best_keeps_rows_on_the_worse_side() {
         // v_mean all negative: the thesis's w·max = −0.05 would drop every row.
         let data = speed_rows(&[(true, Some(-0.1)), (true, Some(-0.15)), (true, Some(-0.3))]);
-        let s = select_solution(&data, &[0, 1, 2], &requirements(&["v_mean", "tau_mean"], &[0.5, 0.5])).unwrap();
+        let s =
+            select_solution(&data, &[0, 1, 2], &requirements(&["v_mean", "tau_mean"], &[0.5, 0.5]))
+                .unwrap();
         assert_eq!(s.stages[0].threshold, Some(-0.2));
         assert_eq!(s.stages[0].kept, 2);
         assert_eq!(s.solution, 0);
@@ -275,13 +291,17 @@ mod tests {
     #[test]
     fn undefined_values_fail_a_stage_and_a_stage_no_row_defines_is_skipped() {
         let data = speed_rows(&[(true, Some(0.2)), (true, None), (true, Some(0.1))]);
-        let s = select_solution(&data, &[0, 1, 2], &requirements(&["tau_mean", "v_mean"], &[0.1, 0.1])).unwrap();
+        let s =
+            select_solution(&data, &[0, 1, 2], &requirements(&["tau_mean", "v_mean"], &[0.1, 0.1]))
+                .unwrap();
         // tau_mean keeps all (1, 2, 3 ≤ 10); v_mean drops row 1 (undefined).
         assert_eq!(s.stages.iter().map(|s| s.kept).collect::<Vec<_>>(), [3, 2]);
         assert_eq!(s.solution, 0, "best tau_mean among the rows that define v_mean");
 
         let none = speed_rows(&[(true, None), (true, None)]);
-        let s = select_solution(&none, &[0, 1], &requirements(&["v_mean", "tau_mean"], &[0.9, 1.0])).unwrap();
+        let s =
+            select_solution(&none, &[0, 1], &requirements(&["v_mean", "tau_mean"], &[0.9, 1.0]))
+                .unwrap();
         assert!(s.stages[0].skipped && s.stages[0].threshold.is_none() && s.stages[0].kept == 2);
         assert_eq!(s.solution, 0, "ranked on h_p[1] when no row defines h_p[0]");
     }
@@ -296,10 +316,15 @@ mod tests {
         let data = SensitivityData::new(vec!["v_mean".into(), "tau_mean".into()], rows).unwrap();
         let all: Vec<usize> = (0..3).collect();
         assert_eq!(
-            select_solution(&data, &all, &requirements(&["v_mean", "tau_mean"], &[1.0, 0.1])).unwrap().solution,
+            select_solution(&data, &all, &requirements(&["v_mean", "tau_mean"], &[1.0, 0.1]))
+                .unwrap()
+                .solution,
             2
         );
-        assert_eq!(select_solution(&data, &all, &requirements(&["v_mean"], &[1.0])).unwrap().solution, 2);
+        assert_eq!(
+            select_solution(&data, &all, &requirements(&["v_mean"], &[1.0])).unwrap().solution,
+            2
+        );
     }
 
     #[test]
@@ -309,7 +334,9 @@ mod tests {
             select_solution(&data, &[], &Requirements::preset("speed").unwrap()),
             Err(AnalysisError::NoCandidates)
         );
-        let missing = select_solution(&data, &[0], &Requirements::preset("balanced-slope").unwrap()).unwrap_err();
+        let missing =
+            select_solution(&data, &[0], &Requirements::preset("balanced-slope").unwrap())
+                .unwrap_err();
         assert!(
             matches!(missing, AnalysisError::UnknownFeature { ref feature, .. } if feature == "traj_mse"),
             "{missing}"

@@ -46,7 +46,8 @@ mod tests {
 
     #[test]
     fn rates_and_means_over_all_and_successful_trials() {
-        let s = summarize([(true, Some(0.4)), (false, Some(-0.5)), (true, Some(0.2)), (true, None)]);
+        let s =
+            summarize([(true, Some(0.4)), (false, Some(-0.5)), (true, Some(0.2)), (true, None)]);
         assert_eq!((s.trials, s.successes), (4, 3));
         assert_eq!(s.success_rate, Some(0.75));
         assert!((s.mean_all.unwrap() - 0.1 / 3.0).abs() < 1e-12);

@@ -117,7 +117,16 @@ pub fn wilcoxon_differences(d: &[f64]) -> Result<WilcoxonResult, WilcoxonError> 
             (2.0 * normal_sf(z.abs()), Some(z))
         }
     };
-    Ok(WilcoxonResult { n: d.len(), zeros, w_plus, w_minus, statistic: w_plus.min(w_minus), p_value, z, method })
+    Ok(WilcoxonResult {
+        n: d.len(),
+        zeros,
+        w_plus,
+        w_minus,
+        statistic: w_plus.min(w_minus),
+        p_value,
+        z,
+        method,
+    })
 }
 
 /// Mid-ranks of |d| over nonzero differences, kept doubled so that they are
@@ -139,7 +148,8 @@ impl SignedRanks {
         while start < order.len() {
             // Exactly equal magnitudes are ties, as in scipy's rankdata.
             let magnitude = nonzero[order[start]].abs();
-            let end = start + order[start..].iter().take_while(|&&i| nonzero[i].abs() == magnitude).count();
+            let end = start
+                + order[start..].iter().take_while(|&&i| nonzero[i].abs() == magnitude).count();
             // Positions start..end hold ranks start+1..=end; doubled mean = start+1+end.
             let rank = (start + 1 + end) as u64;
             for &i in &order[start..end] {

@@ -4,8 +4,8 @@
 use std::time::Instant;
 
 use analysis::{
-    ContextKey, IdentificationMode, IdentificationOptions, Normalization, Observation, Requirements, Row,
-    SensitivityData, identify_context, select_at_context, select_id_solution,
+    ContextKey, IdentificationMode, IdentificationOptions, Normalization, Observation,
+    Requirements, Row, SensitivityData, identify_context, select_at_context, select_id_solution,
 };
 use features::catalog;
 use rand::{Rng, SeedableRng};
@@ -28,11 +28,17 @@ fn synthetic() -> SensitivityData {
                 .iter()
                 .enumerate()
                 .map(|(k, f)| {
-                    let value = (k + 1) as f64 * (1.0 + rate * friction) + rng.gen_range(-0.01..0.01);
+                    let value =
+                        (k + 1) as f64 * (1.0 + rate * friction) + rng.gen_range(-0.01..0.01);
                     (f.name.to_string(), (k != 9 || c % 7 != 0).then_some(value))
                 })
                 .collect();
-            rows.push(Row { solution, context: ContextKey::new(friction), success: c >= limit, features });
+            rows.push(Row {
+                solution,
+                context: ContextKey::new(friction),
+                success: c >= limit,
+                features,
+            });
         }
     }
     SensitivityData::new(catalog().iter().map(|f| f.name.to_string()).collect(), rows).unwrap()

@@ -49,10 +49,27 @@ fn agrees_with_scipy() {
         assert_eq!(r.method, case.method, "{}: method", case.name);
         assert_eq!((r.w_plus, r.w_minus), (case.w_plus, case.w_minus), "{}: rank sums", case.name);
         assert_eq!(r.statistic, case.statistic, "{}: statistic", case.name);
-        assert!((r.p_value - case.p).abs() < 1e-6, "{}: p = {}, scipy {}", case.name, r.p_value, case.p);
+        assert!(
+            (r.p_value - case.p).abs() < 1e-6,
+            "{}: p = {}, scipy {}",
+            case.name,
+            r.p_value,
+            case.p
+        );
         // Closer than the required 1e-6: same formulas, same arithmetic.
-        assert!((r.p_value - case.p).abs() < 1e-12, "{}: p = {}, scipy {}", case.name, r.p_value, case.p);
-        assert_eq!(r.z.is_some(), r.method == Normal, "{}: z only for the normal approximation", case.name);
+        assert!(
+            (r.p_value - case.p).abs() < 1e-12,
+            "{}: p = {}, scipy {}",
+            case.name,
+            r.p_value,
+            case.p
+        );
+        assert_eq!(
+            r.z.is_some(),
+            r.method == Normal,
+            "{}: z only for the normal approximation",
+            case.name
+        );
     }
 }
 

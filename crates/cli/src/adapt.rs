@@ -15,9 +15,9 @@ use lab::{Store, config::Contexts};
 use serde_json::json;
 
 use crate::CliError;
+use crate::common::store_error;
 use crate::common::{IdentificationArgs, Trials, lab_error, tuned_params, workers};
 use crate::error::usage;
-use crate::common::store_error;
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]
@@ -55,21 +55,39 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(lab_error)?;
     check_variable(&dataset, &name, &args.context, "--context")?;
-    let requirements = adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(lab_error)?;
+    let requirements =
+        adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(lab_error)?;
     let options = args.identification.options(&dataset.variable)?;
     let trials = Trials::of(&store)?;
     let evaluator: Box<dyn Evaluator> = if args.manual {
         // Prompts go to stderr, so that stdout holds the report (or JSON) alone.
-        Box::new(ManualTrial::for_setup(&trials.setup, std::io::BufReader::new(std::io::stdin()), std::io::stderr()))
+        Box::new(ManualTrial::for_setup(
+            &trials.setup,
+            std::io::BufReader::new(std::io::stdin()),
+            std::io::stderr(),
+        ))
     } else {
         let context = features::Context::from([(name.clone(), unknown)]);
         trials.evaluator(&[context], &format!("--context {}", args.context), workers)?
     };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
-    let result =
-        online::adapt(&mut store, &dataset, unknown, &options, &requirements, args.naive, evaluator.as_ref(), &mut progress)
-            .map_err(lab_error)?;
-    let report = Report { store: &store, dataset: &dataset, result: &result, duration: trials.setup.trial.duration };
+    let result = online::adapt(
+        &mut store,
+        &dataset,
+        unknown,
+        &options,
+        &requirements,
+        args.naive,
+        evaluator.as_ref(),
+        &mut progress,
+    )
+    .map_err(lab_error)?;
+    let report = Report {
+        store: &store,
+        dataset: &dataset,
+        result: &result,
+        duration: trials.setup.trial.duration,
+    };
     if args.json {
         println!("{}", report.json(&requirements, &options)?);
     } else {
@@ -79,7 +97,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
 }
 
 /// The context variable given must be the one D_s varies.
-pub(crate) fn check_variable(dataset: &Dataset, name: &str, given: &str, flag: &str) -> Result<(), CliError> {
+pub(crate) fn check_variable(
+    dataset: &Dataset,
+    name: &str,
+    given: &str,
+    flag: &str,
+) -> Result<(), CliError> {
     if name != dataset.variable {
         return Err(usage(format!(
             "{flag} {given}: the sensitivity dataset D_s varies `{}`; give {flag} {}=VALUE",
@@ -128,7 +151,11 @@ impl Report<'_> {
         unique
     }
 
-    fn text(&self, requirements: &adaptation::NamedRequirements, options: &lab::analysis::IdentificationOptions) -> Result<String, CliError> {
+    fn text(
+        &self,
+        requirements: &adaptation::NamedRequirements,
+        options: &lab::analysis::IdentificationOptions,
+    ) -> Result<String, CliError> {
         let r = self.result;
         let data = &self.dataset.data;
         let unknown = self.label(r.unknown);
@@ -150,19 +177,29 @@ impl Report<'_> {
             id.dispersion,
             100.0 * id.ratio,
             if id.fallback {
-                format!("; no solution had ≥ c_s = {} successes and ratio ≥ c_d = {}, so the most dispersed of the most successful", options.min_successes, options.dispersion_ratio)
+                format!(
+                    "; no solution had ≥ c_s = {} successes and ratio ≥ c_d = {}, so the most dispersed of the most successful",
+                    options.min_successes, options.dispersion_ratio
+                )
             } else {
                 String::new()
             }
         );
-        out += &format!("   its trial at {unknown}: {} (b_new)\n", walk(&r.id_trial, self.duration));
+        out +=
+            &format!("   its trial at {unknown}: {} (b_new)\n", walk(&r.id_trial, self.duration));
         out += &format!(
             "2. identified context θ_id: {} (nearest of x_id's D_s rows to b_new: distance {:.4} in normalized features{})\n",
             self.label(r.identified.context.value()),
             r.identified.distance,
             if r.identified.outcome_matched { "" } else { "; no row had the same outcome" }
         );
-        let describe = |params: Vec<(String, f64)>| params.iter().map(|(id, v)| format!("{id} = {}", rounded(*v, 4))).collect::<Vec<_>>().join(", ");
+        let describe = |params: Vec<(String, f64)>| {
+            params
+                .iter()
+                .map(|(id, v)| format!("{id} = {}", rounded(*v, 4)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         out += &format!(
             "3. chosen solution x* = solution {} (front {}), requirements {} ({}){}:\n   {}\n",
             r.selection.solution,
@@ -172,7 +209,8 @@ impl Report<'_> {
             if r.selection.among_falls { ", chosen among falls: none walked at θ_id" } else { "" },
             describe(self.params(r.selection.solution)?)
         );
-        out += &format!("4. its trial at {unknown}: {} (b*)\n", walk(&r.final_trial, self.duration));
+        out +=
+            &format!("4. its trial at {unknown}: {} (b*)\n", walk(&r.final_trial, self.duration));
         if let Some((naive, trial)) = &r.naive {
             out += &format!(
                 "naive choice (no identification; Alg. 8 over all of D_s): solution {}: {}\n   its trial at {unknown}: {}\n",
@@ -187,7 +225,13 @@ impl Report<'_> {
             if r.naive.is_some() { " and the naive choice" } else { "" }
         );
         let theta = self.label(r.identified.context.value());
-        let mut header = vec!["feature".to_owned(), format!("x_id at {unknown} (b_new)"), format!("x_id in D_s at {theta}"), format!("x* in D_s at {theta}"), format!("x* at {unknown} (b*)")];
+        let mut header = vec![
+            "feature".to_owned(),
+            format!("x_id at {unknown} (b_new)"),
+            format!("x_id in D_s at {theta}"),
+            format!("x* in D_s at {theta}"),
+            format!("x* at {unknown} (b*)"),
+        ];
         if r.naive.is_some() {
             header.push(format!("naive at {unknown}"));
         }
@@ -196,7 +240,11 @@ impl Report<'_> {
             let f = data.feature_index(&feature).expect("filtered to D_s features");
             let unit = features::feature_info(&feature).map_or("", |i| i.unit);
             let mut row = vec![
-                Value::text(if unit.is_empty() || unit == "1" { feature.clone() } else { format!("{feature} ({unit})") }),
+                Value::text(if unit.is_empty() || unit == "1" {
+                    feature.clone()
+                } else {
+                    format!("{feature} ({unit})")
+                }),
                 Value::real(r.id_trial.penalized.get(&feature).copied().flatten(), 4),
                 Value::real(data.value(r.identified.row, f), 4),
                 Value::real(data.value(r.selection.row, f), 4),
@@ -211,14 +259,18 @@ impl Report<'_> {
         Ok(out)
     }
 
-    fn json(&self, requirements: &adaptation::NamedRequirements, options: &lab::analysis::IdentificationOptions) -> Result<String, CliError> {
+    fn json(
+        &self,
+        requirements: &adaptation::NamedRequirements,
+        options: &lab::analysis::IdentificationOptions,
+    ) -> Result<String, CliError> {
         let r = self.result;
         let variable = &self.dataset.variable;
-        let trial = |t: &StoredTrial| {
-            json!({ "success": t.success, "failure": t.failure, "fall_time": t.fall_time, "features": t.measured, "penalized": t.penalized })
-        };
+        let trial = |t: &StoredTrial| json!({ "success": t.success, "failure": t.failure, "fall_time": t.fall_time, "features": t.measured, "penalized": t.penalized });
         let params = |s: usize| -> Result<serde_json::Value, CliError> {
-            Ok(serde_json::Value::Object(self.params(s)?.into_iter().map(|(k, v)| (k, json!(v))).collect()))
+            Ok(serde_json::Value::Object(
+                self.params(s)?.into_iter().map(|(k, v)| (k, json!(v))).collect(),
+            ))
         };
         let stages: Vec<_> = r
             .selection
@@ -227,7 +279,9 @@ impl Report<'_> {
             .map(|s| json!({ "feature": s.feature, "threshold": s.threshold, "kept": s.kept, "skipped": s.skipped }))
             .collect();
         let naive = match &r.naive {
-            Some((s, t)) => json!({ "solution": s.solution, "params": params(s.solution)?, "trial": trial(t), "walked": t.success }),
+            Some((s, t)) => {
+                json!({ "solution": s.solution, "params": params(s.solution)?, "trial": trial(t), "walked": t.success })
+            }
             None => serde_json::Value::Null,
         };
         let report = json!({

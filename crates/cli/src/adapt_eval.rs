@@ -7,15 +7,18 @@ use std::path::PathBuf;
 
 use lab::Store;
 use lab::adaptation::evaluation::{self, EvalEnd, EvalPlan};
-use lab::progress::TrialsProgress;
 use lab::evaluate::Evaluator;
+use lab::progress::TrialsProgress;
 use lab::sensitivity::dataset::{self, Dataset};
 
 use crate::CliError;
 use crate::adapt::check_variable;
-use crate::common::{IdentificationArgs, Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save};
-use crate::error::usage;
 use crate::common::store_error;
+use crate::common::{
+    IdentificationArgs, Prepared, RunArgs, Trials, context_list, lab_error, min_speed,
+    print_and_save,
+};
+use crate::error::usage;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -45,7 +48,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    args.run.run(|| prepare(&args), |(mut store, dataset, plan), evaluator| finish(&args, &mut store, &dataset, &plan, evaluator))?;
+    args.run.run(
+        || prepare(&args),
+        |(mut store, dataset, plan), evaluator| {
+            finish(&args, &mut store, &dataset, &plan, evaluator)
+        },
+    )?;
     Ok(())
 }
 
@@ -53,7 +61,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
 fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError> {
     let unknown_contexts = context_list(&args.unknown, "--unknown")?;
     let reduced = match &args.reduced {
-        Some(text) => Some(lab::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?),
+        Some(text) => Some(
+            lab::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?,
+        ),
         None => None,
     };
     let min_speed = min_speed(Some(args.min_speed))?.expect("given");
@@ -81,10 +91,22 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError
         seed: trials.setup.seed,
     };
     let what = format!("--unknown {}", args.unknown);
-    Ok(Prepared { input: (store, dataset, plan), trials, contexts: unknown_contexts, what, workers: None })
+    Ok(Prepared {
+        input: (store, dataset, plan),
+        trials,
+        contexts: unknown_contexts,
+        what,
+        workers: None,
+    })
 }
 
-fn finish(args: &Args, store: &mut Store, dataset: &Dataset, plan: &EvalPlan, evaluator: &dyn Evaluator) -> Result<(), CliError> {
+fn finish(
+    args: &Args,
+    store: &mut Store,
+    dataset: &Dataset,
+    plan: &EvalPlan,
+    evaluator: &dyn Evaluator,
+) -> Result<(), CliError> {
     let options = &plan.options;
     eprintln!(
         "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
@@ -96,7 +118,8 @@ fn finish(args: &Args, store: &mut Store, dataset: &Dataset, plan: &EvalPlan, ev
         dataset.data.contexts().len()
     );
     let mut progress = TrialsProgress::terminal("adapt-eval");
-    let EvalEnd::Complete(result) = evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(lab_error)?
+    let EvalEnd::Complete(result) =
+        evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(lab_error)?
     else {
         return Err(CliError::Failed(anyhow::anyhow!("the evaluation stopped before its end")));
     };

@@ -44,7 +44,9 @@ pub fn workers(asked: Option<usize>) -> Result<usize, CliError> {
 /// A minimum speed given on the command line: a finite number.
 pub fn min_speed(value: Option<f64>) -> Result<Option<f64>, CliError> {
     match value {
-        Some(v) if !v.is_finite() => Err(usage(format!("--min-speed {v}: must be a finite number of m/s"))),
+        Some(v) if !v.is_finite() => {
+            Err(usage(format!("--min-speed {v}: must be a finite number of m/s")))
+        }
         other => Ok(other),
     }
 }
@@ -80,10 +82,17 @@ impl Trials {
     /// The evaluator of `workers` workers once `contexts` are checked (a
     /// context the backend refuses is reported as given in `what`, e.g.
     /// `--contexts slope=0:12:1`).
-    pub fn evaluator(&self, contexts: &[Context], what: &str, workers: usize) -> Result<Box<dyn Evaluator>, CliError> {
-        lab::backend::evaluator(&self.setup, contexts, workers, &self.logs).map_err(|error| match error {
-            BackendError::Context(message) => usage(format!("{what}: {message}")),
-            error => backend_error(&self.source, error),
+    pub fn evaluator(
+        &self,
+        contexts: &[Context],
+        what: &str,
+        workers: usize,
+    ) -> Result<Box<dyn Evaluator>, CliError> {
+        lab::backend::evaluator(&self.setup, contexts, workers, &self.logs).map_err(|error| {
+            match error {
+                BackendError::Context(message) => usage(format!("{what}: {message}")),
+                error => backend_error(&self.source, error),
+            }
         })
     }
 
@@ -152,7 +161,9 @@ pub fn print_and_save(tables: &[Table], store: &Path) -> Result<(), CliError> {
     let mut saved = Vec::new();
     for table in tables {
         println!("{}\n\n{}", table.title, table.markdown());
-        let path = table.save_next_to(store).map_err(|e| CliError::Failed(anyhow!("writing {}: {e}", table.name)))?;
+        let path = table
+            .save_next_to(store)
+            .map_err(|e| CliError::Failed(anyhow!("writing {}: {e}", table.name)))?;
         saved.push(path.display().to_string());
     }
     println!("CSV: {}", saved.join(", "));
@@ -182,7 +193,10 @@ pub enum Mode {
 
 impl IdentificationArgs {
     /// The options for D_s over `variable`: the thesis's defaults, overridden.
-    pub fn options(&self, variable: &str) -> Result<lab::analysis::IdentificationOptions, CliError> {
+    pub fn options(
+        &self,
+        variable: &str,
+    ) -> Result<lab::analysis::IdentificationOptions, CliError> {
         let mut options = lab::adaptation::default_options(variable);
         if let Some(c_s) = self.c_s {
             options.min_successes = c_s;

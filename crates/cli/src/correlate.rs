@@ -11,9 +11,9 @@ use lab::table::rounded;
 use lab::{Store, Vocabulary};
 
 use crate::CliError;
+use crate::common::store_error;
 use crate::common::{lab_error, print_and_save};
 use crate::error::usage;
-use crate::common::store_error;
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]
@@ -53,7 +53,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let rule = match (args.select, args.threshold) {
         (Some(0), _) => return Err(usage("--select 0: keep at least one parameter")),
         (Some(k), _) => Rule::Top(k),
-        (None, Some(t)) if !t.is_finite() => return Err(usage(format!("--threshold {t}: must be a finite number"))),
+        (None, Some(t)) if !t.is_finite() => {
+            return Err(usage(format!("--threshold {t}: must be a finite number")));
+        }
         (None, Some(t)) => Rule::Threshold(t),
         (None, None) => Rule::default(),
     };
@@ -75,9 +77,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     if let Some(out) = &args.out {
         // Checked before any work, so that a bad --out writes nothing.
-        let folder = out.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        let folder =
+            out.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
         if !folder.is_dir() {
-            return Err(usage(format!("--out {}: folder {} does not exist", out.display(), folder.display())));
+            return Err(usage(format!(
+                "--out {}: folder {} does not exist",
+                out.display(),
+                folder.display()
+            )));
         }
     }
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
@@ -111,7 +118,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 } else if p.dropped_low + p.dropped_high == 0 {
                     format!("range [{}, {}] kept (no always-failing outer bin)", range.0, range.1)
                 } else {
-                    format!("range [{}, {}] → [{}, {}]", range.0, range.1, rounded(p.min, 4), rounded(p.max, 4))
+                    format!(
+                        "range [{}, {}] → [{}, {}]",
+                        range.0,
+                        range.1,
+                        rounded(p.min, 4),
+                        rounded(p.max, 4)
+                    )
                 }
             })
             .unwrap_or_default();
@@ -128,15 +141,26 @@ pub fn run(args: Args) -> Result<(), CliError> {
         );
     }
     if let Some(out) = &args.out {
-        let written =
-            correlation::next_config::write(&store, &explored, &analysis, out, &Vocabulary::builtin()).map_err(lab_error)?;
+        let written = correlation::next_config::write(
+            &store,
+            &explored,
+            &analysis,
+            out,
+            &Vocabulary::builtin(),
+        )
+        .map_err(lab_error)?;
         println!();
         println!(
             "next experiment: {} (base parameters: {}; dropped parameters fixed at trial {}: {})",
             written.config.display(),
             written.params.display(),
             written.best_trial,
-            written.fixed.iter().map(|(id, v)| format!("{id} = {}", rounded(*v, 4))).collect::<Vec<_>>().join(", ")
+            written
+                .fixed
+                .iter()
+                .map(|(id, v)| format!("{id} = {}", rounded(*v, 4)))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         println!("  gaitlab explore {}", written.config.display());
     }

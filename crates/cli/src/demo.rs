@@ -35,7 +35,8 @@ pub struct Args {
 /// A subcommand's arguments from its command line, as `gaitlab` parses them.
 fn parse<T: clap::Args + FromArgMatches>(argv: &[String]) -> Result<T, CliError> {
     let command = T::augment_args(clap::Command::new("gaitlab"));
-    let matches = command.try_get_matches_from(argv).map_err(|e| CliError::Failed(anyhow!("{e}")))?;
+    let matches =
+        command.try_get_matches_from(argv).map_err(|e| CliError::Failed(anyhow!("{e}")))?;
     T::from_arg_matches(&matches).map_err(|e| CliError::Failed(anyhow!("{e}")))
 }
 
@@ -60,9 +61,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         return Err(usage(format!("--slope {}: must be a number of degrees", args.slope)));
     }
     let stem = args.config.file_stem().map_or("demo".into(), |s| s.to_string_lossy().into_owned());
-    let store = args.store.clone().unwrap_or_else(|| Path::new("runs").join(format!("{stem}.sqlite")));
+    let store =
+        args.store.clone().unwrap_or_else(|| Path::new("runs").join(format!("{stem}.sqlite")));
     let store_text = store.display().to_string();
-    let workers: Vec<String> = args.workers.map(|n| vec!["--workers".to_owned(), n.to_string()]).unwrap_or_default();
+    let workers: Vec<String> =
+        args.workers.map(|n| vec!["--workers".to_owned(), n.to_string()]).unwrap_or_default();
     let with_workers = |mut argv: Vec<String>| {
         argv.extend(workers.iter().cloned());
         argv
@@ -74,21 +77,36 @@ pub fn run(args: Args) -> Result<(), CliError> {
         args.config.display()
     ));
     let config = args.config.display().to_string();
-    crate::explore::run(command(with_workers(strings(&["explore", &config, "--store", &store_text])))?)?;
+    crate::explore::run(command(with_workers(strings(&[
+        "explore",
+        &config,
+        "--store",
+        &store_text,
+    ])))?)?;
 
-    stage("2. Sensitivity: every solution of every slope's Pareto front walks on every explored slope (D_s)");
-    let sensitivity: crate::sensitivity::Args = command(with_workers(strings(&["sensitivity", &store_text])))?;
-    let (summary, input) = crate::sensitivity::execute(&sensitivity)?.expect("a local run finishes here");
+    stage(
+        "2. Sensitivity: every solution of every slope's Pareto front walks on every explored slope (D_s)",
+    );
+    let sensitivity: crate::sensitivity::Args =
+        command(with_workers(strings(&["sensitivity", &store_text])))?;
+    let (summary, input) =
+        crate::sensitivity::execute(&sensitivity)?.expect("a local run finishes here");
     crate::sensitivity::print_summary(&summary, &store);
     let tables = input.tables();
     for table in &tables {
-        table.save_next_to(&store).map_err(|e| CliError::Failed(anyhow!("writing {}: {e}", table.name)))?;
+        table
+            .save_next_to(&store)
+            .map_err(|e| CliError::Failed(anyhow!("writing {}: {e}", table.name)))?;
     }
-    for table in tables.iter().filter(|t| t.name == "sensitivity-success-rate" || t.name == "sensitivity-best-v_mean") {
+    for table in tables
+        .iter()
+        .filter(|t| t.name == "sensitivity-success-rate" || t.name == "sensitivity-best-v_mean")
+    {
         println!("{}\n\n{}", table.title, table.markdown());
     }
 
-    let explored: Vec<String> = summary.contexts.iter().filter_map(|c| c.get("slope")).map(|v| v.to_string()).collect();
+    let explored: Vec<String> =
+        summary.contexts.iter().filter_map(|c| c.get("slope")).map(|v| v.to_string()).collect();
     let slope = format!("slope={}", args.slope);
     stage(&format!(
         "3. Adaptation to {slope}°, a slope the exploration never walked (it walked {}°): one trial of x_id there \
@@ -99,16 +117,36 @@ pub fn run(args: Args) -> Result<(), CliError> {
     ));
     // c_s = every context of this small D_s (the thesis's 10 needs 10 contexts or more).
     let c_s = summary.contexts.len().to_string();
-    let adapt = strings(&["adapt", &store_text, "--context", &slope, "--requirements", &args.requirements, "--naive", "--c-s", &c_s]);
+    let adapt = strings(&[
+        "adapt",
+        &store_text,
+        "--context",
+        &slope,
+        "--requirements",
+        &args.requirements,
+        "--naive",
+        "--c-s",
+        &c_s,
+    ]);
     crate::adapt::run(command(with_workers(adapt))?)?;
 
     stage("Where it is");
-    println!("store (SQLite; `gaitlab export {store_text} --table trials|fronts|sensitivity|adaptation`): {store_text}");
+    println!(
+        "store (SQLite; `gaitlab export {store_text} --table trials|fronts|sensitivity|adaptation`): {store_text}"
+    );
     println!(
         "sensitivity tables (CSV): {}",
-        tables.iter().map(|t| lab::table::output_path(&store, &t.name, "csv").display().to_string()).collect::<Vec<_>>().join(", ")
+        tables
+            .iter()
+            .map(|t| lab::table::output_path(&store, &t.name, "csv").display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
-    println!("next: the thesis's evaluation over many slopes, ID vs random vs naive vs the best possible:");
-    println!("  gaitlab adapt-eval {store_text} --unknown slope=0:5:0.5 --requirements speed,balanced-slope --oracle --c-s {c_s}");
+    println!(
+        "next: the thesis's evaluation over many slopes, ID vs random vs naive vs the best possible:"
+    );
+    println!(
+        "  gaitlab adapt-eval {store_text} --unknown slope=0:5:0.5 --requirements speed,balanced-slope --oracle --c-s {c_s}"
+    );
     Ok(())
 }

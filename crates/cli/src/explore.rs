@@ -37,7 +37,10 @@ fn store_path(args: &Args) -> PathBuf {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    args.run.run(|| prepare(&args), |experiment, evaluator| explore_with(&args, &experiment, evaluator))?;
+    args.run.run(
+        || prepare(&args),
+        |experiment, evaluator| explore_with(&args, &experiment, evaluator),
+    )?;
     Ok(())
 }
 
@@ -45,14 +48,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// external backend, logging beside the store); nothing is written yet.
 fn prepare(args: &Args) -> Result<Prepared<Experiment>, CliError> {
     let experiment = lab::config::load(&args.config, &Vocabulary::builtin()).map_err(usage)?;
-    let trials = Trials::new(lab::setup::TrialSetup::of(&experiment), &args.config, &store_path(args));
+    let trials =
+        Trials::new(lab::setup::TrialSetup::of(&experiment), &args.config, &store_path(args));
     let contexts = experiment.contexts.points.clone();
     let workers = experiment.workers;
-    Ok(Prepared { input: experiment, trials, contexts, what: args.config.display().to_string(), workers })
+    Ok(Prepared {
+        input: experiment,
+        trials,
+        contexts,
+        what: args.config.display().to_string(),
+        workers,
+    })
 }
 
 /// Opens (or resumes) the store and explores into it with `evaluator`.
-fn explore_with(args: &Args, experiment: &Experiment, evaluator: &dyn Evaluator) -> Result<(), CliError> {
+fn explore_with(
+    args: &Args,
+    experiment: &Experiment,
+    evaluator: &dyn Evaluator,
+) -> Result<(), CliError> {
     let store_path = store_path(args);
     let mut store = Store::open_exploration(&store_path, experiment).map_err(store_error)?;
     eprintln!(
@@ -66,9 +80,15 @@ fn explore_with(args: &Args, experiment: &Experiment, evaluator: &dyn Evaluator)
     let mut progress = Progress::terminal();
     match lab::explore(experiment, &mut store, evaluator, &mut progress).map_err(store_error)? {
         ExploreEnd::Complete(_) => {
-            eprintln!("store: {} (export with `gaitlab export {} --table trials`)", store_path.display(), store_path.display());
+            eprintln!(
+                "store: {} (export with `gaitlab export {} --table trials`)",
+                store_path.display(),
+                store_path.display()
+            );
             Ok(())
         }
-        ExploreEnd::Stopped => Err(CliError::Failed(anyhow!("the exploration stopped before its end"))),
+        ExploreEnd::Stopped => {
+            Err(CliError::Failed(anyhow!("the exploration stopped before its end")))
+        }
     }
 }

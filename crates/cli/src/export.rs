@@ -10,8 +10,8 @@ use lab::Store;
 use lab::export::{ExportError, Table};
 
 use crate::CliError;
-use crate::error::usage;
 use crate::common::store_error;
+use crate::error::usage;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -73,7 +73,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         Some(path) => {
             let partial = PathBuf::from(format!("{}.partial", path.display()));
-            let file = File::create(&partial).map_err(|e| usage(format!("cannot create {}: {e}", partial.display())))?;
+            let file = File::create(&partial)
+                .map_err(|e| usage(format!("cannot create {}: {e}", partial.display())))?;
             let mut out = BufWriter::new(file);
             lab::export::export(&store, table, &mut out).map_err(|error| {
                 // A half-written (or, for a missing table, empty) file is no result.
@@ -88,4 +89,3 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     }
 }
-

@@ -20,7 +20,11 @@ use clap::{Parser, Subcommand};
 pub use error::CliError;
 
 #[derive(Parser)]
-#[command(name = "gaitlab", version, about = "Tune humanoid walking controllers in simulation and adapt them to unseen terrain")]
+#[command(
+    name = "gaitlab",
+    version,
+    about = "Tune humanoid walking controllers in simulation and adapt them to unseen terrain"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -53,12 +57,11 @@ fn main() {
     let cli = Cli::parse();
     // An evaluator that gives up a batch (lab::evaluate::Stopped) ends the
     // command as an error; every other panic goes on unwinding.
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command))).unwrap_or_else(|payload| {
-        match payload.downcast::<lab::evaluate::Stopped>() {
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command)))
+        .unwrap_or_else(|payload| match payload.downcast::<lab::evaluate::Stopped>() {
             Ok(stopped) => Err(CliError::Failed(anyhow::anyhow!(stopped.0))),
             Err(payload) => std::panic::resume_unwind(payload),
-        }
-    });
+        });
     if let Err(error) = result {
         eprintln!("gaitlab: {error}");
         std::process::exit(error.exit_code());

@@ -23,7 +23,8 @@ pub fn load_params(
 ) -> Result<Vec<f64>, CliError> {
     let (source, text) = match file {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
             (path.display().to_string(), text)
         }
         None => {
@@ -33,9 +34,13 @@ pub fn load_params(
             (format!("(built-in {}-{robot}-default.toml)", kind.name()), text.to_string())
         }
     };
-    let (controller, mut values) = parse_param_file(&text).map_err(|e| usage(format!("{source}: {e}")))?;
+    let (controller, mut values) =
+        parse_param_file(&text).map_err(|e| usage(format!("{source}: {e}")))?;
     if controller != kind.name() {
-        return Err(usage(format!("{source}: parameters are for controller `{controller}`, not `{}`", kind.name())));
+        return Err(usage(format!(
+            "{source}: parameters are for controller `{controller}`, not `{}`",
+            kind.name()
+        )));
     }
     for assignment in overrides {
         let (name, value) = parse_assignment(assignment, "--param")?;

@@ -14,8 +14,8 @@ use lab::Store;
 
 use crate::CliError;
 use crate::common::lab_error;
-use crate::error::usage;
 use crate::common::store_error;
+use crate::error::usage;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -50,8 +50,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         data.notes.extend(notes);
     }
     let out = args.out.unwrap_or_else(|| default_out(&args.store));
-    let written =
-        report::write(&data, &out).map_err(|e| if e.is_usage() { usage(e) } else { CliError::Failed(anyhow!(e)) })?;
+    let written = report::write(&data, &out)
+        .map_err(|e| if e.is_usage() { usage(e) } else { CliError::Failed(anyhow!(e)) })?;
     for note in &data.notes {
         eprintln!("note: {note}");
     }
@@ -74,6 +74,8 @@ fn open_in_browser(index: &Path) {
     let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
     match std::process::Command::new(opener).arg(index).spawn() {
         Ok(_) => {}
-        Err(e) => eprintln!("could not start `{opener}` ({e}); open {} in a browser", index.display()),
+        Err(e) => {
+            eprintln!("could not start `{opener}` ({e}); open {} in a browser", index.display())
+        }
     }
 }

@@ -9,8 +9,10 @@ use lab::sensitivity::{self, Plan, Summary};
 use lab::{Store, config::Contexts};
 
 use crate::CliError;
-use crate::common::{Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save};
 use crate::common::store_error;
+use crate::common::{
+    Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save,
+};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -43,7 +45,8 @@ pub(crate) fn execute(args: &Args) -> Result<Option<(Summary, ReportInput)>, Cli
         || prepare(args),
         |(mut store, plan), evaluator| {
             let mut progress = TrialsProgress::terminal("sensitivity");
-            let summary = sensitivity::run(&mut store, &plan, evaluator, &mut progress).map_err(lab_error)?;
+            let summary =
+                sensitivity::run(&mut store, &plan, evaluator, &mut progress).map_err(lab_error)?;
             let input = sensitivity::report_input(&store).map_err(lab_error)?;
             Ok((summary, input))
         },
@@ -59,7 +62,13 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Plan)>, CliError> {
     let store = Store::open_existing(&args.store).map_err(store_error)?;
     let trials = Trials::of(&store)?;
     let what = format!("--contexts {}", args.contexts.as_deref().unwrap_or_default());
-    Ok(Prepared { contexts: plan.contexts.clone(), input: (store, plan), trials, what, workers: None })
+    Ok(Prepared {
+        contexts: plan.contexts.clone(),
+        input: (store, plan),
+        trials,
+        what,
+        workers: None,
+    })
 }
 
 pub(crate) fn print_summary(summary: &Summary, store: &Path) {
@@ -74,7 +83,10 @@ pub(crate) fn print_summary(summary: &Summary, store: &Path) {
     );
     println!("Θ_s: {}", labels.join(", "));
     if !summary.added.is_empty() {
-        println!("added to Θ_s now: {}", summary.added.iter().map(Contexts::label).collect::<Vec<_>>().join(", "));
+        println!(
+            "added to Θ_s now: {}",
+            summary.added.iter().map(Contexts::label).collect::<Vec<_>>().join(", ")
+        );
     }
     println!();
 }

@@ -8,9 +8,9 @@ use features::{Context, PenaltyMode, TrialOutcome, feature_info};
 use serde_json::json;
 use sim::{Recorder, Robot, TrialSettings};
 
+use crate::CliError;
 use crate::error::usage;
 use crate::params::{load_params, parse_assignment};
-use crate::CliError;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -73,19 +73,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Penalty::Fixed => PenaltyMode::Fixed,
         Penalty::TimeScaled => PenaltyMode::TimeScaled,
     };
-    let settings = TrialSettings { duration: args.duration, control_period: args.control_period, penalty };
+    let settings =
+        TrialSettings { duration: args.duration, control_period: args.control_period, penalty };
     settings.check(&robot).map_err(usage)?;
 
     let mut recorder = match &args.record {
-        Some(path) => Some(Recorder::create(path).map_err(|e| usage(format!("cannot create {}: {e}", path.display())))?),
+        Some(path) => Some(
+            Recorder::create(path)
+                .map_err(|e| usage(format!("cannot create {}: {e}", path.display())))?,
+        ),
         None => None,
     };
-    let outcome = sim::run_trial_recorded(&robot, kind, &params, &context, &settings, recorder.as_mut());
+    let outcome =
+        sim::run_trial_recorded(&robot, kind, &params, &context, &settings, recorder.as_mut());
     if let (Some(recorder), Some(path)) = (recorder, &args.record) {
         recorder.finish().with_context(|| format!("writing {}", path.display()))?;
     }
 
-    let named: BTreeMap<&str, f64> = kind.params().iter().map(|p| p.id).zip(params.iter().copied()).collect();
+    let named: BTreeMap<&str, f64> =
+        kind.params().iter().map(|p| p.id).zip(params.iter().copied()).collect();
     if args.json {
         let report = json!({
             "robot": robot.name(),
@@ -116,19 +122,27 @@ fn table(robot: &Robot, controller: &str, context: &Context, outcome: &TrialOutc
     };
     let verdict = match (outcome.failure, outcome.fall_time) {
         (None, _) => format!("walked the whole {} s", outcome.duration),
-        (Some(kind), Some(time)) => format!("{kind:?} at {time:.2} s of {} s", outcome.duration).to_lowercase(),
+        (Some(kind), Some(time)) => {
+            format!("{kind:?} at {time:.2} s of {} s", outcome.duration).to_lowercase()
+        }
         (Some(kind), None) => format!("{kind:?}").to_lowercase(),
     };
-    let mut text = format!("robot {}, controller {controller}, context: {context_text}\n", robot.name());
+    let mut text =
+        format!("robot {}, controller {controller}, context: {context_text}\n", robot.name());
     text += &format!("outcome: {verdict}\n");
     if let Some(reason) = &outcome.reason {
         text += &format!("reason: {reason}\n");
     }
-    text += &format!("\n{:<18} {:>14} {:>14}  {:<9} {}\n", "feature", "measured", "penalized", "unit", "better");
+    text += &format!(
+        "\n{:<18} {:>14} {:>14}  {:<9} {}\n",
+        "feature", "measured", "penalized", "unit", "better"
+    );
     let cell = |v: Option<f64>| v.map_or("null".to_string(), |x| format!("{x:.6}"));
     // Catalog order (speed first), then any other feature.
     let mut names: Vec<&String> = outcome.features.keys().collect();
-    names.sort_by_key(|name| features::catalog().iter().position(|f| f.name == name.as_str()).unwrap_or(usize::MAX));
+    names.sort_by_key(|name| {
+        features::catalog().iter().position(|f| f.name == name.as_str()).unwrap_or(usize::MAX)
+    });
     for name in names {
         let value = &outcome.features[name];
         let info = feature_info(name);
@@ -138,7 +152,11 @@ fn table(robot: &Robot, controller: &str, context: &Context, outcome: &TrialOutc
             features::Direction::Minimize => "lower",
         });
         let penalized = outcome.penalized.get(name).copied().flatten();
-        text += &format!("{name:<18} {:>14} {:>14}  {unit:<9} {better}\n", cell(*value), cell(penalized));
+        text += &format!(
+            "{name:<18} {:>14} {:>14}  {unit:<9} {better}\n",
+            cell(*value),
+            cell(penalized)
+        );
     }
     text
 }

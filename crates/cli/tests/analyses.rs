@@ -19,7 +19,10 @@ fn explored() -> &'static Path {
     STORE.get_or_init(|| {
         let dir = scratch("explored");
         std::fs::rename(small_quick(&dir), dir.join("tiny.toml")).unwrap();
-        common::ok(&gaitlab(&dir, &["explore", "tiny.toml", "--store", "tiny.sqlite", "--workers", "2"]));
+        common::ok(&gaitlab(
+            &dir,
+            &["explore", "tiny.toml", "--store", "tiny.sqlite", "--workers", "2"],
+        ));
         dir.join("tiny.sqlite")
     })
 }
@@ -37,7 +40,11 @@ fn tables(store: &Path, prefix: &str) -> i64 {
     let store = lab::Store::open_existing(store).unwrap();
     store
         .connection()
-        .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name LIKE ?1 || '%'", [prefix], |r| r.get(0))
+        .query_row(
+            "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name LIKE ?1 || '%'",
+            [prefix],
+            |r| r.get(0),
+        )
         .unwrap()
 }
 
@@ -61,25 +68,36 @@ fn sensitivity_tests_every_front_solution_and_prints_the_tables() {
     let stderr = usage_error(&gaitlab(&dir, &["sensitivity", "nowhere.sqlite"]));
     assert!(stderr.contains("nowhere.sqlite does not exist"), "{stderr}");
 
-    let output = gaitlab(&dir, &["sensitivity", "tiny.sqlite", "--contexts", "slope=1", "--workers", "2"]);
+    let output =
+        gaitlab(&dir, &["sensitivity", "tiny.sqlite", "--contexts", "slope=1", "--workers", "2"]);
     assert!(output.status.success(), "{}", text(&output.stderr));
     assert_eq!(tables(&dir.join("tiny.sqlite"), "sensitivity"), 6);
     let stdout = text(&output.stdout);
     assert!(stdout.contains("Θ_s: slope=0, slope=1, slope=2, slope=4"), "{stdout}");
-    assert!(stdout.contains("| front   | solutions | slope=0 | slope=1 | slope=2 | slope=4 | average |"), "{stdout}");
+    assert!(
+        stdout
+            .contains("| front   | solutions | slope=0 | slope=1 | slope=2 | slope=4 | average |"),
+        "{stdout}"
+    );
     for name in ["success-rate", "successes", "best-v_mean", "best-tau_mean"] {
-        let csv = std::fs::read_to_string(dir.join(format!("tiny.sensitivity-{name}.csv"))).unwrap();
-        assert!(csv.starts_with("front,solutions,slope=0,slope=1,slope=2,slope=4,average\n"), "{csv}");
+        let csv =
+            std::fs::read_to_string(dir.join(format!("tiny.sensitivity-{name}.csv"))).unwrap();
+        assert!(
+            csv.starts_with("front,solutions,slope=0,slope=1,slope=2,slope=4,average\n"),
+            "{csv}"
+        );
         assert_eq!(csv.lines().count(), 1 + 4, "three fronts and all");
     }
     let export = gaitlab(&dir, &["export", "tiny.sqlite", "--table", "sensitivity"]);
     assert!(export.status.success(), "{}", text(&export.stderr));
-    let solutions: usize = stdout.split("D_s: ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let solutions: usize =
+        stdout.split("D_s: ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
     assert_eq!(text(&export.stdout).lines().count(), 1 + 4 * solutions);
     // Done already: nothing runs again, the same tables come out.
     let again = gaitlab(&dir, &["sensitivity", "tiny.sqlite", "--contexts", "slope=1"]);
     assert!(text(&again.stdout).contains("every trial already stored"), "{}", text(&again.stdout));
-    let stderr = usage_error(&gaitlab(&dir, &["sensitivity", "tiny.sqlite", "--min-speed", "0.01"]));
+    let stderr =
+        usage_error(&gaitlab(&dir, &["sensitivity", "tiny.sqlite", "--min-speed", "0.01"]));
     assert!(stderr.contains("minimum speed none, not 0.01 m/s"), "{stderr}");
 }
 
@@ -100,20 +118,35 @@ fn correlate_prints_the_tables_and_writes_the_next_config() {
     assert!(!dir.join("tiny.correlation.csv").exists(), "nothing written");
     assert_eq!(tables(&dir.join("tiny.sqlite"), "correlation"), 0);
 
-    let output = gaitlab(&dir, &["correlate", "tiny.sqlite", "--select", "2", "--out", "next.toml"]);
+    let output =
+        gaitlab(&dir, &["correlate", "tiny.sqlite", "--select", "2", "--out", "next.toml"]);
     assert!(output.status.success(), "{}", text(&output.stderr));
     let stdout = text(&output.stdout);
-    assert!(stdout.contains("| parameter         | cv_percent | mean_abs_r_params | r_v_mean |"), "{stdout}");
+    assert!(
+        stdout.contains("| parameter         | cv_percent | mean_abs_r_params | r_v_mean |"),
+        "{stdout}"
+    );
     assert_eq!(stdout.lines().filter(|l| l.starts_with("keep ")).count(), 2, "{stdout}");
     assert_eq!(stdout.lines().filter(|l| l.starts_with("drop ")).count(), 2, "{stdout}");
     let csv = std::fs::read_to_string(dir.join("tiny.correlation.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 4);
-    assert!(dir.join("tiny.correlation-centered.csv").exists() && dir.join("tiny.correlation-choice.csv").exists());
+    assert!(
+        dir.join("tiny.correlation-centered.csv").exists()
+            && dir.join("tiny.correlation-choice.csv").exists()
+    );
     let next = std::fs::read_to_string(dir.join("next.toml")).unwrap();
-    assert!(next.contains("base_params = \"next.params.toml\"") && next.contains("[params.ranges]"), "{next}");
+    assert!(
+        next.contains("base_params = \"next.params.toml\"") && next.contains("[params.ranges]"),
+        "{next}"
+    );
     // The next config is one `gaitlab explore` accepts (checked without running it: a bad one exits 2).
-    let check = gaitlab(&dir, &["explore", "next.toml", "--store", "next.sqlite", "--workers", "0"]);
-    assert!(text(&check.stderr).contains("--workers must be at least 1"), "{}", text(&check.stderr));
+    let check =
+        gaitlab(&dir, &["explore", "next.toml", "--store", "next.sqlite", "--workers", "0"]);
+    assert!(
+        text(&check.stderr).contains("--workers must be at least 1"),
+        "{}",
+        text(&check.stderr)
+    );
 }
 
 /// A copy of the tiny store with D_s (sensitivity over its three slopes).
@@ -128,29 +161,63 @@ fn with_sensitivity(name: &str) -> (PathBuf, PathBuf) {
 fn adapt_refuses_bad_input_with_exit_2_and_reports_json() {
     let (dir, _store) = copy_store("adapt");
     // No D_s yet.
-    let stderr = usage_error(&gaitlab(&dir, &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed"]));
-    assert!(stderr.contains("has no sensitivity dataset D_s; run `gaitlab sensitivity tiny.sqlite` first"), "{stderr}");
+    let stderr = usage_error(&gaitlab(
+        &dir,
+        &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed"],
+    ));
+    assert!(
+        stderr.contains(
+            "has no sensitivity dataset D_s; run `gaitlab sensitivity tiny.sqlite` first"
+        ),
+        "{stderr}"
+    );
     assert!(gaitlab(&dir, &["sensitivity", "tiny.sqlite"]).status.success());
     std::fs::write(dir.join("typo.toml"), "hierarchy = [\"v_mean\"]\nweigths = [1.0]\n").unwrap();
     std::fs::write(dir.join("unknown.toml"), "hierarchy = [\"speed\"]\nweights = [1.0]\n").unwrap();
     for (context, requirements, fragment) in [
-        ("slope=3", "fastest", "unknown requirements preset; allowed: speed, balanced-friction, balanced-slope"),
+        (
+            "slope=3",
+            "fastest",
+            "unknown requirements preset; allowed: speed, balanced-friction, balanced-slope",
+        ),
         ("slope=3", "typo.toml", "typo.toml: line 2"),
-        ("slope=3", "unknown.toml", "requirement feature 'speed' is not in the sensitivity dataset"),
+        (
+            "slope=3",
+            "unknown.toml",
+            "requirement feature 'speed' is not in the sensitivity dataset",
+        ),
         ("slope=3", "missing.toml", "cannot read the file"),
         ("slope=steep", "speed", "`steep` is not a number"),
         ("friction=0.5", "speed", "D_s varies `slope`; give --context slope=VALUE"),
         ("slope=60", "speed", "slope = 60 is outside its range"),
     ] {
-        let stderr = usage_error(&gaitlab(&dir, &["adapt", "tiny.sqlite", "--context", context, "--requirements", requirements]));
+        let stderr = usage_error(&gaitlab(
+            &dir,
+            &["adapt", "tiny.sqlite", "--context", context, "--requirements", requirements],
+        ));
         assert!(stderr.contains(fragment), "{context} {requirements}: {stderr}");
     }
-    let stderr = usage_error(&gaitlab(&dir, &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed", "--c-d", "2"]));
+    let stderr = usage_error(&gaitlab(
+        &dir,
+        &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed", "--c-d", "2"],
+    ));
     assert!(stderr.contains("--c-d 2: must be in [0, 1]"), "{stderr}");
     let trials = |store: &Path| tables(store, "adaptation");
     assert_eq!(trials(&dir.join("tiny.sqlite")), 0, "nothing written");
 
-    let output = gaitlab(&dir, &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed", "--naive", "--json"]);
+    let output = gaitlab(
+        &dir,
+        &[
+            "adapt",
+            "tiny.sqlite",
+            "--context",
+            "slope=3",
+            "--requirements",
+            "speed",
+            "--naive",
+            "--json",
+        ],
+    );
     assert!(output.status.success(), "{}", text(&output.stderr));
     let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(report["context"]["slope"], 3.0);
@@ -163,11 +230,15 @@ fn adapt_refuses_bad_input_with_exit_2_and_reports_json() {
         assert!(report[key]["solution"].as_u64().is_some(), "{key}: {report}");
     }
     assert_eq!(report["selection"]["params"].as_object().unwrap().len(), 4, "the tuned parameters");
-    assert!(report["b_new"]["penalized"]["v_mean"].is_number() && report["b_star"]["success"].is_boolean());
+    assert!(
+        report["b_new"]["penalized"]["v_mean"].is_number()
+            && report["b_star"]["success"].is_boolean()
+    );
     assert_eq!(report["walked"], report["b_star"]["success"]);
     assert!(report["decision_seconds"].as_f64().unwrap() < 0.1);
     // The human report says the same.
-    let output = gaitlab(&dir, &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed"]);
+    let output =
+        gaitlab(&dir, &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed"]);
     let stdout = text(&output.stdout);
     assert!(stdout.contains(&format!("identified context θ_id: slope={identified}")), "{stdout}");
     assert!(stdout.contains("decision: ") && stdout.contains("| v_mean (m/s)"), "{stdout}");
@@ -177,8 +248,14 @@ fn adapt_refuses_bad_input_with_exit_2_and_reports_json() {
 fn adapt_eval_runs_every_approach_on_a_tiny_store() {
     let (dir, _store) = with_sensitivity("adapt-eval");
     for (args, fragment) in [
-        (vec!["--unknown", "slope=1,3", "--requirements", "speed", "--reduced", "0,3"], "--reduced: slope=3 is not a context of D_s"),
-        (vec!["--unknown", "slope=1,3", "--requirements", "speed,quick"], "--requirements quick: unknown requirements preset"),
+        (
+            vec!["--unknown", "slope=1,3", "--requirements", "speed", "--reduced", "0,3"],
+            "--reduced: slope=3 is not a context of D_s",
+        ),
+        (
+            vec!["--unknown", "slope=1,3", "--requirements", "speed,quick"],
+            "--requirements quick: unknown requirements preset",
+        ),
         (vec!["--unknown", "friction=0.5", "--requirements", "speed"], "D_s varies `slope`"),
         (vec!["--unknown", "slope=1:x:1", "--requirements", "speed"], "`x` is not a number"),
     ] {
@@ -189,12 +266,34 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
     }
     assert_eq!(tables(&dir.join("tiny.sqlite"), "adaptation"), 0, "nothing written");
 
-    let args = ["adapt-eval", "tiny.sqlite", "--unknown", "slope=1,3", "--requirements", "speed,balanced-slope", "--reduced", "0,4", "--oracle", "--c-s", "3"];
+    let args = [
+        "adapt-eval",
+        "tiny.sqlite",
+        "--unknown",
+        "slope=1,3",
+        "--requirements",
+        "speed,balanced-slope",
+        "--reduced",
+        "0,4",
+        "--oracle",
+        "--c-s",
+        "3",
+    ];
     let output = gaitlab(&dir, &args);
     assert!(output.status.success(), "{}", text(&output.stderr));
     let stdout = text(&output.stdout);
-    assert!(stdout.contains("| requirements   | feature  | comparison   | pairs | equal |"), "{stdout}");
-    for name in ["wilcoxon", "summary", "identification", "wilcoxon-reduced", "summary-reduced", "identification-reduced"] {
+    assert!(
+        stdout.contains("| requirements   | feature  | comparison   | pairs | equal |"),
+        "{stdout}"
+    );
+    for name in [
+        "wilcoxon",
+        "summary",
+        "identification",
+        "wilcoxon-reduced",
+        "summary-reduced",
+        "identification-reduced",
+    ] {
         assert!(dir.join(format!("tiny.adapt-eval-{name}.csv")).exists(), "{name}");
     }
     let summary = std::fs::read_to_string(dir.join("tiny.adapt-eval-summary.csv")).unwrap();
@@ -203,13 +302,31 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
     assert!(export.status.success(), "{}", text(&export.stderr));
     let csv = text(&export.stdout);
     assert!(csv.starts_with("settings,dataset,test_context_id,test_context,slope,requirements,approach,theta,solution_id,"), "{csv}");
-    assert_eq!(csv.lines().count(), 1 + 2 * 2 * 2 * 4, "datasets × unknowns × requirements × approaches");
+    assert_eq!(
+        csv.lines().count(),
+        1 + 2 * 2 * 2 * 4,
+        "datasets × unknowns × requirements × approaches"
+    );
     // The oracle ran every solution at both unknown values; a rerun runs nothing.
-    let trials = text(&gaitlab(&dir, &["export", "tiny.sqlite", "--table", "adaptation-trials"]).stdout).lines().count();
+    let trials =
+        text(&gaitlab(&dir, &["export", "tiny.sqlite", "--table", "adaptation-trials"]).stdout)
+            .lines()
+            .count();
     let again = gaitlab(&dir, &args);
-    let tables_only = |out: &str| out.lines().filter(|l| !l.starts_with("adapt-eval: ")).collect::<Vec<_>>().join("\n");
-    assert_eq!(tables_only(&text(&again.stdout)), tables_only(&stdout), "the same tables from the stored trials");
-    assert_eq!(text(&gaitlab(&dir, &["export", "tiny.sqlite", "--table", "adaptation-trials"]).stdout).lines().count(), trials);
+    let tables_only = |out: &str| {
+        out.lines().filter(|l| !l.starts_with("adapt-eval: ")).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(
+        tables_only(&text(&again.stdout)),
+        tables_only(&stdout),
+        "the same tables from the stored trials"
+    );
+    assert_eq!(
+        text(&gaitlab(&dir, &["export", "tiny.sqlite", "--table", "adaptation-trials"]).stdout)
+            .lines()
+            .count(),
+        trials
+    );
 }
 
 #[test]
@@ -219,7 +336,11 @@ fn demo_runs_the_pipeline_and_reuses_its_store() {
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     std::fs::copy(explored(), dir.join("runs/tiny.sqlite")).unwrap();
     let stderr = usage_error(&gaitlab(&dir, &["demo"]));
-    assert!(stderr.contains("configs/quick.toml not found; run `gaitlab demo` from the repository root"), "{stderr}");
+    assert!(
+        stderr
+            .contains("configs/quick.toml not found; run `gaitlab demo` from the repository root"),
+        "{stderr}"
+    );
 
     let output = gaitlab(&dir, &["demo", "--config", "tiny.toml", "--slope", "3"]);
     assert!(output.status.success(), "{}", text(&output.stderr));
@@ -236,7 +357,11 @@ fn demo_runs_the_pipeline_and_reuses_its_store() {
         assert!(stdout.contains(fragment), "missing {fragment:?} in {stdout}");
     }
     let again = gaitlab(&dir, &["demo", "--config", "tiny.toml", "--slope", "3"]);
-    assert!(text(&again.stdout).contains("sensitivity: every trial already stored"), "{}", text(&again.stdout));
+    assert!(
+        text(&again.stdout).contains("sensitivity: every trial already stored"),
+        "{}",
+        text(&again.stdout)
+    );
 }
 
 #[test]

@@ -28,7 +28,12 @@ fn bad_configs_exit_2_with_every_error_and_create_nothing() {
     assert_eq!(output.status.code(), Some(2), "{}", text(&output.stderr));
     let stderr = text(&output.stderr);
     assert!(stderr.contains("bad.toml: 4 errors in the experiment config"), "{stderr}");
-    for fragment in ["robot: unknown robot `asimo`", "unknown feature `grace`", "params.ranges.o_hip_pitch", "nsga2.population"] {
+    for fragment in [
+        "robot: unknown robot `asimo`",
+        "unknown feature `grace`",
+        "params.ranges.o_hip_pitch",
+        "nsga2.population",
+    ] {
         assert!(stderr.contains(fragment), "missing {fragment:?} in {stderr}");
     }
     assert!(!dir.join("runs").exists(), "no store folder is created");
@@ -73,20 +78,30 @@ fn a_sigkilled_explore_resumes_to_the_uninterrupted_store_and_exports_csv() {
     let stdout = gaitlab(&dir, &["export", "whole.sqlite", "--table", "trials"]);
     assert!(stdout.status.success(), "{}", text(&stdout.stderr));
     let csv = text(&stdout.stdout);
-    assert!(csv.starts_with("context_id,context,slope,trial_id,generation,individual,success,"), "{csv}");
+    assert!(
+        csv.starts_with("context_id,context,slope,trial_id,generation,individual,success,"),
+        "{csv}"
+    );
     assert_eq!(csv.lines().count(), 1 + 72);
-    let output = gaitlab(&dir, &["export", "whole.sqlite", "--table", "trials", "--format", "csv", "--out", "trials.csv"]);
+    let output = gaitlab(
+        &dir,
+        &["export", "whole.sqlite", "--table", "trials", "--format", "csv", "--out", "trials.csv"],
+    );
     assert!(output.status.success(), "{}", text(&output.stderr));
     assert_eq!(std::fs::read_to_string(dir.join("trials.csv")).unwrap(), csv);
     assert!(!dir.join("trials.csv.partial").exists());
     for table in ["fronts", "generations"] {
         let output = gaitlab(&dir, &["export", "whole.sqlite", "--table", table]);
-        assert!(output.status.success() && text(&output.stdout).starts_with("context_id,context,slope,"));
+        assert!(
+            output.status.success()
+                && text(&output.stdout).starts_with("context_id,context,slope,")
+        );
     }
 
     // A store of another config is refused, exit 2, untouched.
     let before = std::fs::read(&whole).unwrap();
-    let other = std::fs::read_to_string(dir.join("small.toml")).unwrap().replace("seed = 1", "seed = 2");
+    let other =
+        std::fs::read_to_string(dir.join("small.toml")).unwrap().replace("seed = 1", "seed = 2");
     std::fs::write(dir.join("other.toml"), other).unwrap();
     let output = gaitlab(&dir, &["explore", "other.toml", "--store", "whole.sqlite"]);
     assert_eq!(output.status.code(), Some(2));
@@ -99,6 +114,10 @@ fn export_of_a_missing_store_exits_2() {
     let dir = scratch("missing");
     let output = gaitlab(&dir, &["export", "nowhere.sqlite", "--table", "trials"]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(text(&output.stderr).contains("nowhere.sqlite does not exist"), "{}", text(&output.stderr));
+    assert!(
+        text(&output.stderr).contains("nowhere.sqlite does not exist"),
+        "{}",
+        text(&output.stderr)
+    );
     assert!(!dir.join("nowhere.sqlite").exists());
 }

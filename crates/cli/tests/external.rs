@@ -33,14 +33,25 @@ fn doc_block(doc: &str, marker: &str, language: &str) -> String {
 fn the_documented_worker_runs_the_documented_config_with_1_and_2_workers() {
     let dir = scratch("doc");
     let doc = std::fs::read_to_string(root().join("docs/external-trials.md")).unwrap();
-    std::fs::write(dir.join("worker.py"), doc_block(&doc, "## A complete worker", "python")).unwrap();
-    let config = doc_block(&doc, "## The config", "toml").replace("population = 40", "population = 10").replace("generations = 30", "generations = 4");
+    std::fs::write(dir.join("worker.py"), doc_block(&doc, "## A complete worker", "python"))
+        .unwrap();
+    let config = doc_block(&doc, "## The config", "toml")
+        .replace("population = 40", "population = 10")
+        .replace("generations = 30", "generations = 4");
     std::fs::write(dir.join("doc.toml"), config).unwrap();
-    std::fs::write(dir.join("cpg-py-base.toml"), "controller = \"cpg-py\"\n[params]\nstep_length = 0.05\nstep_frequency = 1.5\nlean = 0\n").unwrap();
+    std::fs::write(
+        dir.join("cpg-py-base.toml"),
+        "controller = \"cpg-py\"\n[params]\nstep_length = 0.05\nstep_frequency = 1.5\nlean = 0\n",
+    )
+    .unwrap();
     for (workers, store) in [("1", "one.sqlite"), ("2", "two.sqlite")] {
-        let output = gaitlab(&dir, &["explore", "doc.toml", "--workers", workers, "--store", store]);
+        let output =
+            gaitlab(&dir, &["explore", "doc.toml", "--workers", workers, "--store", store]);
         ok(&output);
-        assert!(String::from_utf8_lossy(&output.stdout).contains("slope=10: 4 generations, 40 trials"), "{output:?}");
+        assert!(
+            String::from_utf8_lossy(&output.stdout).contains("slope=10: 4 generations, 40 trials"),
+            "{output:?}"
+        );
     }
     assert_eq!(dump(&dir.join("one.sqlite")), dump(&dir.join("two.sqlite")));
     assert!(dir.join("two.workers/worker-1.log").is_file(), "each worker logs beside the store");
@@ -55,7 +66,17 @@ fn explored_example() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
         let dir = scratch("example");
-        ok(&gaitlab(&dir, &["explore", &example().display().to_string(), "--store", "example.sqlite", "--workers", "2"]));
+        ok(&gaitlab(
+            &dir,
+            &[
+                "explore",
+                &example().display().to_string(),
+                "--store",
+                "example.sqlite",
+                "--workers",
+                "2",
+            ],
+        ));
         dir.join("example.sqlite")
     })
 }
@@ -65,16 +86,28 @@ fn the_example_explores_and_a_bad_backend_exits_2_creating_nothing() {
     assert!(count(explored_example(), "SELECT count(*) FROM fronts") > 0);
     let dir = scratch("bad");
     let example = example();
-    let text = std::fs::read_to_string(&example).unwrap().replace("[\"python3\", \"worker.py\"]", "[\"python4\", \"worker.py\"]");
+    let text = std::fs::read_to_string(&example)
+        .unwrap()
+        .replace("[\"python3\", \"worker.py\"]", "[\"python4\", \"worker.py\"]");
     let bad = example.with_file_name("bad-test-config.toml");
     let bad = dir.join(bad.file_name().unwrap());
     // From the scratch folder, the worker's folder must be named.
-    std::fs::write(&bad, text.replace("# cwd = \".\"", &format!("cwd = {:?}", root().join("examples/external").display().to_string()))).unwrap();
+    std::fs::write(
+        &bad,
+        text.replace(
+            "# cwd = \".\"",
+            &format!("cwd = {:?}", root().join("examples/external").display().to_string()),
+        ),
+    )
+    .unwrap();
     let output = gaitlab(&dir, &["explore", "bad-test-config.toml", "--store", "bad.sqlite"]);
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("backend.command: program `python4` is not on PATH"), "{stderr}");
-    assert!(!dir.join("bad.sqlite").exists() && !dir.join("bad.workers").exists(), "nothing is created");
+    assert!(
+        !dir.join("bad.sqlite").exists() && !dir.join("bad.workers").exists(),
+        "nothing is created"
+    );
 }
 
 /// Processes whose command line holds `marker`.
@@ -95,8 +128,20 @@ fn a_killed_external_run_leaves_no_workers_and_resumes_to_the_uninterrupted_stor
     let fixtures = fixtures();
     let config = std::fs::read_to_string(fixtures.join("analytic.toml"))
         .unwrap()
-        .replace("base_params = \"analytic-base.toml\"", &format!("base_params = {:?}", fixtures.join("analytic-base.toml").display().to_string()))
-        .replace("command = [\"python3\", \"analytic.py\"]", &format!("command = [\"python3\", \"analytic.py\", \"{marker}\"]\ncwd = {:?}", fixtures.display().to_string()))
+        .replace(
+            "base_params = \"analytic-base.toml\"",
+            &format!(
+                "base_params = {:?}",
+                fixtures.join("analytic-base.toml").display().to_string()
+            ),
+        )
+        .replace(
+            "command = [\"python3\", \"analytic.py\"]",
+            &format!(
+                "command = [\"python3\", \"analytic.py\", \"{marker}\"]\ncwd = {:?}",
+                fixtures.display().to_string()
+            ),
+        )
         .replace("ANALYTIC_DELAY = \"0\"", "ANALYTIC_DELAY = \"0.01\"");
     std::fs::write(dir.join("analytic.toml"), config).unwrap();
     ok(&gaitlab(&dir, &["explore", "analytic.toml", "--store", "whole.sqlite", "--workers", "2"]));
@@ -135,18 +180,56 @@ fn a_killed_external_run_leaves_no_workers_and_resumes_to_the_uninterrupted_stor
 fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store() {
     let dir = scratch("later");
     std::fs::copy(explored_example(), dir.join("example.sqlite")).unwrap();
-    let stdout = ok(&gaitlab(&dir, &["sensitivity", "example.sqlite", "--contexts", "slope=7.5", "--workers", "2"]));
+    let stdout = ok(&gaitlab(
+        &dir,
+        &["sensitivity", "example.sqlite", "--contexts", "slope=7.5", "--workers", "2"],
+    ));
     assert!(stdout.contains("Θ_s: slope=0, slope=5, slope=7.5, slope=10"), "{stdout}");
-    assert!(dir.join("example.workers/worker-1.log").is_file(), "the store's workers log beside it");
-    std::fs::write(dir.join("cheap.toml"), "hierarchy = [\"cost_of_transport\", \"v_mean\"]\nweights = [0.8, 1.0]\n").unwrap();
-    let args = ["adapt-eval", "example.sqlite", "--unknown", "slope=2.5,8", "--requirements", "speed,cheap.toml", "--c-s", "3"];
+    assert!(
+        dir.join("example.workers/worker-1.log").is_file(),
+        "the store's workers log beside it"
+    );
+    std::fs::write(
+        dir.join("cheap.toml"),
+        "hierarchy = [\"cost_of_transport\", \"v_mean\"]\nweights = [0.8, 1.0]\n",
+    )
+    .unwrap();
+    let args = [
+        "adapt-eval",
+        "example.sqlite",
+        "--unknown",
+        "slope=2.5,8",
+        "--requirements",
+        "speed,cheap.toml",
+        "--c-s",
+        "3",
+    ];
     ok(&gaitlab(&dir, &args));
     let summary = std::fs::read_to_string(dir.join("example.adapt-eval-summary.csv")).unwrap();
-    assert_eq!(summary.lines().filter(|l| l.starts_with("cheap.toml,")).count(), 3, "ID, random, naive: {summary}");
+    assert_eq!(
+        summary.lines().filter(|l| l.starts_with("cheap.toml,")).count(),
+        3,
+        "ID, random, naive: {summary}"
+    );
 
-    let adapt = ["adapt", "example.sqlite", "--context", "slope=8", "--requirements", "cheap.toml", "--c-s", "3", "--manual"];
+    let adapt = [
+        "adapt",
+        "example.sqlite",
+        "--context",
+        "slope=8",
+        "--requirements",
+        "cheap.toml",
+        "--c-s",
+        "3",
+        "--manual",
+    ];
     // An operator who ends the input (Ctrl-D): an error, not a panic, and nothing stored.
-    let ended = Command::new(env!("CARGO_BIN_EXE_gaitlab")).current_dir(&dir).args(adapt).stdin(Stdio::null()).output().unwrap();
+    let ended = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .current_dir(&dir)
+        .args(adapt)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
     assert_eq!(ended.status.code(), Some(1));
     let stderr = text(&ended.stderr);
     assert!(stderr.ends_with("\ngaitlab: the operator's input ended before the trial's outcome was complete; nothing of it is stored\n"), "{stderr}");
@@ -167,12 +250,22 @@ fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store
     let output = operator.wait_with_output().unwrap();
     let report = ok(&output);
     let prompts = text(&output.stderr);
-    assert_eq!(prompts.matches("== a trial to run on the robot: 10 s, context slope=8").count(), 2, "{prompts}");
+    assert_eq!(
+        prompts.matches("== a trial to run on the robot: 10 s, context slope=8").count(),
+        2,
+        "{prompts}"
+    );
     assert!(prompts.contains("cost_of_transport (1, blank = not measured): "), "{prompts}");
     assert!(report.contains("identified context θ_id: slope="), "{report}");
     assert!(report.contains("4. its trial at slope=8: walked the whole 10 s (b*)"), "{report}");
-    assert!(report.contains("| cost_of_transport") && report.contains(" 0.7000 |"), "the typed b* is reported: {report}");
+    assert!(
+        report.contains("| cost_of_transport") && report.contains(" 0.7000 |"),
+        "the typed b* is reported: {report}"
+    );
     // The typed trials are stored: the same command asks nothing again.
     let again = ok(&gaitlab(&dir, &adapt));
-    assert_eq!(again.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>(), report.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>());
+    assert_eq!(
+        again.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>(),
+        report.lines().filter(|l| !l.starts_with("decision: ")).collect::<Vec<_>>()
+    );
 }

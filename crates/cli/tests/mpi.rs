@@ -28,7 +28,8 @@ fn mpi_gaitlab(ranks: usize, dir: &Path, args: &[&str]) -> Output {
 fn an_mpi_exploration_stores_what_a_local_exploration_stores() {
     let dir = scratch("mpi", "same");
     small_quick(&dir);
-    let local = gaitlab(&dir, &["explore", "small.toml", "--store", "local.sqlite", "--workers", "2"]);
+    let local =
+        gaitlab(&dir, &["explore", "small.toml", "--store", "local.sqlite", "--workers", "2"]);
     assert!(local.status.success(), "{}", text(&local.stderr));
     let mpi = mpi_gaitlab(3, &dir, &["explore", "small.toml", "--store", "mpi.sqlite", "--mpi"]);
     let stderr = text(&mpi.stderr);
@@ -45,7 +46,9 @@ fn an_mpi_exploration_stores_what_a_local_exploration_stores() {
 #[test]
 fn bad_input_under_mpi_is_reported_once_and_exits_2() {
     let dir = scratch("mpi", "bad");
-    let config = std::fs::read_to_string(small_quick(&dir)).unwrap().replace("population = 8", "population = 2");
+    let config = std::fs::read_to_string(small_quick(&dir))
+        .unwrap()
+        .replace("population = 8", "population = 2");
     std::fs::write(dir.join("bad.toml"), config).unwrap();
     let bad = mpi_gaitlab(3, &dir, &["explore", "bad.toml", "--mpi"]);
     let stderr = text(&bad.stderr);
@@ -68,7 +71,9 @@ fn sensitivity_and_adapt_eval_over_mpi_store_what_local_runs_store() {
     ok(&gaitlab(&dir, &["explore", "small.toml", "--store", "local.sqlite", "--workers", "2"]));
     std::fs::copy(dir.join("local.sqlite"), dir.join("mpi.sqlite")).unwrap();
     let sensitivity = |store: &'static str| vec!["sensitivity", store, "--contexts", "slope=1"];
-    let adapt_eval = |store: &'static str| vec!["adapt-eval", store, "--unknown", "slope=1,3", "--requirements", "speed", "--c-s", "3"];
+    let adapt_eval = |store: &'static str| {
+        vec!["adapt-eval", store, "--unknown", "slope=1,3", "--requirements", "speed", "--c-s", "3"]
+    };
     ok(&gaitlab(&dir, &[sensitivity("local.sqlite"), vec!["--workers", "2"]].concat()));
     let stdout = ok(&mpi_gaitlab(3, &dir, &[sensitivity("mpi.sqlite"), vec!["--mpi"]].concat()));
     assert_eq!(stdout.matches("D_s: ").count(), 1, "only rank 0 reports: {stdout}");
@@ -78,7 +83,11 @@ fn sensitivity_and_adapt_eval_over_mpi_store_what_local_runs_store() {
     let mpi = mpi_gaitlab(4, &dir, &[adapt_eval("mpi.sqlite"), vec!["--mpi"]].concat());
     ok(&mpi);
     assert!(text(&mpi.stderr).contains("approaches on 3 worker(s)"), "{}", text(&mpi.stderr));
-    assert_eq!(dump(&dir.join("local.sqlite")), dump(&dir.join("mpi.sqlite")), "the adaptation's trials");
+    assert_eq!(
+        dump(&dir.join("local.sqlite")),
+        dump(&dir.join("mpi.sqlite")),
+        "the adaptation's trials"
+    );
 }
 
 #[test]
@@ -89,6 +98,9 @@ fn an_external_backend_over_mpi_stores_what_a_local_run_stores() {
     ok(&mpi_gaitlab(3, &dir, &["explore", &example, "--store", "mpi.sqlite", "--mpi"]));
     assert_eq!(dump(&dir.join("local.sqlite")), dump(&dir.join("mpi.sqlite")));
     for rank in 1..3 {
-        assert!(dir.join(format!("mpi.workers/rank-{rank}/worker-0.log")).is_file(), "rank {rank} logs apart");
+        assert!(
+            dir.join(format!("mpi.workers/rank-{rank}/worker-0.log")).is_file(),
+            "rank {rank} logs apart"
+        );
     }
 }

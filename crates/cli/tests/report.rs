@@ -46,7 +46,8 @@ fn store() -> &'static Path {
 /// Two unknown slopes (1°, 3°) of adapt-eval, on D_s and on D_s reduced to
 /// 0° and 4°.
 const UNKNOWN: [f64; 2] = [1.0, 3.0];
-const DATASETS: [(&str, &str, &[f64]); 2] = [("full", "", &[0.0, 2.0, 4.0]), ("reduced", ", reduced:0,4", &[0.0, 4.0])];
+const DATASETS: [(&str, &str, &[f64]); 2] =
+    [("full", "", &[0.0, 2.0, 4.0]), ("reduced", ", reduced:0,4", &[0.0, 4.0])];
 const REQUIREMENTS: [&str; 2] = ["speed", "balanced-slope"];
 const APPROACHES: usize = 4;
 
@@ -62,8 +63,13 @@ fn evaluated() -> &'static Path {
         succeeds(&dir, &["sensitivity", "small.sqlite", "--workers", "2"]);
         let requirements = REQUIREMENTS.join(",");
         let unknown = format!("slope={}", UNKNOWN.map(|v| v.to_string()).join(","));
-        let eval = ["adapt-eval", "small.sqlite", "--unknown", &unknown, "--requirements", &requirements];
-        succeeds(&dir, &[&eval[..], &["--reduced", "0,4", "--oracle", "--c-s", "3", "--workers", "2"]].concat());
+        let eval =
+            ["adapt-eval", "small.sqlite", "--unknown", &unknown, "--requirements", &requirements];
+        succeeds(
+            &dir,
+            &[&eval[..], &["--reduced", "0,4", "--oracle", "--c-s", "3", "--workers", "2"]]
+                .concat(),
+        );
         // The next run writes its tables in the same files.
         std::fs::create_dir(dir.join("shown")).unwrap();
         for entry in std::fs::read_dir(&dir).unwrap() {
@@ -74,7 +80,16 @@ fn evaluated() -> &'static Path {
         }
         succeeds(
             &dir,
-            &["adapt-eval", "small.sqlite", "--unknown", "slope=1", "--requirements", "speed", "--c-s", "2"],
+            &[
+                "adapt-eval",
+                "small.sqlite",
+                "--unknown",
+                "slope=1",
+                "--requirements",
+                "speed",
+                "--c-s",
+                "2",
+            ],
         );
         dir.join("small.sqlite")
     })
@@ -87,7 +102,8 @@ fn adapted() -> &'static Path {
     STORE.get_or_init(|| {
         let dir = scratch("report", "adapted");
         std::fs::copy(evaluated(), dir.join("small.sqlite")).unwrap();
-        let online = ["--context", "slope=3", "--requirements", "balanced-slope", "--naive", "--c-s", "3"];
+        let online =
+            ["--context", "slope=3", "--requirements", "balanced-slope", "--naive", "--c-s", "3"];
         succeeds(&dir, &[&["adapt", "small.sqlite"][..], &online].concat());
         dir.join("small.sqlite")
     })
@@ -99,13 +115,18 @@ fn bad_input_exits_2_and_writes_nothing() {
     let stderr = usage_error(&gaitlab(&dir, &["report", "nowhere.sqlite"]));
     assert!(stderr.contains("nowhere.sqlite does not exist"), "{stderr}");
 
-    std::fs::write(dir.join("notes.txt"), "not a database, just text that is long enough to have a header").unwrap();
+    std::fs::write(
+        dir.join("notes.txt"),
+        "not a database, just text that is long enough to have a header",
+    )
+    .unwrap();
     let stderr = usage_error(&gaitlab(&dir, &["report", "notes.txt"]));
     assert!(stderr.contains("is not a gaitlab store"), "{stderr}");
 
     std::fs::write(dir.join("blocker"), "a file where a folder should be").unwrap();
     let store = store().display().to_string();
-    let stderr = usage_error(&gaitlab(&dir, &["report", &store, "--out", "blocker/report", "--no-replay"]));
+    let stderr =
+        usage_error(&gaitlab(&dir, &["report", &store, "--out", "blocker/report", "--no-replay"]));
     assert!(stderr.contains("cannot write the report into blocker/report"), "{stderr}");
 
     std::fs::create_dir(dir.join("thesis")).unwrap();
@@ -113,10 +134,16 @@ fn bad_input_exits_2_and_writes_nothing() {
     usage_error(&gaitlab(&dir, &["report", &store, "--out", "thesis", "--no-replay"]));
     assert_eq!(std::fs::read_to_string(dir.join("thesis/chapter.tex")).unwrap(), "keep me");
 
-    let mut left: Vec<String> =
-        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+    let mut left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into())
+        .collect();
     left.sort();
-    assert_eq!(left, ["blocker", "notes.txt", "thesis"], "no report folder or staging folder is left");
+    assert_eq!(
+        left,
+        ["blocker", "notes.txt", "thesis"],
+        "no report folder or staging folder is left"
+    );
 }
 
 fn assert_figure(out: &Path, name: &str) {
@@ -137,29 +164,53 @@ fn a_report_of_an_exploration_has_its_figures_and_a_replay_per_front() {
     let fronts = fronts(store);
     assert!(!fronts.is_empty(), "the small exploration finds some front");
     assert!(stdout.contains(&format!("{} replays", fronts.len())), "{stdout}");
-    for name in ["convergence-0-slope_0", "convergence-2-slope_4", "pareto-speed-torque", "pareto-pairs", "correlation"]
-    {
+    for name in [
+        "convergence-0-slope_0",
+        "convergence-2-slope_4",
+        "pareto-speed-torque",
+        "pareto-pairs",
+        "correlation",
+    ] {
         assert_figure(&out, name);
     }
-    assert!(!out.join("figures/adaptation-evaluation.png").exists(), "no adaptation before adapt-eval");
+    assert!(
+        !out.join("figures/adaptation-evaluation.png").exists(),
+        "no adaptation before adapt-eval"
+    );
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(html.contains("<dt>robot</dt><dd>darwin</dd>") && html.contains("<dt>seed</dt><dd>1</dd>"), "header");
+    assert!(
+        html.contains("<dt>robot</dt><dd>darwin</dd>") && html.contains("<dt>seed</dt><dd>1</dd>"),
+        "header"
+    );
     assert!(html.contains("72 ("), "72 trials in the header");
     assert!(
         html.contains("No adaptation evaluation in this store (run `gaitlab adapt-eval`)."),
         "says what is missing"
     );
     for label in &fronts {
-        assert!(html.contains(&format!("{label}: fastest solution of the front")), "a replay of the {label} front");
+        assert!(
+            html.contains(&format!("{label}: fastest solution of the front")),
+            "a replay of the {label} front"
+        );
     }
     assert!(!html.contains("differs from the stored"), "the replays are the stored trials");
 
     // Without replays: same figures, no replay data; the earlier report is replaced.
     succeeds(
         store.parent().unwrap(),
-        &["report", &store.display().to_string(), "--out", &out.display().to_string(), "--no-replay"],
+        &[
+            "report",
+            &store.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+            "--no-replay",
+        ],
     );
-    assert!(!std::fs::read_to_string(out.join("index.html")).unwrap().contains("id=\"gaitlab-replays\""));
+    assert!(
+        !std::fs::read_to_string(out.join("index.html"))
+            .unwrap()
+            .contains("id=\"gaitlab-replays\"")
+    );
 }
 
 /// The numbers an SVG prints, in order.
@@ -175,7 +226,11 @@ fn csv(path: &Path) -> Vec<HashMap<String, String>> {
     let content = std::fs::read_to_string(path).unwrap();
     let mut lines = content.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    lines.map(|l| header.iter().map(|h| h.to_string()).zip(l.split(',').map(str::to_string)).collect()).collect()
+    lines
+        .map(|l| {
+            header.iter().map(|h| h.to_string()).zip(l.split(',').map(str::to_string)).collect()
+        })
+        .collect()
 }
 
 #[test]
@@ -184,7 +239,10 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
     // adapt-eval's tables, to compare with.
     let dir = evaluated().parent().unwrap().join("shown");
     let out = scratch("report", "adaptation").join("report");
-    let output = gaitlab(&dir, &["report", &store.display().to_string(), "--out", &out.display().to_string()]);
+    let output = gaitlab(
+        &dir,
+        &["report", &store.display().to_string(), "--out", &out.display().to_string()],
+    );
     let stdout = ok(&output);
     let stderr = text(&output.stderr);
     assert!(
@@ -197,7 +255,8 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
 
     // Identified vs real: one marker (in the points' colour) per unknown
     // slope and dataset, one grey line per sampled slope, each after its legend entry.
-    let identification = std::fs::read_to_string(out.join("figures/adaptation-identification.svg")).unwrap();
+    let identification =
+        std::fs::read_to_string(out.join("figures/adaptation-identification.svg")).unwrap();
     let points = identification.matches("fill=\"#3B528B\"").count();
     assert_eq!(points, 1 + UNKNOWN.len() * DATASETS.len(), "markers in {identification:.300}");
     let sampled: usize = DATASETS.iter().map(|(_, _, values)| values.len()).sum();
@@ -208,7 +267,8 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
 
     // Success rate and speed: a bar per approach, requirements and dataset
     // in each panel (and the background), each labelled with adapt-eval's value.
-    let evaluation = std::fs::read_to_string(out.join("figures/adaptation-evaluation.svg")).unwrap();
+    let evaluation =
+        std::fs::read_to_string(out.join("figures/adaptation-evaluation.svg")).unwrap();
     let cells = APPROACHES * REQUIREMENTS.len() * DATASETS.len();
     assert_eq!(evaluation.matches("<rect").count(), 1 + 2 * cells);
     let mut printed = svg_numbers(&evaluation);
@@ -224,9 +284,11 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
             for column in ["success_percent", "v_mean_all"] {
                 let expected: f64 = row[column].parse().unwrap();
                 // Printed with three significant digits.
-                let found = printed.iter().position(|v| (v - expected).abs() <= 0.0051 * expected.abs());
                 let found =
-                    found.unwrap_or_else(|| panic!("{column} {expected} of {row:?}{suffix} not in {printed:?}"));
+                    printed.iter().position(|v| (v - expected).abs() <= 0.0051 * expected.abs());
+                let found = found.unwrap_or_else(|| {
+                    panic!("{column} {expected} of {row:?}{suffix} not in {printed:?}")
+                });
                 printed.remove(found);
             }
         }
@@ -234,7 +296,8 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
 
     // The identification's table: adapt-eval's identified slopes.
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    let table = html.split("<section id=\"identification\">").nth(1).expect("an identification table");
+    let table =
+        html.split("<section id=\"identification\">").nth(1).expect("an identification table");
     let shown = table.split("</table>").next().unwrap();
     for (name, _, _) in DATASETS {
         let file = if name == "full" {
@@ -246,22 +309,33 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
         let rows = csv(&dir.join(file));
         assert_eq!(rows.len(), UNKNOWN.len());
         for row in rows {
-            let [real, identified]: [f64; 2] = ["slope_real", "slope_identified"].map(|c| row[c].parse().unwrap());
+            let [real, identified]: [f64; 2] =
+                ["slope_real", "slope_identified"].map(|c| row[c].parse().unwrap());
             let line = format!("<tr><td>slope, {panel}</td><td>{real}</td><td>{identified}</td>");
             assert!(shown.contains(&line), "{line} in {shown}");
         }
     }
 
     // The Wilcoxon table: adapt-eval's p-values, per requirements and dataset.
-    let table =
-        html.split("<section id=\"wilcoxon\">").nth(1).expect("a Wilcoxon table").split("</table>").next().unwrap();
+    let table = html
+        .split("<section id=\"wilcoxon\">")
+        .nth(1)
+        .expect("a Wilcoxon table")
+        .split("</table>")
+        .next()
+        .unwrap();
     let shown: HashMap<(String, String, String), (String, String)> = table
         .split("<tr><td>")
         .skip(1)
         .map(|row| {
-            let cells: Vec<String> =
-                row.split("</td><td>").map(|c| c.split("</td>").next().unwrap().to_string()).collect();
-            ((cells[0].clone(), cells[1].clone(), cells[2].clone()), (cells[3].clone(), cells[4].clone()))
+            let cells: Vec<String> = row
+                .split("</td><td>")
+                .map(|c| c.split("</td>").next().unwrap().to_string())
+                .collect();
+            (
+                (cells[0].clone(), cells[1].clone(), cells[2].clone()),
+                (cells[3].clone(), cells[4].clone()),
+            )
         })
         .collect();
     let mut tests = 0;
@@ -272,7 +346,11 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
             format!("small.adapt-eval-wilcoxon-{name}.csv")
         };
         for row in csv(&dir.join(file)) {
-            let key = (format!("{}{suffix}", row["requirements"]), row["feature"].clone(), row["comparison"].clone());
+            let key = (
+                format!("{}{suffix}", row["requirements"]),
+                row["feature"].clone(),
+                row["comparison"].clone(),
+            );
             let (pairs, p) = shown.get(&key).unwrap_or_else(|| panic!("no row {key:?} in {table}"));
             assert_eq!(pairs, &row["pairs"], "{key:?}");
             match row["p_value"].as_str() {
@@ -292,12 +370,19 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
     let fronts = fronts(store);
     let x_star = "adapt at slope=3 (balanced-slope): x*, solution ";
     assert!(html.contains(x_star), "x* is replayed");
-    let naive_apart = html.contains("\"title\":\"adapt at slope=3 (balanced-slope): naive choice, solution ");
+    let naive_apart =
+        html.contains("\"title\":\"adapt at slope=3 (balanced-slope): naive choice, solution ");
     let replays = fronts.len() + 1 + usize::from(naive_apart);
-    assert!(naive_apart || html.contains("; adapt at slope=3 (balanced-slope): naive choice"), "the naive choice");
+    assert!(
+        naive_apart || html.contains("; adapt at slope=3 (balanced-slope): naive choice"),
+        "the naive choice"
+    );
     assert!(stdout.contains(&format!("{replays} replays")), "{stdout}");
     assert!(!html.contains("differs from the stored"), "the replays are the stored trials");
-    assert!(!html.contains("adapt-eval at slope="), "adapt-eval's example only without an online adaptation");
+    assert!(
+        !html.contains("adapt-eval at slope="),
+        "adapt-eval's example only without an online adaptation"
+    );
 }
 
 #[test]
@@ -310,7 +395,10 @@ fn without_an_online_adaptation_adapt_eval_s_middle_choices_are_replayed() {
     let at = "adapt-eval at slope=1 (speed)";
     assert!(html.contains(&format!("\"title\":\"{at}: ID's choice, solution ")), "ID's choice");
     let naive_apart = html.contains(&format!("\"title\":\"{at}: naive choice, solution "));
-    assert!(naive_apart || html.contains(&format!("; {at}: naive choice, solution ")), "the naive choice");
+    assert!(
+        naive_apart || html.contains(&format!("; {at}: naive choice, solution ")),
+        "the naive choice"
+    );
     let replays = fronts(&dir.join("copy.sqlite")).len() + 1 + usize::from(naive_apart);
     assert!(stdout.contains(&format!("{replays} replays")), "{stdout}");
     assert!(!html.contains("adapt at slope="), "no online adaptation");
@@ -323,22 +411,40 @@ fn an_operator_s_adaptation_is_replayed_in_simulation_without_a_mismatch_note() 
     // The robot walked x_id and x* (a JSON file of what was measured, for both).
     let measured: serde_json::Map<String, serde_json::Value> =
         features::catalog().iter().map(|f| (f.name.to_owned(), serde_json::json!(0.02))).collect();
-    std::fs::write(dir.join("walked.json"), serde_json::json!({ "success": true, "features": measured }).to_string()).unwrap();
+    std::fs::write(
+        dir.join("walked.json"),
+        serde_json::json!({ "success": true, "features": measured }).to_string(),
+    )
+    .unwrap();
     let mut operator = std::process::Command::new(env!("CARGO_BIN_EXE_gaitlab"))
         .current_dir(&dir)
-        .args(["adapt", "copy.sqlite", "--context", "slope=3", "--requirements", "speed", "--c-s", "3", "--manual"])
+        .args([
+            "adapt",
+            "copy.sqlite",
+            "--context",
+            "slope=3",
+            "--requirements",
+            "speed",
+            "--c-s",
+            "3",
+            "--manual",
+        ])
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::io::Write::write_all(&mut operator.stdin.take().unwrap(), b"walked.json\nwalked.json\n").unwrap();
+    std::io::Write::write_all(&mut operator.stdin.take().unwrap(), b"walked.json\nwalked.json\n")
+        .unwrap();
     ok(&operator.wait_with_output().unwrap());
     succeeds(&dir, &["report", "copy.sqlite"]);
     let html = std::fs::read_to_string(dir.join("copy-report/index.html")).unwrap();
     let title = "adapt at slope=3 (speed, the robot's trials typed in by its operator; walked here in simulation): x*, solution ";
     assert!(html.contains(title), "x* is replayed, marked as the operator's");
-    assert!(!html.contains("differs from the stored"), "the typed trial is not taken for a simulated one");
+    assert!(
+        !html.contains("differs from the stored"),
+        "the typed trial is not taken for a simulated one"
+    );
 }
 
 #[test]
@@ -360,12 +466,18 @@ fn in_a_browser_the_page_has_no_console_errors_and_the_replay_draws_the_robot() 
     let dir = scratch("report", "browser");
     let out = dir.join("report");
     let stdout = succeeds(&dir, &["report", &adapted().display().to_string(), "--out", "report"]);
-    let replays: u64 = stdout.split(", ").nth(1).and_then(|s| s.split(' ').next()?.parse().ok()).expect("replay count");
-    let browser = webdriver::Browser::start(&chromium, &chromedriver, &dir.join("profile"), (1280, 1000));
+    let replays: u64 = stdout
+        .split(", ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next()?.parse().ok())
+        .expect("replay count");
+    let browser =
+        webdriver::Browser::start(&chromium, &chromedriver, &dir.join("profile"), (1280, 1000));
     browser.open(&format!("file://{}", out.join("index.html").display()));
     browser.wait_for("window.gaitlabReplay && document.readyState === 'complete'");
-    let broken =
-        browser.script("return [...document.images].filter(i => !(i.complete && i.naturalWidth > 100)).length;");
+    let broken = browser.script(
+        "return [...document.images].filter(i => !(i.complete && i.naturalWidth > 100)).length;",
+    );
     assert_eq!(broken, 0, "every figure loads");
     let figures = browser.script("return document.images.length;");
     assert_eq!(figures, 9, "convergence ×3, fronts ×2, sensitivity, correlation, adaptation ×2");
@@ -385,7 +497,10 @@ fn in_a_browser_the_page_has_no_console_errors_and_the_replay_draws_the_robot() 
         "const s = document.getElementById('replay-select');
          return [s.options[s.selectedIndex].textContent, document.getElementById('replay-outcome').textContent];",
     );
-    assert!(shown[0].as_str().unwrap().starts_with("adapt at slope=3 "), "the list shows the walk drawn: {shown}");
+    assert!(
+        shown[0].as_str().unwrap().starts_with("adapt at slope=3 "),
+        "the list shows the walk drawn: {shown}"
+    );
     assert!(shown[1].as_str().unwrap().contains("on slope=3"), "{shown}");
     // darwin: ~20 boxes, capsules and cylinders, minus back faces.
     assert!(stats["drawnFaces"].as_u64().unwrap() > 200, "{stats}");
@@ -394,7 +509,8 @@ fn in_a_browser_the_page_has_no_console_errors_and_the_replay_draws_the_robot() 
     assert!(b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= w && b[3] <= h, "the robot is in view: {stats}");
     assert!((b[3] - b[1]) > 0.3 * h, "the robot is big enough to see: {stats}");
 
-    let errors: Vec<_> = browser.console().into_iter().filter(|(level, _)| level == "SEVERE").collect();
+    let errors: Vec<_> =
+        browser.console().into_iter().filter(|(level, _)| level == "SEVERE").collect();
     assert!(errors.is_empty(), "console errors: {errors:?}");
     eprintln!("screenshots in {}", dir.display());
 }

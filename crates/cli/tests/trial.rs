@@ -24,11 +24,21 @@ fn scratch(name: &str) -> PathBuf {
 
 #[test]
 fn json_has_the_documented_fields_and_is_identical_on_repeats() {
-    let args = ["trial", "--duration", "3", "--context", "slope=2", "--context", "friction=0.8", "--json"];
+    let args =
+        ["trial", "--duration", "3", "--context", "slope=2", "--context", "friction=0.8", "--json"];
     let first = gaitlab(&args);
     assert!(first.status.success(), "{}", stderr(&first));
     let value: serde_json::Value = serde_json::from_str(&stdout(&first)).expect("one JSON object");
-    for key in ["success", "failure", "fall_time", "duration", "context", "params", "features", "penalized"] {
+    for key in [
+        "success",
+        "failure",
+        "fall_time",
+        "duration",
+        "context",
+        "params",
+        "features",
+        "penalized",
+    ] {
         assert!(value.get(key).is_some(), "missing `{key}` in {value}");
     }
     assert_eq!(value["context"]["slope"], 2.0);
@@ -48,7 +58,8 @@ fn table_shows_outcome_and_features() {
 
 #[test]
 fn a_fall_is_reported_with_its_time() {
-    let output = gaitlab(&["trial", "--param", "o_hip_roll=-60", "--param", "a_flexion_hip=80", "--json"]);
+    let output =
+        gaitlab(&["trial", "--param", "o_hip_roll=-60", "--param", "a_flexion_hip=80", "--json"]);
     assert!(output.status.success(), "a fall is data, not an error: {}", stderr(&output));
     let value: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
     assert_eq!(value["success"], false);
@@ -64,7 +75,9 @@ fn record_writes_a_csv_time_series() {
     assert!(output.status.success(), "{}", stderr(&output));
     let text = std::fs::read_to_string(&csv).unwrap();
     let header: Vec<_> = text.lines().next().unwrap().split(',').collect();
-    for column in ["time", "torso_x", "torso_qw", "l_knee", "left_normal_force", "right_sole3_y", "cop_x"] {
+    for column in
+        ["time", "torso_x", "torso_qw", "l_knee", "left_normal_force", "right_sole3_y", "cop_x"]
+    {
         assert!(header.contains(&column), "no column {column}");
     }
     // One row per 8-ms control period over 1 s, plus the header.
@@ -90,7 +103,10 @@ fn bad_input_exits_2_and_says_what_is_allowed() {
     refused(&["trial", "--param", "period=3"], "`period` = 3");
     refused(&["trial", "--param", "period=fast"], "`fast` is not a number");
     refused(&["trial", "--param", "period"], "expected NAME=VALUE");
-    refused(&["trial", "--context", "gravity=2"], "unknown context `gravity`; allowed: friction, slope, mass_scale");
+    refused(
+        &["trial", "--context", "gravity=2"],
+        "unknown context `gravity`; allowed: friction, slope, mass_scale",
+    );
     refused(&["trial", "--context", "friction=-1"], "friction = -1 is outside its range");
     refused(&["trial", "--duration", "abc"], "invalid value 'abc'");
     refused(&["trial", "--duration=-1"], "duration = -1 s must be a positive number");
@@ -104,11 +120,21 @@ fn bad_files_exit_2_naming_the_file_and_line() {
     let dir = scratch("files");
     let params = dir.join("p.toml");
     std::fs::write(&params, "controller = \"cpg\"\n[params]\nalpha = \n").unwrap();
-    refused(&["trial", "--params", params.to_str().unwrap()], &format!("{}: invalid TOML at line 3", params.display()));
+    refused(
+        &["trial", "--params", params.to_str().unwrap()],
+        &format!("{}: invalid TOML at line 3", params.display()),
+    );
     let mjcf = dir.join("robot.xml");
-    std::fs::write(&mjcf, "<mujoco><worldbody><body><geom type=\"boxx\"/></body></worldbody></mujoco>").unwrap();
+    std::fs::write(
+        &mjcf,
+        "<mujoco><worldbody><body><geom type=\"boxx\"/></body></worldbody></mujoco>",
+    )
+    .unwrap();
     let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/darwin.joints.toml");
-    refused(&["trial", "--robot", mjcf.to_str().unwrap(), "--joint-map", map], "MuJoCo rejected the model");
+    refused(
+        &["trial", "--robot", mjcf.to_str().unwrap(), "--joint-map", map],
+        "MuJoCo rejected the model",
+    );
     refused(&["trial", "--robot", mjcf.to_str().unwrap()], "needs a joint map");
     let record = dir.join("no-such-dir").join("walk.csv");
     refused(&["trial", "--duration", "1", "--record", record.to_str().unwrap()], "cannot create");

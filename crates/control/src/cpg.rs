@@ -121,9 +121,18 @@ impl Cpg {
         let params = CpgParams::from_values(values);
         for (spec, &value) in PARAMS.iter().zip(values) {
             let id = spec.id;
-            assert!(spec.contains(value), "cpg parameter `{id}` = {value:?} is outside {}..={}", spec.min, spec.max);
+            assert!(
+                spec.contains(value),
+                "cpg parameter `{id}` = {value:?} is outside {}..={}",
+                spec.min,
+                spec.max
+            );
         }
-        Cpg { rhythm: Rhythm::new(params.period, phases), pattern: Pattern::new(&params), state: None }
+        Cpg {
+            rhythm: Rhythm::new(params.period, phases),
+            pattern: Pattern::new(&params),
+            state: None,
+        }
     }
 
     /// Current leg phases (left, right) in [0, 2π).
@@ -135,11 +144,18 @@ impl Cpg {
 impl Controller for Cpg {
     fn step(&mut self, observation: &Observation, dt: f64, targets: &mut [f64]) {
         assert_eq!(targets.len(), ROLES.len(), "the cpg controller writes one target per leg role");
-        assert!(dt >= 0.0 && dt.is_finite(), "control step dt = {dt} must be finite and not negative");
+        assert!(
+            dt >= 0.0 && dt.is_finite(),
+            "control step dt = {dt} must be finite and not negative"
+        );
         let Cpg { rhythm, pattern, state } = self;
         let state = state.get_or_insert_with(|| {
             let angles = observation.joint_angles;
-            assert_eq!(angles.len(), ROLES.len(), "the cpg controller needs one measured angle per leg role");
+            assert_eq!(
+                angles.len(),
+                ROLES.len(),
+                "the cpg controller needs one measured angle per leg role"
+            );
             State {
                 z: [0, 1].map(|leg| std::array::from_fn(|joint| angles[leg * LEG_JOINTS + joint])),
                 drive: rhythm.phases().map(|phase| pattern.drive(phase)),

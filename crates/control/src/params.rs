@@ -123,13 +123,19 @@ pub fn parse_param_file(text: &str) -> Result<(String, BTreeMap<String, f64>), P
 
 /// Full value vector in spec order from named values; every spec must be
 /// given exactly once and lie in its range.
-pub fn resolve_params(specs: &[ParamSpec], values: &BTreeMap<String, f64>) -> Result<Vec<f64>, ParamError> {
+pub fn resolve_params(
+    specs: &[ParamSpec],
+    values: &BTreeMap<String, f64>,
+) -> Result<Vec<f64>, ParamError> {
     if let Some(id) = values.keys().find(|id| !specs.iter().any(|spec| spec.id == id.as_str())) {
         let allowed = specs.iter().map(|spec| spec.id).collect::<Vec<_>>().join(", ");
         return Err(ParamError::UnknownParameter { id: id.clone(), allowed });
     }
-    let missing: Vec<String> =
-        specs.iter().filter(|spec| !values.contains_key(spec.id)).map(|spec| spec.id.to_owned()).collect();
+    let missing: Vec<String> = specs
+        .iter()
+        .filter(|spec| !values.contains_key(spec.id))
+        .map(|spec| spec.id.to_owned())
+        .collect();
     if !missing.is_empty() {
         return Err(ParamError::Missing { ids: missing });
     }
@@ -140,7 +146,11 @@ pub fn resolve_params(specs: &[ParamSpec], values: &BTreeMap<String, f64>) -> Re
             if spec.contains(value) {
                 Ok(value)
             } else {
-                Err(ParamError::OutOfRange { id: spec.id.to_owned(), value, range: spec.range_text() })
+                Err(ParamError::OutOfRange {
+                    id: spec.id.to_owned(),
+                    value,
+                    range: spec.range_text(),
+                })
             }
         })
         .collect()
@@ -156,8 +166,24 @@ mod tests {
     use super::*;
 
     const SPECS: [ParamSpec; 2] = [
-        ParamSpec { id: "alpha", thesis_index: 1, symbol: "α", unit: "1/s", min: 0.01, max: 10.0, doc: "" },
-        ParamSpec { id: "period", thesis_index: 2, symbol: "T", unit: "s", min: 0.1, max: 1.5, doc: "" },
+        ParamSpec {
+            id: "alpha",
+            thesis_index: 1,
+            symbol: "α",
+            unit: "1/s",
+            min: 0.01,
+            max: 10.0,
+            doc: "",
+        },
+        ParamSpec {
+            id: "period",
+            thesis_index: 2,
+            symbol: "T",
+            unit: "s",
+            min: 0.1,
+            max: 1.5,
+            doc: "",
+        },
     ];
 
     fn named(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
@@ -166,7 +192,9 @@ mod tests {
 
     #[test]
     fn parses_controller_and_numbers_including_integers() {
-        let (name, values) = parse_param_file("# c\ncontroller = \"cpg\"\n[params]\nalpha = 2\nperiod = 0.5\n").unwrap();
+        let (name, values) =
+            parse_param_file("# c\ncontroller = \"cpg\"\n[params]\nalpha = 2\nperiod = 0.5\n")
+                .unwrap();
         assert_eq!(name, "cpg");
         assert_eq!(values, named(&[("alpha", 2.0), ("period", 0.5)]));
     }
@@ -181,12 +209,18 @@ mod tests {
     #[test]
     fn shape_errors_name_the_key() {
         let cases = [
-            ("controller = \"cpg\"\nspeed = 1\n[params]\n", "unknown key `speed`; allowed: controller, params"),
+            (
+                "controller = \"cpg\"\nspeed = 1\n[params]\n",
+                "unknown key `speed`; allowed: controller, params",
+            ),
             ("[params]\nalpha = 1\n", "missing `controller = \"<name>\"`"),
             ("controller = 3\n[params]\n", "`controller` must be a string, found integer"),
             ("controller = \"cpg\"\n", "missing `[params]` table"),
             ("controller = \"cpg\"\nparams = 1\n", "`params` must be a table, found integer"),
-            ("controller = \"cpg\"\n[params]\nalpha = \"fast\"\n", "parameter `alpha` must be a number, found string"),
+            (
+                "controller = \"cpg\"\n[params]\nalpha = \"fast\"\n",
+                "parameter `alpha` must be a number, found string",
+            ),
         ];
         for (text, message) in cases {
             assert_eq!(parse_param_file(text).unwrap_err().to_string(), message, "for {text:?}");
@@ -204,7 +238,9 @@ mod tests {
 
     #[test]
     fn unknown_parameter_lists_the_allowed_ids() {
-        let error = resolve_params(&SPECS, &named(&[("alpha", 1.0), ("period", 0.5), ("foo", 1.0)])).unwrap_err();
+        let error =
+            resolve_params(&SPECS, &named(&[("alpha", 1.0), ("period", 0.5), ("foo", 1.0)]))
+                .unwrap_err();
         assert_eq!(error.to_string(), "unknown parameter `foo`; allowed: alpha, period");
     }
 
@@ -218,7 +254,11 @@ mod tests {
     fn out_of_range_names_value_and_range() {
         let error = resolve_params(&SPECS, &named(&[("alpha", 1.0), ("period", 3.0)])).unwrap_err();
         assert_eq!(error.to_string(), "parameter `period` = 3.0 is outside its range 0.1..=1.5 s");
-        let error = resolve_params(&SPECS, &named(&[("alpha", f64::NAN), ("period", 1.0)])).unwrap_err();
-        assert_eq!(error.to_string(), "parameter `alpha` = NaN is outside its range 0.01..=10.0 1/s");
+        let error =
+            resolve_params(&SPECS, &named(&[("alpha", f64::NAN), ("period", 1.0)])).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "parameter `alpha` = NaN is outside its range 0.01..=10.0 1/s"
+        );
     }
 }

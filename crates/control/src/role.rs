@@ -14,41 +14,93 @@
 ///   head tilt positive = look down.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Role {
-    LHipYaw, LHipRoll, LHipPitch, LKnee, LAnklePitch, LAnkleRoll,
-    RHipYaw, RHipRoll, RHipPitch, RKnee, RAnklePitch, RAnkleRoll,
-    LShoulderPitch, LShoulderRoll, LElbow,
-    RShoulderPitch, RShoulderRoll, RElbow,
-    HeadPan, HeadTilt,
+    LHipYaw,
+    LHipRoll,
+    LHipPitch,
+    LKnee,
+    LAnklePitch,
+    LAnkleRoll,
+    RHipYaw,
+    RHipRoll,
+    RHipPitch,
+    RKnee,
+    RAnklePitch,
+    RAnkleRoll,
+    LShoulderPitch,
+    LShoulderRoll,
+    LElbow,
+    RShoulderPitch,
+    RShoulderRoll,
+    RElbow,
+    HeadPan,
+    HeadTilt,
 }
 
 impl Role {
     /// Every role, in declaration order.
     pub const ALL: [Role; 20] = [
-        Role::LHipYaw, Role::LHipRoll, Role::LHipPitch, Role::LKnee, Role::LAnklePitch, Role::LAnkleRoll,
-        Role::RHipYaw, Role::RHipRoll, Role::RHipPitch, Role::RKnee, Role::RAnklePitch, Role::RAnkleRoll,
-        Role::LShoulderPitch, Role::LShoulderRoll, Role::LElbow,
-        Role::RShoulderPitch, Role::RShoulderRoll, Role::RElbow,
-        Role::HeadPan, Role::HeadTilt,
+        Role::LHipYaw,
+        Role::LHipRoll,
+        Role::LHipPitch,
+        Role::LKnee,
+        Role::LAnklePitch,
+        Role::LAnkleRoll,
+        Role::RHipYaw,
+        Role::RHipRoll,
+        Role::RHipPitch,
+        Role::RKnee,
+        Role::RAnklePitch,
+        Role::RAnkleRoll,
+        Role::LShoulderPitch,
+        Role::LShoulderRoll,
+        Role::LElbow,
+        Role::RShoulderPitch,
+        Role::RShoulderRoll,
+        Role::RElbow,
+        Role::HeadPan,
+        Role::HeadTilt,
     ];
 
     /// The 12 leg roles, left leg then right, hip to ankle: the roles of
     /// controllers that drive the legs only.
     pub const LEGS: [Role; 12] = [
-        Role::LHipYaw, Role::LHipRoll, Role::LHipPitch, Role::LKnee, Role::LAnklePitch, Role::LAnkleRoll,
-        Role::RHipYaw, Role::RHipRoll, Role::RHipPitch, Role::RKnee, Role::RAnklePitch, Role::RAnkleRoll,
+        Role::LHipYaw,
+        Role::LHipRoll,
+        Role::LHipPitch,
+        Role::LKnee,
+        Role::LAnklePitch,
+        Role::LAnkleRoll,
+        Role::RHipYaw,
+        Role::RHipRoll,
+        Role::RHipPitch,
+        Role::RKnee,
+        Role::RAnklePitch,
+        Role::RAnkleRoll,
     ];
 
     /// The snake_case name used in joint-map files, e.g. `l_ankle_pitch`.
     pub fn name(self) -> &'static str {
         match self {
-            Role::LHipYaw => "l_hip_yaw", Role::LHipRoll => "l_hip_roll", Role::LHipPitch => "l_hip_pitch",
-            Role::LKnee => "l_knee", Role::LAnklePitch => "l_ankle_pitch", Role::LAnkleRoll => "l_ankle_roll",
-            Role::RHipYaw => "r_hip_yaw", Role::RHipRoll => "r_hip_roll", Role::RHipPitch => "r_hip_pitch",
-            Role::RKnee => "r_knee", Role::RAnklePitch => "r_ankle_pitch", Role::RAnkleRoll => "r_ankle_roll",
-            Role::LShoulderPitch => "l_shoulder_pitch", Role::LShoulderRoll => "l_shoulder_roll",
-            Role::LElbow => "l_elbow", Role::RShoulderPitch => "r_shoulder_pitch",
-            Role::RShoulderRoll => "r_shoulder_roll", Role::RElbow => "r_elbow",
-            Role::HeadPan => "head_pan", Role::HeadTilt => "head_tilt",
+            Role::LHipYaw => "l_hip_yaw",
+            Role::LHipRoll => "l_hip_roll",
+            Role::LHipPitch => "l_hip_pitch",
+            Role::LKnee => "l_knee",
+            Role::LAnklePitch => "l_ankle_pitch",
+            Role::LAnkleRoll => "l_ankle_roll",
+            Role::RHipYaw => "r_hip_yaw",
+            Role::RHipRoll => "r_hip_roll",
+            Role::RHipPitch => "r_hip_pitch",
+            Role::RKnee => "r_knee",
+            Role::RAnklePitch => "r_ankle_pitch",
+            Role::RAnkleRoll => "r_ankle_roll",
+            Role::LShoulderPitch => "l_shoulder_pitch",
+            Role::LShoulderRoll => "l_shoulder_roll",
+            Role::LElbow => "l_elbow",
+            Role::RShoulderPitch => "r_shoulder_pitch",
+            Role::RShoulderRoll => "r_shoulder_roll",
+            Role::RElbow => "r_elbow",
+            Role::HeadPan => "head_pan",
+            Role::HeadTilt => "head_tilt",
         }
     }
 

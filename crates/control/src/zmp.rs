@@ -126,9 +126,14 @@ impl Zmp {
     /// or `body` has no leg geometry.
     pub fn new(values: &[f64], control_period: f64, body: &Body) -> Self {
         let params = ZmpParams::from_values(values);
-        assert!(control_period > 0.0 && control_period.is_finite(), "control period {control_period} s must be positive");
+        assert!(
+            control_period > 0.0 && control_period.is_finite(),
+            "control period {control_period} s must be positive"
+        );
         let Some(legs) = &body.legs else {
-            panic!("the zmp controller needs the leg geometry (hip, knee, ankle, sole); the joint map must give every leg role");
+            panic!(
+                "the zmp controller needs the leg geometry (hip, knee, ankle, sole); the joint map must give every leg role"
+            );
         };
         let legs = [LegChain::new(&legs[LEFT], LEFT), LegChain::new(&legs[RIGHT], RIGHT)];
         // Sole plane where each hip is CROUCH·reach above its ankle; the
@@ -138,8 +143,13 @@ impl Zmp {
             .map(|leg| CROUCH * leg.reach().1 + leg.ankle_height() - leg.hip()[2])
             .sum::<f64>()
             / 2.0;
-        let zmp = Zmp { params, legs, period: control_period, walk_height, com: body.com, walk: None };
-        assert!(zmp.com_height() > 0.0, "the CoM {:?} (torso frame) is not above the soles while walking", body.com);
+        let zmp =
+            Zmp { params, legs, period: control_period, walk_height, com: body.com, walk: None };
+        assert!(
+            zmp.com_height() > 0.0,
+            "the CoM {:?} (torso frame) is not above the soles while walking",
+            body.com
+        );
         zmp
     }
 
@@ -155,7 +165,11 @@ impl Zmp {
 
     /// Sets up the walk from the measured starting pose.
     fn start(&self, angles: &[f64]) -> Walk {
-        assert_eq!(angles.len(), ROLES.len(), "the zmp controller needs one measured angle per leg role");
+        assert_eq!(
+            angles.len(),
+            ROLES.len(),
+            "the zmp controller needs one measured angle per leg role"
+        );
         let start_pose: [f64; 12] = std::array::from_fn(|k| angles[k]);
         let feet = [LEFT, RIGHT].map(|side| {
             let (sole, _) = self.legs[side].forward(&leg_angles(&start_pose, side));
@@ -175,7 +189,8 @@ impl Zmp {
         let gains = PreviewGains::new(&model, p.r_on_q, samples);
         let start = self.com_offset();
         let reference = |t: f64| reference::zmp_reference(&steps, start, t);
-        let planner = ComPlanner::new(model, gains, p.controller_friction * GRAVITY, start, &reference);
+        let planner =
+            ComPlanner::new(model, gains, p.controller_friction * GRAVITY, start, &reference);
         Walk { steps, planner, start_pose, time: 0.0 }
     }
 
@@ -198,7 +213,8 @@ impl Zmp {
             Phase::Single { step, progress } => {
                 feet[Footsteps::side(step + 1)] = on_floor(step + 1);
                 let (from, to) = (steps.footprint(step), steps.footprint(step + 2));
-                feet[Footsteps::side(step)] = swing::swing_position(from, to, self.params.step_height, progress);
+                feet[Footsteps::side(step)] =
+                    swing::swing_position(from, to, self.params.step_height, progress);
             }
         }
         feet
@@ -246,7 +262,10 @@ fn smoothstep(s: f64) -> f64 {
 impl Controller for Zmp {
     fn step(&mut self, observation: &Observation, dt: f64, targets: &mut [f64]) {
         assert_eq!(targets.len(), ROLES.len(), "the zmp controller writes one target per leg role");
-        assert!(dt >= 0.0 && dt.is_finite(), "control step dt = {dt} s must be finite and not negative");
+        assert!(
+            dt >= 0.0 && dt.is_finite(),
+            "control step dt = {dt} s must be finite and not negative"
+        );
         if self.walk.is_none() {
             self.walk = Some(self.start(observation.joint_angles));
         }

@@ -9,7 +9,8 @@ fn default_cpg_file_parses_resolves_and_runs() {
     let (name, named) = parse_param_file(&text).unwrap_or_else(|error| panic!("{path}: {error}"));
     assert_eq!(name, "cpg");
     let kind = controller(&name).expect("cpg is registered");
-    let values = resolve_params(kind.params(), &named).unwrap_or_else(|error| panic!("{path}: {error}"));
+    let values =
+        resolve_params(kind.params(), &named).unwrap_or_else(|error| panic!("{path}: {error}"));
 
     // It runs: 2 s from a straight-legged pose give finite targets that stay
     // within a few tens of degrees of the crouch.

@@ -8,8 +8,18 @@ const PERIOD: f64 = 0.008;
 /// An iCub-sized body: legs 0.2236 + 0.213 m, hips 0.136 m apart, the CoM
 /// 4 cm below the torso origin.
 fn body() -> Body {
-    let leg = |y: f64| Leg { hip: [0.0, y, -0.12], knee: [0.0, y, -0.3436], ankle: [0.0, y, -0.5566], sole: [0.02, y, -0.5976] };
-    Body { mass: 24.0, torso_height: 0.57, com: [0.015, 0.0, -0.04], legs: Some([leg(0.068), leg(-0.068)]) }
+    let leg = |y: f64| Leg {
+        hip: [0.0, y, -0.12],
+        knee: [0.0, y, -0.3436],
+        ankle: [0.0, y, -0.5566],
+        sole: [0.02, y, -0.5976],
+    };
+    Body {
+        mass: 24.0,
+        torso_height: 0.57,
+        com: [0.015, 0.0, -0.04],
+        legs: Some([leg(0.068), leg(-0.068)]),
+    }
 }
 
 fn default_values() -> Vec<f64> {
@@ -17,7 +27,8 @@ fn default_values() -> Vec<f64> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|error| panic!("{path}: {error}"));
     let (name, named) = parse_param_file(&text).unwrap_or_else(|error| panic!("{path}: {error}"));
     assert_eq!(name, "zmp");
-    resolve_params(controller("zmp").expect("zmp is registered").params(), &named).unwrap_or_else(|error| panic!("{path}: {error}"))
+    resolve_params(controller("zmp").expect("zmp is registered").params(), &named)
+        .unwrap_or_else(|error| panic!("{path}: {error}"))
 }
 
 fn index(id: &str) -> usize {
@@ -37,7 +48,13 @@ fn plan(values: &[f64], duration: f64) -> Vec<[f64; 2]> {
     let mut path = Vec::new();
     for step in 0..=(duration / PERIOD).round() as usize {
         let time = step as f64 * PERIOD;
-        let observation = Observation { time, joint_angles: &crouch, gyro: [0.0; 3], torso_quat: [1.0, 0.0, 0.0, 0.0], foot_force: [0.0; 2] };
+        let observation = Observation {
+            time,
+            joint_angles: &crouch,
+            gyro: [0.0; 3],
+            torso_quat: [1.0, 0.0, 0.0, 0.0],
+            foot_force: [0.0; 2],
+        };
         zmp.step(&observation, if step == 0 { 0.0 } else { PERIOD }, &mut targets);
         assert!(targets.iter().all(|t| t.is_finite() && t.abs() < 2.0), "t = {time}: {targets:?}");
         path.push(zmp.intended_position(time).expect("the zmp controller plans a path"));
@@ -50,7 +67,8 @@ fn plan(values: &[f64], duration: f64) -> Vec<[f64; 2]> {
 fn peak_acceleration(path: &[[f64; 2]]) -> f64 {
     path.windows(3)
         .map(|w| {
-            let a: [f64; 2] = std::array::from_fn(|k| (w[2][k] - 2.0 * w[1][k] + w[0][k]) / (PERIOD * PERIOD));
+            let a: [f64; 2] =
+                std::array::from_fn(|k| (w[2][k] - 2.0 * w[1][k] + w[0][k]) / (PERIOD * PERIOD));
             a[0].hypot(a[1])
         })
         .fold(0.0, f64::max)
@@ -63,7 +81,11 @@ fn the_default_file_resolves_and_plans_a_walk_at_step_length_per_step_duration()
     let (length, duration) = (values[index("step_length")], values[index("step_duration")]);
     let at = |t: f64| path[(t / PERIOD).round() as usize];
     let speed = (at(12.0)[0] - at(6.0)[0]) / 6.0;
-    assert!((speed - length / duration).abs() < 0.01, "planned {speed} m/s, expected {}", length / duration);
+    assert!(
+        (speed - length / duration).abs() < 0.01,
+        "planned {speed} m/s, expected {}",
+        length / duration
+    );
     assert!(path.iter().all(|p| p[1].abs() < 0.1), "the torso sways within the feet");
     assert_eq!(path[0], [0.0, 0.0], "the plan starts where the torso is");
 }

@@ -3,8 +3,8 @@
 //! Streaming (rather than storing the walk) keeps a trial's memory constant
 //! and its cost a few additions per physics step.
 
-use crate::support::support_centre;
 use crate::FeatureValues;
+use crate::support::support_centre;
 
 /// One contact point of a foot with the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -204,7 +204,8 @@ mod tests {
 
     #[test]
     fn every_catalog_feature_is_reported() {
-        let names: Vec<_> = FeatureAccumulator::new(H, 0.1, [0.0; 3]).features().into_keys().collect();
+        let names: Vec<_> =
+            FeatureAccumulator::new(H, 0.1, [0.0; 3]).features().into_keys().collect();
         let mut expected: Vec<_> = catalog().iter().map(|f| f.name.to_string()).collect();
         expected.sort();
         assert_eq!(names, expected);
@@ -225,7 +226,13 @@ mod tests {
             let t = k as f64 * H;
             let torso = [0.5 + 0.3 * t, 0.01 * (k % 2) as f64, 0.3];
             let torque_sq = if k % 2 == 0 { 2.0 } else { 4.0 };
-            acc.push(&Sample { time: t, torso, intended: [torso[0], 0.0], torque_sq, ..s(t, [&[], &[]]) });
+            acc.push(&Sample {
+                time: t,
+                torso,
+                intended: [torso[0], 0.0],
+                torque_sq,
+                ..s(t, [&[], &[]])
+            });
         }
         assert_close(value(&acc, "v_mean"), 0.3);
         assert_close(value(&acc, "tau_total"), 3.0); // h·Σ = 0.01 · 300
@@ -274,7 +281,8 @@ mod tests {
         // the 1 × 3 box, centre (0.5, 0.5); CoP (0.5, 0.75·1.5 + 0.25·(−0.5)) = (0.5, 1.0).
         acc.push(&s(0.03, [&loaded(SOLES[0], 3.0), &loaded(SOLES[1], 1.0)]));
         // Right foot only, soles staggered: its own sole's centre counts.
-        let staggered = Sample { soles: [outline(5.0, 5.0), outline(2.0, -1.0)], ..s(0.04, [&[], &[]]) };
+        let staggered =
+            Sample { soles: [outline(5.0, 5.0), outline(2.0, -1.0)], ..s(0.04, [&[], &[]]) };
         let right = loaded(outline(2.0, -1.0), 2.0);
         acc.push(&Sample { feet: [&[], &right], ..staggered });
         let expected = (0.0 + 0.5f64.hypot(0.5) + 0.5 + 0.0) / 4.0;

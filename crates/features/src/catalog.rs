@@ -19,23 +19,68 @@ pub struct FeatureInfo {
     pub doc: &'static str,
 }
 
-const fn info(name: &'static str, unit: &'static str, direction: Direction, doc: &'static str) -> FeatureInfo {
+const fn info(
+    name: &'static str,
+    unit: &'static str,
+    direction: Direction,
+    doc: &'static str,
+) -> FeatureInfo {
     FeatureInfo { name, unit, direction, doc }
 }
 
 use Direction::{Maximize, Minimize};
 
 static CATALOG: [FeatureInfo; 10] = [
-    info("v_mean", "m/s", Maximize, "forward displacement along the walking direction / time walked"),
+    info(
+        "v_mean",
+        "m/s",
+        Maximize,
+        "forward displacement along the walking direction / time walked",
+    ),
     info("tau_total", "N²·m²·s", Minimize, "∫ τᵀτ dt over all actuated joints (eq. 4.6)"),
-    info("tau_mean", "N²·m²", Minimize, "(h/t_f)·Σ τᵀτ, the time-averaged squared torque (eq. 5.6)"),
-    info("fr_left", "1", Minimize, "largest tangential/normal force ratio at a left-foot contact point (eq. 5.2)"),
-    info("fr_right", "1", Minimize, "largest tangential/normal force ratio at a right-foot contact point (eq. 5.2)"),
-    info("fr_global", "1", Minimize, "mean tangential/normal ratio over all contact points and samples (eq. 5.3)"),
-    info("traj_error_mean", "m", Minimize, "mean distance of the torso from the intended path (eq. 5.4)"),
+    info(
+        "tau_mean",
+        "N²·m²",
+        Minimize,
+        "(h/t_f)·Σ τᵀτ, the time-averaged squared torque (eq. 5.6)",
+    ),
+    info(
+        "fr_left",
+        "1",
+        Minimize,
+        "largest tangential/normal force ratio at a left-foot contact point (eq. 5.2)",
+    ),
+    info(
+        "fr_right",
+        "1",
+        Minimize,
+        "largest tangential/normal force ratio at a right-foot contact point (eq. 5.2)",
+    ),
+    info(
+        "fr_global",
+        "1",
+        Minimize,
+        "mean tangential/normal ratio over all contact points and samples (eq. 5.3)",
+    ),
+    info(
+        "traj_error_mean",
+        "m",
+        Minimize,
+        "mean distance of the torso from the intended path (eq. 5.4)",
+    ),
     info("traj_mse", "m²", Minimize, "mean squared distance of the torso from the intended path"),
-    info("duty_factor_diff", "1", Minimize, "|df_left − df_right|, df = fraction of time in contact (eq. 5.7)"),
-    info("cop_distance", "m", Minimize, "mean distance of the centre of pressure from the support polygon's centre"),
+    info(
+        "duty_factor_diff",
+        "1",
+        Minimize,
+        "|df_left − df_right|, df = fraction of time in contact (eq. 5.7)",
+    ),
+    info(
+        "cop_distance",
+        "m",
+        Minimize,
+        "mean distance of the centre of pressure from the support polygon's centre",
+    ),
 ];
 
 /// The built-in features, in a fixed order.

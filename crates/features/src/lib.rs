@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 
 pub use accumulator::{ContactPoint, FeatureAccumulator, Sample, centre_of_pressure};
 pub use catalog::{Direction, FeatureInfo, catalog, feature_info};
-pub use outcome::{Failure, PenaltyMode, TrialOutcome, FIXED_TORQUE_PENALTY, V_PENALTY};
+pub use outcome::{FIXED_TORQUE_PENALTY, Failure, PenaltyMode, TrialOutcome, V_PENALTY};
 
 /// A terrain/robot context θ: named scalars such as `slope` (degrees) or
 /// `friction`. Ordered, so its serialisation is deterministic.

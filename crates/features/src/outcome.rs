@@ -69,17 +69,35 @@ impl TrialOutcome {
             Some(time) => penalize(&features, time, duration, penalty),
             None => features.clone(),
         };
-        TrialOutcome { success: failure.is_none(), failure, reason, fall_time, duration, features, penalized }
+        TrialOutcome {
+            success: failure.is_none(),
+            failure,
+            reason,
+            fall_time,
+            duration,
+            features,
+            penalized,
+        }
     }
 
     /// A trial that could not run at all (an error before or during the walk).
-    pub fn error(reason: String, feature_names: &[&str], duration: f64, penalty: PenaltyMode) -> Self {
+    pub fn error(
+        reason: String,
+        feature_names: &[&str],
+        duration: f64,
+        penalty: PenaltyMode,
+    ) -> Self {
         let features = feature_names.iter().map(|name| (name.to_string(), None)).collect();
         TrialOutcome::new(features, Some((Failure::Error, 0.0, reason)), duration, penalty)
     }
 }
 
-fn penalize(features: &FeatureValues, fall_time: f64, duration: f64, mode: PenaltyMode) -> FeatureValues {
+fn penalize(
+    features: &FeatureValues,
+    fall_time: f64,
+    duration: f64,
+    mode: PenaltyMode,
+) -> FeatureValues {
     let mut penalized = features.clone();
     match mode {
         PenaltyMode::Fixed => {
@@ -101,10 +119,15 @@ mod tests {
     use super::*;
 
     fn measured() -> FeatureValues {
-        [("v_mean", Some(0.2)), ("tau_total", Some(3.0)), ("tau_mean", Some(0.6)), ("cop_distance", None)]
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), v))
-            .collect()
+        [
+            ("v_mean", Some(0.2)),
+            ("tau_total", Some(3.0)),
+            ("tau_mean", Some(0.6)),
+            ("cop_distance", None),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
     }
 
     #[test]
@@ -137,7 +160,12 @@ mod tests {
 
     #[test]
     fn error_outcome_has_every_feature_null_and_worst_speed() {
-        let outcome = TrialOutcome::error("boom".into(), &["v_mean", "tau_mean"], 20.0, PenaltyMode::TimeScaled);
+        let outcome = TrialOutcome::error(
+            "boom".into(),
+            &["v_mean", "tau_mean"],
+            20.0,
+            PenaltyMode::TimeScaled,
+        );
         assert_eq!(outcome.failure, Some(Failure::Error));
         assert_eq!(outcome.features["tau_mean"], None);
         assert_eq!(outcome.penalized["v_mean"], Some(-1.0));

@@ -17,7 +17,8 @@ use lab::{Store, Vocabulary};
 
 fn main() {
     let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/quick.toml");
-    let experiment = lab::config::load(&config, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let experiment =
+        lab::config::load(&config, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
     let robot = lab::backend::load_robot(&experiment).expect("robot loads");
     let workers: Vec<usize> = std::env::var("GAITLAB_BENCH_WORKERS")
         .unwrap_or_else(|_| "1,2".into())
@@ -27,7 +28,10 @@ fn main() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench-explore");
     std::fs::create_dir_all(&dir).unwrap();
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
-    println!("configs/quick.toml: {} trials per run, {cores} cores available", experiment.trials_per_context() * experiment.contexts.points.len());
+    println!(
+        "configs/quick.toml: {} trials per run, {cores} cores available",
+        experiment.trials_per_context() * experiment.contexts.points.len()
+    );
     println!("{:>8} {:>10} {:>10} {:>11}", "workers", "seconds", "trials/s", "efficiency");
     let mut base_rate = None;
     let mut first_dump: Option<String> = None;
@@ -36,7 +40,9 @@ fn main() {
         let _ = std::fs::remove_file(&path);
         let mut store = Store::open_exploration(&path, &experiment).unwrap();
         let shape = ErrorShape::catalog(experiment.trial.duration, experiment.trial.penalty);
-        let evaluator = ThreadPoolEvaluator::new(count, lab::backend::sim_trial(&robot, &experiment), shape).unwrap();
+        let evaluator =
+            ThreadPoolEvaluator::new(count, lab::backend::sim_trial(&robot, &experiment), shape)
+                .unwrap();
         let start = Instant::now();
         let end = explore(&experiment, &mut store, &evaluator, &mut Silent).unwrap();
         let seconds = start.elapsed().as_secs_f64();
@@ -44,7 +50,10 @@ fn main() {
         let trials: usize = summaries.iter().map(|s| s.session_trials).sum();
         let rate = trials as f64 / seconds;
         let base = *base_rate.get_or_insert(rate / count as f64);
-        println!("{count:>8} {seconds:>10.2} {rate:>10.2} {:>10.0}%", 100.0 * rate / (count as f64 * base));
+        println!(
+            "{count:>8} {seconds:>10.2} {rate:>10.2} {:>10.0}%",
+            100.0 * rate / (count as f64 * base)
+        );
         let dump = lab::store::deterministic_dump(store.connection()).unwrap();
         match &first_dump {
             None => first_dump = Some(dump),

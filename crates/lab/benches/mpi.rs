@@ -44,7 +44,9 @@ fn timed_explore(experiment: &Experiment, path: &Path, evaluator: &dyn Evaluator
     let _ = std::fs::remove_file(path);
     let mut store = Store::open_exploration(path, experiment).unwrap();
     let start = Instant::now();
-    let ExploreEnd::Complete(summaries) = explore(experiment, &mut store, evaluator, &mut Silent).unwrap() else {
+    let ExploreEnd::Complete(summaries) =
+        explore(experiment, &mut store, evaluator, &mut Silent).unwrap()
+    else {
         panic!("stopped")
     };
     (start.elapsed().as_secs_f64(), summaries.iter().map(|s| s.session_trials).sum())
@@ -59,7 +61,11 @@ fn rank_main(mode: &str, dir: &Path) {
         let experiment = quick();
         match (mode, mpi.is_root()) {
             ("explore", true) => {
-                let (seconds, trials) = timed_explore(&experiment, &dir.join("quick-mpi.sqlite"), &mpi.evaluator().unwrap());
+                let (seconds, trials) = timed_explore(
+                    &experiment,
+                    &dir.join("quick-mpi.sqlite"),
+                    &mpi.evaluator().unwrap(),
+                );
                 std::fs::write(dir.join("explore.txt"), format!("{seconds} {trials}")).unwrap();
             }
             ("explore", false) => {
@@ -75,7 +81,11 @@ fn rank_main(mode: &str, dir: &Path) {
                     evaluator.evaluate(&batch, context, &|_| {});
                 }
                 let per_trial = start.elapsed().as_secs_f64() / EMPTY_TRIALS as f64;
-                std::fs::write(dir.join(format!("messages-{}.txt", mpi.size())), per_trial.to_string()).unwrap();
+                std::fs::write(
+                    dir.join(format!("messages-{}.txt", mpi.size())),
+                    per_trial.to_string(),
+                )
+                .unwrap();
             }
             ("messages", false) => {
                 mpi.serve(&empty_trial, &shape(&experiment));
@@ -117,31 +127,60 @@ fn main() {
     println!("configs/quick.toml: {trials_per_run} trials per run, {cores} cores available");
 
     let robot = lab::backend::load_robot(&experiment).expect("robot loads");
-    let pool = ThreadPoolEvaluator::new(2, lab::backend::sim_trial(&robot, &experiment), shape(&experiment)).unwrap();
-    let (local_seconds, trials) = timed_explore(&experiment, &dir.join("quick-local.sqlite"), &pool);
+    let pool = ThreadPoolEvaluator::new(
+        2,
+        lab::backend::sim_trial(&robot, &experiment),
+        shape(&experiment),
+    )
+    .unwrap();
+    let (local_seconds, trials) =
+        timed_explore(&experiment, &dir.join("quick-local.sqlite"), &pool);
 
     let extra = std::env::var("GAITLAB_BENCH_MPIRUN_ARGS").unwrap_or_default();
     for old in ["explore.txt", "messages-2.txt", "messages-3.txt"] {
         let _ = std::fs::remove_file(dir.join(old));
     }
     let job_seconds = mpi_job(3, "explore", &dir, &extra);
-    let [mpi_seconds, mpi_trials] = numbers(&dir.join("explore.txt"))[..] else { panic!("explore.txt") };
+    let [mpi_seconds, mpi_trials] = numbers(&dir.join("explore.txt"))[..] else {
+        panic!("explore.txt")
+    };
     assert_eq!(mpi_trials as usize, trials);
 
     println!("{:<34} {:>9} {:>9}", "", "seconds", "trials/s");
-    println!("{:<34} {local_seconds:>9.2} {:>9.2}", "local, 2 worker threads", trials as f64 / local_seconds);
-    println!("{:<34} {mpi_seconds:>9.2} {:>9.2}", "mpirun -n 3 (2 worker ranks)", trials as f64 / mpi_seconds);
-    println!("{:<34} {job_seconds:>9.2} {:>9.2}", "  the whole job, with MPI start-up", trials as f64 / job_seconds);
-    println!("messaging per trial, {EMPTY_TRIALS} empty trials{}:", if extra.is_empty() { String::new() } else { format!(" (mpirun {extra})") });
+    println!(
+        "{:<34} {local_seconds:>9.2} {:>9.2}",
+        "local, 2 worker threads",
+        trials as f64 / local_seconds
+    );
+    println!(
+        "{:<34} {mpi_seconds:>9.2} {:>9.2}",
+        "mpirun -n 3 (2 worker ranks)",
+        trials as f64 / mpi_seconds
+    );
+    println!(
+        "{:<34} {job_seconds:>9.2} {:>9.2}",
+        "  the whole job, with MPI start-up",
+        trials as f64 / job_seconds
+    );
+    println!(
+        "messaging per trial, {EMPTY_TRIALS} empty trials{}:",
+        if extra.is_empty() { String::new() } else { format!(" (mpirun {extra})") }
+    );
     for (ranks, what) in [(2, "1 worker, a core each"), (3, "2 workers, 3 ranks on 2 cores")] {
         mpi_job(ranks, "messages", &dir, &extra);
-        let [seconds] = numbers(&dir.join(format!("messages-{ranks}.txt")))[..] else { panic!("messages-{ranks}.txt") };
+        let [seconds] = numbers(&dir.join(format!("messages-{ranks}.txt")))[..] else {
+            panic!("messages-{ranks}.txt")
+        };
         println!("  mpirun -n {ranks} ({what}): {:.1} µs", 1e6 * seconds);
     }
     let dump = |name: &str| {
         let store = Store::open_existing(&dir.join(name)).unwrap();
         lab::store::deterministic_dump(store.connection()).unwrap()
     };
-    assert_eq!(dump("quick-local.sqlite"), dump("quick-mpi.sqlite"), "the MPI store differs from the local one");
+    assert_eq!(
+        dump("quick-local.sqlite"),
+        dump("quick-mpi.sqlite"),
+        "the MPI store differs from the local one"
+    );
     println!("stores identical (local and MPI)");
 }

@@ -27,7 +27,12 @@ fn echo_config(experiment: &lab::Experiment) -> String {
         fixtures.display().to_string()
     );
     for spec in experiment.space.specs {
-        writeln!(text, "  {{ name = {:?}, min = {:?}, max = {:?}, unit = {:?} }},", spec.id, spec.min, spec.max, spec.unit).unwrap();
+        writeln!(
+            text,
+            "  {{ name = {:?}, min = {:?}, max = {:?}, unit = {:?} }},",
+            spec.id, spec.min, spec.max, spec.unit
+        )
+        .unwrap();
     }
     text.push_str("]\nfeatures = [\n");
     for feature in features::catalog() {
@@ -43,9 +48,11 @@ fn median(mut values: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let trials: usize = std::env::var("GAITLAB_BENCH_TRIALS").map_or(5000, |t| t.parse().expect("GAITLAB_BENCH_TRIALS: a count"));
+    let trials: usize = std::env::var("GAITLAB_BENCH_TRIALS")
+        .map_or(5000, |t| t.parse().expect("GAITLAB_BENCH_TRIALS: a count"));
     let quick = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/quick.toml");
-    let experiment = lab::config::load(&quick, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let experiment =
+        lab::config::load(&quick, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
     let params = experiment.space.full_vector(&vec![0.5; experiment.space.n_var()]);
     let context = Context::from([("slope".to_owned(), 0.0)]);
 
@@ -83,18 +90,27 @@ fn main() {
     }
     let codec = start.elapsed().as_secs_f64() / trials as f64;
 
-    println!("external trial overhead: {} parameters, {} features, a worker answering at once", names.len(), contract.features.len());
+    println!(
+        "external trial overhead: {} parameters, {} features, a worker answering at once",
+        names.len(),
+        contract.features.len()
+    );
     println!("{:>8} {:>14} {:>12}", "workers", "µs per trial", "trials/s");
     let mut single = None;
     for workers in [1, 2] {
-        let evaluator = lab::backend::evaluator(&TrialSetup::of(&echo), &[], workers, &dir.join("logs")).unwrap();
+        let evaluator =
+            lab::backend::evaluator(&TrialSetup::of(&echo), &[], workers, &dir.join("logs"))
+                .unwrap();
         let batch = vec![params.clone(); 100];
         // Batches of 100, as a generation; the median batch is reported.
         let per_trial: Vec<f64> = (0..trials.div_ceil(100))
             .map(|_| {
                 let start = Instant::now();
                 let results = evaluator.evaluate(&batch, &context, &|_| {});
-                assert!(results.iter().all(|r| r.outcome.success), "the echo worker answers every trial");
+                assert!(
+                    results.iter().all(|r| r.outcome.success),
+                    "the echo worker answers every trial"
+                );
                 start.elapsed().as_secs_f64() / batch.len() as f64
             })
             .collect();

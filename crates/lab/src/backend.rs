@@ -36,9 +36,13 @@ pub fn load_robot(experiment: &Experiment) -> Result<sim::Robot, sim::SimError> 
 pub fn load_setup_robot(setup: &TrialSetup) -> Result<sim::Robot, sim::SimError> {
     let robot = match &setup.robot {
         RobotChoice::Builtin(name) => sim::Robot::load(name.as_str(), None),
-        RobotChoice::File { robot, joint_map } => sim::Robot::load(&robot.to_string_lossy(), joint_map.as_deref()),
+        RobotChoice::File { robot, joint_map } => {
+            sim::Robot::load(&robot.to_string_lossy(), joint_map.as_deref())
+        }
         // An external backend's robot: MuJoCo does not run it.
-        RobotChoice::External(_) => Err(sim::SimError::Settings("this robot's trials do not run in MuJoCo".to_owned())),
+        RobotChoice::External(_) => {
+            Err(sim::SimError::Settings("this robot's trials do not run in MuJoCo".to_owned()))
+        }
     }?;
     robot.check_controller(setup.controller)?;
     settings(setup).check(&robot)?;
@@ -96,16 +100,26 @@ pub fn evaluator(
     logs: &std::path::Path,
 ) -> Result<Box<dyn crate::Evaluator>, BackendError> {
     if let RobotChoice::External(backend) = &setup.robot {
-        contexts.iter().try_for_each(|context| backend.check_context(context)).map_err(BackendError::Context)?;
-        return Ok(Box::new(crate::external::ExternalEvaluator::start(backend, &setup.trial, workers, logs)?));
+        contexts
+            .iter()
+            .try_for_each(|context| backend.check_context(context))
+            .map_err(BackendError::Context)?;
+        return Ok(Box::new(crate::external::ExternalEvaluator::start(
+            backend,
+            &setup.trial,
+            workers,
+            logs,
+        )?));
     }
     let robot = load_setup_robot(setup)?;
     check_contexts(&robot, contexts).map_err(|e| BackendError::Context(e.to_string()))?;
     let shape = setup.error_shape();
     let (settings, controller) = (settings(setup), setup.controller);
     // The evaluator owns the robot; its trial threads share it.
-    let trial = move |params: &[f64], context: &Context| sim::run_trial(&robot, controller, params, context, &settings);
-    let evaluator =
-        crate::ThreadPoolEvaluator::new(workers, trial, shape).map_err(|source| BackendError::Threads { workers, source })?;
+    let trial = move |params: &[f64], context: &Context| {
+        sim::run_trial(&robot, controller, params, context, &settings)
+    };
+    let evaluator = crate::ThreadPoolEvaluator::new(workers, trial, shape)
+        .map_err(|source| BackendError::Threads { workers, source })?;
     Ok(Box::new(evaluator))
 }

@@ -32,7 +32,9 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, String> {
     let mut values: Vec<f64> = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         let [start, stop, step] = parts[..] else {
-            return Err(format!("{what}: a range is start:stop:step, e.g. 0:12:0.5 (stop included)"));
+            return Err(format!(
+                "{what}: a range is start:stop:step, e.g. 0:12:0.5 (stop included)"
+            ));
         };
         let (start, stop, step) = (number(start)?, number(stop)?, number(step)?);
         if step <= 0.0 {
@@ -48,7 +50,9 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, String> {
             return Err(format!("{what}: {} values; at most {MAX_VALUES}", steps + 1.0));
         }
         // Rounded to 1e-9 so that 0.05 × 3 is 0.15, not 0.15000000000000002.
-        (0..=steps as usize).map(|i| ((start + i as f64 * step) * 1e9).round() / 1e9 + 0.0).collect()
+        (0..=steps as usize)
+            .map(|i| ((start + i as f64 * step) * 1e9).round() / 1e9 + 0.0)
+            .collect()
     } else {
         text.split(',').map(number).collect::<Result<_, _>>()?
     };
@@ -70,8 +74,14 @@ mod tests {
 
     #[test]
     fn ranges_include_their_stop_and_lists_keep_their_order() {
-        assert_eq!(parse_named("slope=0:12:4", "--contexts").unwrap(), ("slope".into(), vec![0.0, 4.0, 8.0, 12.0]));
-        assert_eq!(parse_values("0.05:0.3:0.05", "x").unwrap(), vec![0.05, 0.1, 0.15, 0.2, 0.25, 0.3]);
+        assert_eq!(
+            parse_named("slope=0:12:4", "--contexts").unwrap(),
+            ("slope".into(), vec![0.0, 4.0, 8.0, 12.0])
+        );
+        assert_eq!(
+            parse_values("0.05:0.3:0.05", "x").unwrap(),
+            vec![0.05, 0.1, 0.15, 0.2, 0.25, 0.3]
+        );
         assert_eq!(parse_values("0:1:0.3", "x").unwrap(), vec![0.0, 0.3, 0.6, 0.9]);
         assert_eq!(parse_values("5,1,3,1", "x").unwrap(), vec![5.0, 1.0, 3.0]);
         assert_eq!(parse_values("-0", "x").unwrap()[0].to_bits(), 0.0f64.to_bits());

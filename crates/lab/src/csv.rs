@@ -58,8 +58,18 @@ mod tests {
     fn quotes_only_what_needs_it_and_leaves_nulls_empty() {
         let mut out = Vec::new();
         write_header(&mut out, &["a".into(), "b,c".into()]).unwrap();
-        let row = [Cell::Null, Cell::Int(-3), Cell::Real(0.1), Cell::Real(1.0), Cell::Bool(true), Cell::Text("say \"hi\",\nbye".into())];
+        let row = [
+            Cell::Null,
+            Cell::Int(-3),
+            Cell::Real(0.1),
+            Cell::Real(1.0),
+            Cell::Bool(true),
+            Cell::Text("say \"hi\",\nbye".into()),
+        ];
         write_row(&mut out, &row).unwrap();
-        assert_eq!(String::from_utf8(out).unwrap(), "a,\"b,c\"\n,-3,0.1,1.0,true,\"say \"\"hi\"\",\nbye\"\n");
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "a,\"b,c\"\n,-3,0.1,1.0,true,\"say \"\"hi\"\",\nbye\"\n"
+        );
     }
 }

@@ -26,8 +26,12 @@ pub struct TrialResult {
 pub trait Evaluator {
     /// One trial per full parameter vector of `batch`, all in `context`;
     /// `on_done` is called as each trial finishes (from any thread).
-    fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync))
-        -> Vec<TrialResult>;
+    fn evaluate(
+        &self,
+        batch: &[Vec<f64>],
+        context: &Context,
+        on_done: &(dyn Fn(&TrialResult) + Sync),
+    ) -> Vec<TrialResult>;
 
     /// How many trials run at once.
     fn workers(&self) -> usize;
@@ -66,7 +70,11 @@ pub struct ErrorShape {
 impl ErrorShape {
     /// Every catalog feature, so error trials have the same feature rows as others.
     pub fn catalog(duration: f64, penalty: PenaltyMode) -> Self {
-        ErrorShape { feature_names: features::catalog().iter().map(|f| f.name).collect(), duration, penalty }
+        ErrorShape {
+            feature_names: features::catalog().iter().map(|f| f.name).collect(),
+            duration,
+            penalty,
+        }
     }
 
     pub fn outcome(&self, reason: String) -> TrialOutcome {
@@ -75,15 +83,22 @@ impl ErrorShape {
 }
 
 /// Runs `trial` once, turning a panic into an error outcome.
-pub fn run_isolated<F>(trial: &F, params: &[f64], context: &Context, shape: &ErrorShape) -> TrialResult
+pub fn run_isolated<F>(
+    trial: &F,
+    params: &[f64],
+    context: &Context,
+    shape: &ErrorShape,
+) -> TrialResult
 where
     F: Fn(&[f64], &Context) -> TrialOutcome + ?Sized,
 {
     let start = Instant::now();
     // The trial's state is dropped with the panic; nothing shared is left
     // half-updated, so asserting unwind safety is sound.
-    let outcome = catch_unwind(AssertUnwindSafe(|| trial(params, context)))
-        .unwrap_or_else(|payload| shape.outcome(format!("trial panicked: {}", panic_message(payload.as_ref()))));
+    let outcome =
+        catch_unwind(AssertUnwindSafe(|| trial(params, context))).unwrap_or_else(|payload| {
+            shape.outcome(format!("trial panicked: {}", panic_message(payload.as_ref())))
+        });
     TrialResult { outcome, wall_time: start.elapsed().as_secs_f64() }
 }
 
@@ -108,7 +123,11 @@ impl<F> ThreadPoolEvaluator<F>
 where
     F: Fn(&[f64], &Context) -> TrialOutcome + Sync,
 {
-    pub fn new(workers: usize, trial: F, shape: ErrorShape) -> Result<Self, rayon::ThreadPoolBuildError> {
+    pub fn new(
+        workers: usize,
+        trial: F,
+        shape: ErrorShape,
+    ) -> Result<Self, rayon::ThreadPoolBuildError> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(workers.max(1))
             .thread_name(|index| format!("gaitlab-trial-{index}"))
@@ -121,8 +140,12 @@ impl<F> Evaluator for ThreadPoolEvaluator<F>
 where
     F: Fn(&[f64], &Context) -> TrialOutcome + Sync,
 {
-    fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync))
-        -> Vec<TrialResult> {
+    fn evaluate(
+        &self,
+        batch: &[Vec<f64>],
+        context: &Context,
+        on_done: &(dyn Fn(&TrialResult) + Sync),
+    ) -> Vec<TrialResult> {
         self.pool.install(|| {
             // Indexed parallel map: the output keeps the batch's order.
             batch
@@ -159,7 +182,8 @@ mod tests {
     fn keeps_batch_order_and_isolates_panics() {
         let shape = ErrorShape::catalog(1.0, PenaltyMode::TimeScaled);
         let evaluator = ThreadPoolEvaluator::new(2, trial, shape).unwrap();
-        let batch: Vec<Vec<f64>> = (0..20).map(|i| vec![if i == 7 { -1.0 } else { i as f64 }]).collect();
+        let batch: Vec<Vec<f64>> =
+            (0..20).map(|i| vec![if i == 7 { -1.0 } else { i as f64 }]).collect();
         let context = Context::from([("slope".to_owned(), 0.5)]);
         let done = AtomicUsize::new(0);
         let results = evaluator.evaluate(&batch, &context, &|_| {
@@ -169,7 +193,10 @@ mod tests {
         for (i, result) in results.iter().enumerate() {
             if i == 7 {
                 assert_eq!(result.outcome.failure, Some(Failure::Error));
-                assert_eq!(result.outcome.reason.as_deref(), Some("trial panicked: negative gain -1"));
+                assert_eq!(
+                    result.outcome.reason.as_deref(),
+                    Some("trial panicked: negative gain -1")
+                );
                 assert_eq!(result.outcome.features.len(), features::catalog().len());
             } else {
                 assert_eq!(result.outcome.features["v_mean"], Some(i as f64 + 0.5));
@@ -190,7 +217,12 @@ mod tests {
                 in_flight.fetch_sub(1, Ordering::SeqCst);
                 trial(params, context)
             };
-            let evaluator = ThreadPoolEvaluator::new(workers, counting, ErrorShape::catalog(1.0, PenaltyMode::Fixed)).unwrap();
+            let evaluator = ThreadPoolEvaluator::new(
+                workers,
+                counting,
+                ErrorShape::catalog(1.0, PenaltyMode::Fixed),
+            )
+            .unwrap();
             let batch = vec![vec![1.0]; 12];
             evaluator.evaluate(&batch, &Context::from([("slope".to_owned(), 0.0)]), &|_| {});
             assert_eq!(peak.load(Ordering::SeqCst), workers);

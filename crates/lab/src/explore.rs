@@ -113,20 +113,29 @@ pub fn explore(
 
 /// The optimizer of a context: from its checkpoint, or new with the
 /// context's own seed stream.
-fn optimizer(experiment: &Experiment, context_id: usize, store: &Store) -> Result<(Nsga2, usize), StoreError> {
+fn optimizer(
+    experiment: &Experiment,
+    context_id: usize,
+    store: &Store,
+) -> Result<(Nsga2, usize), StoreError> {
     match store.checkpoint(context_id)? {
         Some(checkpoint) => {
-            let optimizer = serde_json::from_str(&checkpoint.optimizer).map_err(|error| StoreError::Checkpoint {
-                path: store.path().to_owned(),
-                context_id,
-                message: error.to_string(),
+            let optimizer = serde_json::from_str(&checkpoint.optimizer).map_err(|error| {
+                StoreError::Checkpoint {
+                    path: store.path().to_owned(),
+                    context_id,
+                    message: error.to_string(),
+                }
             })?;
             Ok((optimizer, checkpoint.generations_done))
         }
         None => {
             let directions = experiment.objectives.iter().map(|o| o.direction).collect();
             let seed = derive_seed(experiment.seed, EXPLORE, context_id as u64);
-            Ok((Nsga2::new(experiment.space.n_var(), directions, experiment.nsga2.clone(), seed), 0))
+            Ok((
+                Nsga2::new(experiment.space.n_var(), directions, experiment.nsga2.clone(), seed),
+                0,
+            ))
         }
     }
 }
@@ -157,11 +166,17 @@ fn explore_context(
     for generation in done..generations {
         let started = Instant::now();
         let genomes = optimizer.ask();
-        let tuned_values: Vec<Vec<f64>> = genomes.iter().map(|g| experiment.space.tuned_values(g)).collect();
-        let batch: Vec<Vec<f64>> = tuned_values.iter().map(|v| experiment.space.full_from_tuned(v)).collect();
+        let tuned_values: Vec<Vec<f64>> =
+            genomes.iter().map(|g| experiment.space.tuned_values(g)).collect();
+        let batch: Vec<Vec<f64>> =
+            tuned_values.iter().map(|v| experiment.space.full_from_tuned(v)).collect();
         let watcher: &dyn Observer = observer;
         let results = evaluator.evaluate(&batch, context, &|result| watcher.trial_done(result));
-        assert_eq!(results.len(), batch.len(), "an evaluator must return one result per trial, in order");
+        assert_eq!(
+            results.len(),
+            batch.len(),
+            "an evaluator must return one result per trial, in order"
+        );
         let objectives: Vec<Vec<f64>> =
             results.iter().map(|r| objective_vector(&experiment.objectives, &r.outcome)).collect();
         for value in objectives.iter().map(|o| o[0]) {
@@ -176,7 +191,11 @@ fn explore_context(
             optimizer: serde_json::to_string(&optimizer).expect("moo::Nsga2 serialises"),
         };
         let front = (generation + 1 == generations).then(|| FrontRequest {
-            genomes: optimizer.front().into_iter().map(|individual| individual.genome.as_slice()).collect(),
+            genomes: optimizer
+                .front()
+                .into_iter()
+                .map(|individual| individual.genome.as_slice())
+                .collect(),
             filter: &experiment.front,
         });
         let record = GenerationRecord {
@@ -191,7 +210,15 @@ fn explore_context(
         };
         store.commit_generation(&record, front)?;
         session_trials += results.len();
-        let report = GenerationReport { context_id, label: &label, generation, generations, stats: &stats, objective: first, best };
+        let report = GenerationReport {
+            context_id,
+            label: &label,
+            generation,
+            generations,
+            stats: &stats,
+            objective: first,
+            best,
+        };
         if observer.generation_done(&report).is_break() {
             return Ok(None);
         }

@@ -54,7 +54,10 @@ mod tests {
 
     #[test]
     fn drops_failures_slow_and_undefined_members_and_repeats() {
-        let filter = FrontFilter { successful_only: true, min: BTreeMap::from([("v_mean".to_owned(), 0.0075)]) };
+        let filter = FrontFilter {
+            successful_only: true,
+            min: BTreeMap::from([("v_mean".to_owned(), 0.0075)]),
+        };
         let candidates = [
             candidate(1, true, Some(0.1)),
             candidate(2, false, Some(0.2)),

@@ -23,9 +23,9 @@
 //!   simulator, the real robot) over a JSON-lines protocol, or by an operator;
 //! - `mpi` (cargo feature `mpi`): batches evaluated on MPI worker ranks.
 
+pub mod adaptation;
 pub mod backend;
 pub mod config;
-pub mod adaptation;
 pub mod context_list;
 pub mod correlation;
 mod csv;

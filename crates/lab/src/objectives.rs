@@ -83,10 +83,14 @@ mod tests {
         let speed = Objective::from_feature("v_mean").unwrap();
         let torque = Objective::from_feature("tau_mean").unwrap();
         assert_eq!(speed.direction, Direction::Maximize);
-        let error = TrialOutcome::error("boom".into(), &["v_mean", "tau_mean"], 20.0, PenaltyMode::Fixed);
+        let error =
+            TrialOutcome::error("boom".into(), &["v_mean", "tau_mean"], 20.0, PenaltyMode::Fixed);
         // Fixed penalty: v_mean = 0, tau_mean = 99999; cop_distance is absent.
         let cop = Objective::from_feature("cop_distance").unwrap();
-        assert_eq!(objective_vector(&[speed.clone(), torque.clone(), cop], &error), vec![0.0, 99999.0, 99999.0]);
+        assert_eq!(
+            objective_vector(&[speed.clone(), torque.clone(), cop], &error),
+            vec![0.0, 99999.0, 99999.0]
+        );
         let mut outcome = error.clone();
         outcome.penalized.insert("v_mean".into(), Some(f64::INFINITY));
         outcome.penalized.insert("tau_mean".into(), None);

@@ -30,7 +30,13 @@ struct Live {
 impl Live {
     fn message(&self) -> String {
         let best = self.best.map_or("-".to_owned(), |b| format_value(self.objective, b));
-        format!("gen {}/{} · {} failed · best {} {best}", self.generation + 1, self.generations, self.failures, self.objective)
+        format!(
+            "gen {}/{} · {} failed · best {} {best}",
+            self.generation + 1,
+            self.generations,
+            self.failures,
+            self.objective
+        )
     }
 }
 
@@ -69,9 +75,11 @@ impl<W: Write + Send> Progress<W> {
 fn trial_bar(prefix: &str, total: u64, done: u64) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:20}] {pos}/{len} trials {per_sec} ETA {eta} {wide_msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix} [{bar:20}] {pos}/{len} trials {per_sec} ETA {eta} {wide_msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     bar.set_prefix(prefix.to_owned());
     bar.set_position(done);
@@ -128,8 +136,9 @@ impl<W: Write + Send> TrialsObserver for TrialsProgress<W> {
 
     fn trial_done(&self, result: &TrialResult) {
         self.run.fetch_add(1, Ordering::Relaxed);
-        let failures = self.failures.fetch_add(usize::from(!result.outcome.success), Ordering::Relaxed)
-            + usize::from(!result.outcome.success);
+        let failures =
+            self.failures.fetch_add(usize::from(!result.outcome.success), Ordering::Relaxed)
+                + usize::from(!result.outcome.success);
         if let Some(bar) = &self.bar {
             bar.inc(1);
             bar.set_message(format!("{failures} failed"));
@@ -146,7 +155,11 @@ impl<W: Write + Send> TrialsObserver for TrialsProgress<W> {
         } else {
             let seconds = self.started.map_or(0.0, |s| s.elapsed().as_secs_f64());
             let failures = self.failures.load(Ordering::Relaxed);
-            format!("{}: {run} trials now in {seconds:.1} s ({:.1} trials/s), {failures} failed", self.label, run as f64 / seconds.max(1e-9))
+            format!(
+                "{}: {run} trials now in {seconds:.1} s ({:.1} trials/s), {failures} failed",
+                self.label,
+                run as f64 / seconds.max(1e-9)
+            )
         };
         let mut out = self.out.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let _ = writeln!(out, "{line}");
@@ -156,7 +169,11 @@ impl<W: Write + Send> TrialsObserver for TrialsProgress<W> {
 /// `0.1234 m/s`: the value with its feature's unit.
 fn format_value(feature: &str, value: f64) -> String {
     let unit = features::feature_info(feature).map_or("", |info| info.unit);
-    if unit.is_empty() || unit == "1" { format!("{value:.4}") } else { format!("{value:.4} {unit}") }
+    if unit.is_empty() || unit == "1" {
+        format!("{value:.4}")
+    } else {
+        format!("{value:.4} {unit}")
+    }
 }
 
 impl<W: Write + Send> Observer for Progress<W> {
@@ -165,7 +182,11 @@ impl<W: Write + Send> Observer for Progress<W> {
         let done = (start.generations_done * start.population) as u64;
         {
             let mut live = self.lock();
-            *live = Live { generation: start.generations_done, generations: start.generations, ..Live::default() };
+            *live = Live {
+                generation: start.generations_done,
+                generations: start.generations,
+                ..Live::default()
+            };
         }
         if !self.bars || done == total {
             return;
@@ -214,11 +235,19 @@ impl<W: Write + Send> Observer for Progress<W> {
             "already complete".to_owned()
         } else {
             let rate = summary.session_trials as f64 / summary.session_seconds.max(1e-9);
-            format!("{} trials now in {:.1} s, {rate:.1} trials/s", summary.session_trials, summary.session_seconds)
+            format!(
+                "{} trials now in {:.1} s, {rate:.1} trials/s",
+                summary.session_trials, summary.session_seconds
+            )
         };
         let line = format!(
             "{}: {} generations, {} trials, {} failed, front of {}, best {} {best} ({session})",
-            summary.label, totals.generations, totals.trials, totals.failures, totals.front_size, summary.objective
+            summary.label,
+            totals.generations,
+            totals.trials,
+            totals.failures,
+            totals.front_size,
+            summary.objective
         );
         let mut out = self.out.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         // A closed stdout must not abort the exploration: the store has it all.

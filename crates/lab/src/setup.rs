@@ -87,11 +87,15 @@ impl TrialSetup {
             .optional()
             .map_err(sql(store))?;
         let path = store.path().display();
-        let text = text.ok_or_else(|| LabError::usage(format!("{path} holds no experiment; run `gaitlab explore` first")))?;
-        let value: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}")))?;
-        let canonical: Canonical = serde_json::from_value(value)
-            .map_err(|e| LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}")))?;
+        let text = text.ok_or_else(|| {
+            LabError::usage(format!("{path} holds no experiment; run `gaitlab explore` first"))
+        })?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+            LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}"))
+        })?;
+        let canonical: Canonical = serde_json::from_value(value).map_err(|e| {
+            LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}"))
+        })?;
         let controller = vocabulary.controller(&canonical.controller).ok_or_else(|| {
             LabError::usage(format!(
                 "{path} was explored with controller `{}`, which this program does not have; allowed: {}",
@@ -101,7 +105,9 @@ impl TrialSetup {
         })?;
         let robot = match canonical.robot {
             CanonicalRobot::Builtin(name) => RobotChoice::Builtin(name),
-            CanonicalRobot::File { file, joint_map } => RobotChoice::File { robot: file, joint_map },
+            CanonicalRobot::File { file, joint_map } => {
+                RobotChoice::File { robot: file, joint_map }
+            }
         };
         let trial = TrialSpec {
             duration: canonical.trial.duration,

@@ -60,7 +60,8 @@ impl TrialTables {
 
     /// The four tables (CREATE TABLE IF NOT EXISTS).
     pub fn create_sql(&self) -> String {
-        let [contexts, values, trials, features] = ["contexts", "context_values", "trials", "features"].map(|t| self.table(t));
+        let [contexts, values, trials, features] =
+            ["contexts", "context_values", "trials", "features"].map(|t| self.table(t));
         format!(
             "CREATE TABLE IF NOT EXISTS {contexts} (
                 test_context_id INTEGER PRIMARY KEY,   -- 0-based, in the order first asked for
@@ -97,21 +98,37 @@ impl TrialTables {
 
     /// The id of each context (by label), adding the ones not yet stored
     /// after the others, in the order given.
-    pub fn ensure_contexts(&self, conn: &Connection, contexts: &[Context]) -> rusqlite::Result<Vec<i64>> {
+    pub fn ensure_contexts(
+        &self,
+        conn: &Connection,
+        contexts: &[Context],
+    ) -> rusqlite::Result<Vec<i64>> {
         let (table, values) = (self.table("contexts"), self.table("context_values"));
         let mut ids = Vec::with_capacity(contexts.len());
         for context in contexts {
             let label = Contexts::label(context);
             let found: Option<i64> = conn
-                .query_row(&format!("SELECT test_context_id FROM {table} WHERE label = ?1"), [&label], |r| r.get(0))
+                .query_row(
+                    &format!("SELECT test_context_id FROM {table} WHERE label = ?1"),
+                    [&label],
+                    |r| r.get(0),
+                )
                 .map(Some)
-                .or_else(|e| if e == rusqlite::Error::QueryReturnedNoRows { Ok(None) } else { Err(e) })?;
+                .or_else(|e| {
+                    if e == rusqlite::Error::QueryReturnedNoRows { Ok(None) } else { Err(e) }
+                })?;
             let id = match found {
                 Some(id) => id,
                 None => {
-                    let id: i64 =
-                        conn.query_row(&format!("SELECT coalesce(max(test_context_id) + 1, 0) FROM {table}"), [], |r| r.get(0))?;
-                    conn.execute(&format!("INSERT INTO {table} (test_context_id, label) VALUES (?1, ?2)"), params![id, label])?;
+                    let id: i64 = conn.query_row(
+                        &format!("SELECT coalesce(max(test_context_id) + 1, 0) FROM {table}"),
+                        [],
+                        |r| r.get(0),
+                    )?;
+                    conn.execute(
+                        &format!("INSERT INTO {table} (test_context_id, label) VALUES (?1, ?2)"),
+                        params![id, label],
+                    )?;
                     for (name, value) in context {
                         conn.execute(
                             &format!("INSERT INTO {values} (test_context_id, name, value) VALUES (?1, ?2, ?3)"),
@@ -129,13 +146,20 @@ impl TrialTables {
     /// Every stored context, by id.
     pub fn contexts(&self, conn: &Connection) -> rusqlite::Result<Vec<(i64, Context)>> {
         let mut rows: Vec<(i64, Context)> = conn
-            .prepare(&format!("SELECT test_context_id FROM {} ORDER BY test_context_id", self.table("contexts")))?
+            .prepare(&format!(
+                "SELECT test_context_id FROM {} ORDER BY test_context_id",
+                self.table("contexts")
+            ))?
             .query_map([], |r| Ok((r.get(0)?, Context::new())))?
             .collect::<Result<_, _>>()?;
-        let mut values =
-            conn.prepare(&format!("SELECT name, value FROM {} WHERE test_context_id = ?1", self.table("context_values")))?;
+        let mut values = conn.prepare(&format!(
+            "SELECT name, value FROM {} WHERE test_context_id = ?1",
+            self.table("context_values")
+        ))?;
         for (id, context) in &mut rows {
-            *context = values.query_map([*id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect::<Result<_, _>>()?;
+            *context = values
+                .query_map([*id], |r| Ok((r.get(0)?, r.get(1)?)))?
+                .collect::<Result<_, _>>()?;
         }
         Ok(rows)
     }
@@ -166,8 +190,11 @@ impl TrialTables {
                 })
             })?
             .collect::<Result<_, _>>()?;
-        let index: HashMap<(i64, i64), usize> =
-            trials.iter().enumerate().map(|(i, t)| ((t.solution_id, t.test_context_id), i)).collect();
+        let index: HashMap<(i64, i64), usize> = trials
+            .iter()
+            .enumerate()
+            .map(|(i, t)| ((t.solution_id, t.test_context_id), i))
+            .collect();
         let mut features = conn.prepare(&format!(
             "SELECT solution_id, test_context_id, feature, measured, penalized FROM {}",
             self.table("features")
@@ -182,7 +209,12 @@ impl TrialTables {
         Ok(trials)
     }
 
-    fn insert(&self, tx: &rusqlite::Transaction, pending: &[Pending], results: &[TrialResult]) -> rusqlite::Result<()> {
+    fn insert(
+        &self,
+        tx: &rusqlite::Transaction,
+        pending: &[Pending],
+        results: &[TrialResult],
+    ) -> rusqlite::Result<()> {
         let mut trial = tx.prepare_cached(&format!(
             "INSERT INTO {} (solution_id, test_context_id, success, failure, reason, fall_time, duration, wall_time)
              VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -205,7 +237,13 @@ impl TrialTables {
                 result.wall_time
             ])?;
             for (name, measured, penalized) in feature_rows(outcome) {
-                feature.execute(params![item.solution_id, item.test_context_id, name, measured, penalized])?;
+                feature.execute(params![
+                    item.solution_id,
+                    item.test_context_id,
+                    name,
+                    measured,
+                    penalized
+                ])?;
             }
         }
         Ok(())
@@ -261,8 +299,13 @@ pub fn run_pending(
         let chunk = &pending[start..end];
         let params: Vec<Vec<f64>> = chunk.iter().map(|p| p.params.clone()).collect();
         let watcher: &dyn TrialsObserver = observer;
-        let results = evaluator.evaluate(&params, &chunk[0].context, &|result| watcher.trial_done(result));
-        assert_eq!(results.len(), chunk.len(), "an evaluator must return one result per trial, in order");
+        let results =
+            evaluator.evaluate(&params, &chunk[0].context, &|result| watcher.trial_done(result));
+        assert_eq!(
+            results.len(),
+            chunk.len(),
+            "an evaluator must return one result per trial, in order"
+        );
         let path = store.path().to_owned();
         let fail = |source| LabError::Store(StoreError::Sqlite { path: path.clone(), source });
         let tx = store.transaction()?;
@@ -277,4 +320,3 @@ pub fn run_pending(
     observer.finished();
     Ok(true)
 }
-

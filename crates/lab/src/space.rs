@@ -57,7 +57,10 @@ impl ParameterSpace {
         for (param, &value) in self.tuned.iter().zip(tuned_values) {
             full[param.spec_index] = value;
         }
-        debug_assert!(full.iter().all(|v| !v.is_nan()), "validation guarantees a base value for untuned parameters");
+        debug_assert!(
+            full.iter().all(|v| !v.is_nan()),
+            "validation guarantees a base value for untuned parameters"
+        );
         full
     }
 

@@ -35,7 +35,14 @@ impl GenerationStats {
     /// Statistics of one generation's outcomes (in trial order, so the sums
     /// and hence the means are reproducible to the bit).
     pub fn of<'a>(outcomes: impl IntoIterator<Item = &'a TrialOutcome>) -> Self {
-        let mut stats = GenerationStats { trials: 0, successes: 0, falls: 0, explosions: 0, errors: 0, features: BTreeMap::new() };
+        let mut stats = GenerationStats {
+            trials: 0,
+            successes: 0,
+            falls: 0,
+            explosions: 0,
+            errors: 0,
+            features: BTreeMap::new(),
+        };
         let mut sums: BTreeMap<String, f64> = BTreeMap::new();
         for outcome in outcomes {
             stats.trials += 1;
@@ -46,8 +53,15 @@ impl GenerationStats {
                 Some(Failure::Error) => stats.errors += 1,
             }
             for (name, value) in &outcome.features {
-                let entry = stats.features.entry(name.clone()).or_insert(FeatureStats { n: 0, min: None, mean: None, max: None });
-                let Some(value) = value.filter(|v| outcome.success && v.is_finite()) else { continue };
+                let entry = stats.features.entry(name.clone()).or_insert(FeatureStats {
+                    n: 0,
+                    min: None,
+                    mean: None,
+                    max: None,
+                });
+                let Some(value) = value.filter(|v| outcome.success && v.is_finite()) else {
+                    continue;
+                };
                 entry.n += 1;
                 entry.min = Some(entry.min.map_or(value, |m| m.min(value)));
                 entry.max = Some(entry.max.map_or(value, |m| m.max(value)));
@@ -69,7 +83,12 @@ mod tests {
 
     fn outcome(v: Option<f64>, failure: Option<Failure>) -> TrialOutcome {
         let features = [("v_mean".to_owned(), v), ("cop_distance".to_owned(), Some(1.0))].into();
-        TrialOutcome::new(features, failure.map(|kind| (kind, 1.0, String::new())), 2.0, PenaltyMode::TimeScaled)
+        TrialOutcome::new(
+            features,
+            failure.map(|kind| (kind, 1.0, String::new())),
+            2.0,
+            PenaltyMode::TimeScaled,
+        )
     }
 
     #[test]
@@ -94,6 +113,9 @@ mod tests {
     #[test]
     fn a_generation_without_successes_has_undefined_statistics() {
         let stats = GenerationStats::of(&[outcome(Some(1.0), Some(Failure::Fall))]);
-        assert_eq!(stats.features["v_mean"], FeatureStats { n: 0, min: None, mean: None, max: None });
+        assert_eq!(
+            stats.features["v_mean"],
+            FeatureStats { n: 0, min: None, mean: None, max: None }
+        );
     }
 }

@@ -86,25 +86,46 @@ impl Table {
 
     /// A GitHub Markdown table, columns padded; numbers right-aligned.
     pub fn markdown(&self) -> String {
-        let cells: Vec<Vec<String>> = self.rows.iter().map(|row| row.iter().map(Value::markdown).collect()).collect();
+        let cells: Vec<Vec<String>> =
+            self.rows.iter().map(|row| row.iter().map(Value::markdown).collect()).collect();
         let columns = self.header.len();
         let width = |c: usize| {
-            let cell_width = cells.iter().filter_map(|row| row.get(c)).map(|s| s.chars().count()).max().unwrap_or(0);
+            let cell_width = cells
+                .iter()
+                .filter_map(|row| row.get(c))
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0);
             cell_width.max(self.header[c].chars().count()).max(3)
         };
         let widths: Vec<usize> = (0..columns).map(width).collect();
-        let numeric: Vec<bool> =
-            (0..columns).map(|c| self.rows.iter().any(|row| row.get(c).is_some_and(Value::is_number))).collect();
+        let numeric: Vec<bool> = (0..columns)
+            .map(|c| self.rows.iter().any(|row| row.get(c).is_some_and(Value::is_number)))
+            .collect();
         let line = |texts: Vec<String>| format!("| {} |\n", texts.join(" | "));
         let pad = |text: &str, c: usize| {
-            if numeric[c] { format!("{text:>w$}", w = widths[c]) } else { format!("{text:<w$}", w = widths[c]) }
+            if numeric[c] {
+                format!("{text:>w$}", w = widths[c])
+            } else {
+                format!("{text:<w$}", w = widths[c])
+            }
         };
         let mut out = line((0..columns).map(|c| pad(&self.header[c], c)).collect());
         out.push_str(&line(
-            (0..columns).map(|c| if numeric[c] { format!("{}:", "-".repeat(widths[c] - 1)) } else { "-".repeat(widths[c]) }).collect(),
+            (0..columns)
+                .map(|c| {
+                    if numeric[c] {
+                        format!("{}:", "-".repeat(widths[c] - 1))
+                    } else {
+                        "-".repeat(widths[c])
+                    }
+                })
+                .collect(),
         ));
         for row in &cells {
-            out.push_str(&line((0..columns).map(|c| pad(row.get(c).map_or("", String::as_str), c)).collect()));
+            out.push_str(&line(
+                (0..columns).map(|c| pad(row.get(c).map_or("", String::as_str), c)).collect(),
+            ));
         }
         out
     }
@@ -150,7 +171,10 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
 
 /// A file-name-safe form of a label: `slope=2` → `slope_2`.
 pub fn file_safe(label: &str) -> String {
-    label.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') { c } else { '_' }).collect()
+    label
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') { c } else { '_' })
+        .collect()
 }
 
 #[cfg(test)]
@@ -169,7 +193,8 @@ mod tests {
     }
 
     fn table() -> Table {
-        let mut table = Table::new("demo", "A demo", vec!["front".into(), "slope=0".into(), "avg".into()]);
+        let mut table =
+            Table::new("demo", "A demo", vec!["front".into(), "slope=0".into(), "avg".into()]);
         table.rows.push(vec![Value::text("slope=0"), Value::Real(87.5, 1), Value::Empty]);
         table.rows.push(vec![Value::text("a|b"), Value::Int(3), Value::Real(0.123456789, 3)]);
         table

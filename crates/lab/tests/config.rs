@@ -13,14 +13,21 @@ fn problems(dir: &Path, config: &str) -> Vec<String> {
         Ok(_) => panic!("accepted:\n{config}"),
         Err(error) => {
             let text = error.to_string();
-            assert!(text.starts_with(&format!("{}: {} error", path.display(), error.problems.len())), "{text}");
+            assert!(
+                text.starts_with(&format!("{}: {} error", path.display(), error.problems.len())),
+                "{text}"
+            );
             error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect()
         }
     }
 }
 
 fn has(problems: &[String], fragment: &str) {
-    assert!(problems.iter().any(|p| p.contains(fragment)), "no problem contains {fragment:?}:\n{}", problems.join("\n"));
+    assert!(
+        problems.iter().any(|p| p.contains(fragment)),
+        "no problem contains {fragment:?}:\n{}",
+        problems.join("\n")
+    );
 }
 
 #[test]
@@ -29,11 +36,16 @@ fn a_valid_config_is_resolved() {
     let experiment = experiment(&dir, CONFIG);
     assert_eq!(experiment.robot, RobotChoice::Builtin("toybot".into()));
     assert_eq!(experiment.controller_name(), "toy");
-    let tuned: Vec<_> = experiment.space.tuned.iter().map(|p| (p.id, p.spec_index, p.min, p.max)).collect();
+    let tuned: Vec<_> =
+        experiment.space.tuned.iter().map(|p| (p.id, p.spec_index, p.min, p.max)).collect();
     // Genome order is the config's; unranged parameters keep the table range.
-    assert_eq!(tuned, vec![("gain", 0, 0.0, 2.0), ("lean", 2, -25.0, 25.0), ("stiffness", 1, 0.0, 10.0)]);
+    assert_eq!(
+        tuned,
+        vec![("gain", 0, 0.0, 2.0), ("lean", 2, -25.0, 25.0), ("stiffness", 1, 0.0, 10.0)]
+    );
     assert_eq!(experiment.space.base, vec![Some(1.0), Some(5.0), Some(0.0), Some(1.0)]);
-    let labels: Vec<_> = experiment.contexts.points.iter().map(lab::config::Contexts::label).collect();
+    let labels: Vec<_> =
+        experiment.contexts.points.iter().map(lab::config::Contexts::label).collect();
     assert_eq!(labels, ["slope=0", "slope=4", "slope=8"]);
     assert_eq!((experiment.nsga2.population, experiment.nsga2.generations), (8, 6));
     assert_eq!(experiment.trial.control_period, 0.008, "the simulator's default");
@@ -75,9 +87,15 @@ min = { speed = 0.1 }
     has(&found, "objectives: unknown feature `speed`; allowed: v_mean, tau_total");
     has(&found, "objectives: feature `v_mean` is listed twice");
     has(&found, "workers: must be at least 1");
-    has(&found, "params.tune: unknown parameter `wings` of controller `toy`; allowed: gain, stiffness, lean, period");
+    has(
+        &found,
+        "params.tune: unknown parameter `wings` of controller `toy`; allowed: gain, stiffness, lean, period",
+    );
     has(&found, "params.tune: parameter `gain` is listed twice");
-    has(&found, "params.ranges.lean: [-40.0, 0.0] is outside the controller's range [-30.0, 30.0] deg");
+    has(
+        &found,
+        "params.ranges.lean: [-40.0, 0.0] is outside the controller's range [-30.0, 30.0] deg",
+    );
     has(&found, "params.ranges.gain: [1.5, 1.5] must be [min, max] with min < max");
     has(&found, "params.ranges.period: `period` is not tuned");
     has(&found, "context.name: unknown context variable `altitude`; allowed: slope, friction");
@@ -100,10 +118,15 @@ fn controller_and_base_file_errors_name_what_is_allowed() {
 
     let found = problems(&dir, &CONFIG.replace("base_params = \"base.toml\"\n", ""));
     assert_eq!(found.len(), 1);
-    has(&found, "base_params: required: the untuned parameters (period) take their values from a base parameter file");
+    has(
+        &found,
+        "base_params: required: the untuned parameters (period) take their values from a base parameter file",
+    );
 
     // Tuning everything needs no base file.
-    let all = CONFIG.replace("base_params = \"base.toml\"\n", "").replace("tune = [\"gain\", \"lean\", \"stiffness\"]\n", "");
+    let all = CONFIG
+        .replace("base_params = \"base.toml\"\n", "")
+        .replace("tune = [\"gain\", \"lean\", \"stiffness\"]\n", "");
     assert_eq!(experiment(&dir, &all).space.n_var(), 4);
 
     let found = problems(&dir, &CONFIG.replace("base.toml", "missing.toml"));
@@ -111,7 +134,11 @@ fn controller_and_base_file_errors_name_what_is_allowed() {
     std::fs::write(dir.join("other.toml"), "controller = \"cpg\"\n[params]\ngain = 1\n").unwrap();
     let found = problems(&dir, &CONFIG.replace("base.toml", "other.toml"));
     has(&found, "is for controller `cpg`, but the config's controller is `toy`");
-    std::fs::write(dir.join("wide.toml"), "controller = \"toy\"\n[params]\ngain = 9\nstiffness = 1\nlean = 0\nperiod = 1\n").unwrap();
+    std::fs::write(
+        dir.join("wide.toml"),
+        "controller = \"toy\"\n[params]\ngain = 9\nstiffness = 1\nlean = 0\nperiod = 1\n",
+    )
+    .unwrap();
     let found = problems(&dir, &CONFIG.replace("base.toml", "wide.toml"));
     has(&found, "wide.toml: parameter `gain` = 9.0 is outside its range 0.0..=2.0 1");
 }
@@ -119,19 +146,24 @@ fn controller_and_base_file_errors_name_what_is_allowed() {
 #[test]
 fn contexts_can_be_multi_variable_points() {
     let dir = scratch("config-points");
-    let points = "[context]\npoints = [{ slope = 2, friction = 0.5 }, { slope = -3.5, friction = 1 }]\n";
+    let points =
+        "[context]\npoints = [{ slope = 2, friction = 0.5 }, { slope = -3.5, friction = 1 }]\n";
     let config = CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", points);
     let experiment = experiment(&dir, &config);
     assert_eq!(experiment.contexts.variables, ["friction", "slope"]);
-    let labels: Vec<_> = experiment.contexts.points.iter().map(lab::config::Contexts::label).collect();
+    let labels: Vec<_> =
+        experiment.contexts.points.iter().map(lab::config::Contexts::label).collect();
     assert_eq!(labels, ["friction=0.5,slope=2", "friction=1,slope=-3.5"]);
 
-    let bad = "[context]\npoints = [{ slope = 2 }, { slope = 30, friction = 1 }]\nname = \"slope\"\n";
-    let found = problems(&dir, &CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", bad));
+    let bad =
+        "[context]\npoints = [{ slope = 2 }, { slope = 30, friction = 1 }]\nname = \"slope\"\n";
+    let found =
+        problems(&dir, &CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", bad));
     assert_eq!(found.len(), 1, "either form, not both: {found:?}");
     has(&found, "context: give either `name` and `values`");
     let bad = "[context]\npoints = [{ slope = 2 }, { slope = 30, friction = 1 }]\n";
-    let found = problems(&dir, &CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", bad));
+    let found =
+        problems(&dir, &CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", bad));
     has(&found, "context.points[1]: sets {friction, slope}, but point 0 sets {slope}");
     has(&found, "context: slope = 30 is outside its range [-20, 20] degrees");
 }
@@ -144,7 +176,8 @@ fn shape_errors_give_the_line_and_the_allowed_keys() {
     has(&found, "unknown field `popsize`, expected one of `preset`, `population`, `generations`");
     let line = CONFIG.lines().position(|l| l == "generations = 6").unwrap() + 2;
     has(&found, &format!("line {line}: "));
-    let found = problems(&dir, &CONFIG.replace("penalty = \"time_scaled\"", "penalty = \"linear\""));
+    let found =
+        problems(&dir, &CONFIG.replace("penalty = \"time_scaled\"", "penalty = \"linear\""));
     has(&found, "unknown variant `linear`, expected `fixed` or `time_scaled`");
 }
 
@@ -153,9 +186,13 @@ fn robot_files_need_their_joint_map() {
     let dir = scratch("config-robot");
     std::fs::write(dir.join("bot.xml"), "<mujoco/>").unwrap();
     let found = problems(&dir, &CONFIG.replace("robot = \"toybot\"", "robot = \"bot.xml\""));
-    assert_eq!(found, ["joint_map: required for an MJCF robot: the file mapping controller roles to its joints"]);
+    assert_eq!(
+        found,
+        ["joint_map: required for an MJCF robot: the file mapping controller roles to its joints"]
+    );
     std::fs::write(dir.join("bot.joints.toml"), "").unwrap();
-    let config = CONFIG.replace("robot = \"toybot\"", "robot = \"bot.xml\"\njoint_map = \"bot.joints.toml\"");
+    let config = CONFIG
+        .replace("robot = \"toybot\"", "robot = \"bot.xml\"\njoint_map = \"bot.joints.toml\"");
     let experiment = experiment(&dir, &config);
     assert_eq!(
         experiment.robot,
@@ -164,7 +201,10 @@ fn robot_files_need_their_joint_map() {
             joint_map: Some(dir.join("bot.joints.toml").canonicalize().unwrap())
         }
     );
-    let found = problems(&dir, &CONFIG.replace("robot = \"toybot\"", "robot = \"gone.xml\"\njoint_map = \"gone.toml\""));
+    let found = problems(
+        &dir,
+        &CONFIG.replace("robot = \"toybot\"", "robot = \"gone.xml\"\njoint_map = \"gone.toml\""),
+    );
     has(&found, "robot: file ");
     has(&found, "joint_map: file ");
 }
@@ -172,7 +212,10 @@ fn robot_files_need_their_joint_map() {
 #[test]
 fn the_shipped_configs_are_valid_for_the_builtin_robot_and_controller() {
     let configs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
-    let load = |name: &str| lab::config::load(&configs.join(name), &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let load = |name: &str| {
+        lab::config::load(&configs.join(name), &Vocabulary::builtin())
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
     let stage1 = load("darwin-stage1.toml");
     assert_eq!(stage1.space.n_var(), 20);
     assert_eq!((stage1.nsga2.population, stage1.nsga2.generations), (200, 200));

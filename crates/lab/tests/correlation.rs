@@ -25,7 +25,11 @@ fn synthetic() -> Explored {
             let lean: f64 = rng.gen_range(-30.0..30.0);
             let v_mean = 0.1 * speed + rng.gen_range(-0.002..0.002);
             let tau_mean = 2.0 + torque + rng.gen_range(-0.05..0.05);
-            Trial { success: lean.abs() < 10.0, params: vec![speed, speed, torque, noise, lean], objectives: vec![Some(v_mean), Some(tau_mean)] }
+            Trial {
+                success: lean.abs() < 10.0,
+                params: vec![speed, speed, torque, noise, lean],
+                objectives: vec![Some(v_mean), Some(tau_mean)],
+            }
         })
         .collect();
     Explored {
@@ -54,7 +58,10 @@ fn speed_and_torque_drivers_are_kept_once_and_noise_is_dropped() {
     let table = &analysis.correlations;
     assert!(table.stats[0].r_objectives[0].unwrap() > 0.99, "speed drives v_mean linearly");
     assert!(table.stats[3].mean_abs_r_objectives.unwrap() < 0.1, "noise drives nothing");
-    assert!(table.stats[4].r_success.unwrap().abs() < 0.2, "falling at both ends: |lean| matters, not lean");
+    assert!(
+        table.stats[4].r_success.unwrap().abs() < 0.2,
+        "falling at both ends: |lean| matters, not lean"
+    );
     assert!((table.r_params[0][1].unwrap() - 1.0).abs() < 1e-12, "copy is a copy");
 
     let names = kept(&explored, &ChoiceSettings::default());
@@ -73,7 +80,10 @@ fn speed_and_torque_drivers_are_kept_once_and_noise_is_dropped() {
     assert_eq!(top3.len(), 3);
     assert!(top3.contains(&"speed".to_owned()) && !top3.contains(&"copy".to_owned()), "{top3:?}");
     // Without the redundancy limit, the copy is kept too.
-    let twins = kept(&explored, &ChoiceSettings { rule: Rule::Top(3), redundancy: 1.1, ..ChoiceSettings::default() });
+    let twins = kept(
+        &explored,
+        &ChoiceSettings { rule: Rule::Top(3), redundancy: 1.1, ..ChoiceSettings::default() },
+    );
     assert_eq!(twins, ["speed", "copy", "torque"]);
     // Weights matter: with only success rewarded, nothing beats the average by much,
     // and lean (its outer bins always fail) prunes to about [−10, 10].
@@ -102,22 +112,32 @@ fn the_next_config_tunes_the_kept_parameters_over_pruned_ranges_and_explores() {
     assert_eq!(explored.data.trials.len(), 3 * 6 * 8);
     let one = correlation::explored(&store, Some(&[("slope".to_owned(), 4.0)].into())).unwrap();
     assert_eq!((one.data.trials.len(), one.suffix().as_str()), (6 * 8, "-slope_4"));
-    let missing = correlation::explored(&store, Some(&[("slope".to_owned(), 3.0)].into())).unwrap_err();
-    assert!(missing.is_usage() && missing.to_string().contains("allowed: slope=0, slope=4, slope=8"), "{missing}");
+    let missing =
+        correlation::explored(&store, Some(&[("slope".to_owned(), 3.0)].into())).unwrap_err();
+    assert!(
+        missing.is_usage() && missing.to_string().contains("allowed: slope=0, slope=4, slope=8"),
+        "{missing}"
+    );
 
     let settings = ChoiceSettings { rule: Rule::Top(2), ..ChoiceSettings::default() };
     let analysis = correlation::analyse(&explored, &settings);
     analysis.save(&mut store, &explored).unwrap();
-    let rows: i64 = store.connection().query_row("SELECT count(*) FROM correlation_objectives", [], |r| r.get(0)).unwrap();
+    let rows: i64 = store
+        .connection()
+        .query_row("SELECT count(*) FROM correlation_objectives", [], |r| r.get(0))
+        .unwrap();
     assert_eq!(rows, 3 * 3, "three parameters × three objectives");
 
     let out = dir.join("next").join("stage2.toml");
-    let error = correlation::next_config::write(&store, &explored, &analysis, &out, &vocabulary()).unwrap_err();
+    let error = correlation::next_config::write(&store, &explored, &analysis, &out, &vocabulary())
+        .unwrap_err();
     assert!(error.is_usage() && error.to_string().contains("does not exist"), "{error}");
     std::fs::create_dir_all(out.parent().unwrap()).unwrap();
-    let written = correlation::next_config::write(&store, &explored, &analysis, &out, &vocabulary()).unwrap();
+    let written =
+        correlation::next_config::write(&store, &explored, &analysis, &out, &vocabulary()).unwrap();
     let next = lab::config::load(&out, &vocabulary()).unwrap();
-    let kept: Vec<&str> = analysis.kept().iter().map(|&p| explored.data.params[p].as_str()).collect();
+    let kept: Vec<&str> =
+        analysis.kept().iter().map(|&p| explored.data.params[p].as_str()).collect();
     assert_eq!(next.space.tuned.iter().map(|t| t.id).collect::<Vec<_>>(), kept);
     for tuned in &next.space.tuned {
         let p = explored.data.params.iter().position(|n| n == tuned.id).unwrap();
@@ -126,7 +146,12 @@ fn the_next_config_tunes_the_kept_parameters_over_pruned_ranges_and_explores() {
     }
     // The dropped parameter is fixed at its value in the best trial.
     let (dropped, value) = &written.fixed[0];
-    let index = lab::config::Vocabulary::controller(&vocabulary(), "toy").unwrap().params().iter().position(|s| s.id == dropped).unwrap();
+    let index = lab::config::Vocabulary::controller(&vocabulary(), "toy")
+        .unwrap()
+        .params()
+        .iter()
+        .position(|s| s.id == dropped)
+        .unwrap();
     assert_eq!(next.space.base[index], Some(*value));
     assert_eq!(next.contexts, experiment.contexts);
     // ...and it explores.

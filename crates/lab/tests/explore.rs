@@ -41,7 +41,11 @@ struct StopAfter {
 impl Observer for StopAfter {
     fn generation_done(&mut self, _report: &GenerationReport) -> ControlFlow<()> {
         self.seen += 1;
-        if self.seen == self.stop_after { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+        if self.seen == self.stop_after {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
     }
 }
 
@@ -78,7 +82,12 @@ struct CrashingEvaluator<E> {
 }
 
 impl<E: Evaluator> Evaluator for CrashingEvaluator<E> {
-    fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync)) -> Vec<TrialResult> {
+    fn evaluate(
+        &self,
+        batch: &[Vec<f64>],
+        context: &Context,
+        on_done: &(dyn Fn(&TrialResult) + Sync),
+    ) -> Vec<TrialResult> {
         let index = self.batches.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         if index == self.crash_at {
             self.inner.evaluate(&batch[..batch.len() / 2], context, on_done);
@@ -99,14 +108,21 @@ fn a_crash_in_the_middle_of_a_generation_loses_only_that_generation() {
     run_silent(&experiment, &whole, 1);
 
     let crashed = dir.join("crashed.sqlite");
-    let evaluator = CrashingEvaluator { inner: evaluator(2, &experiment, toy_trial), crash_at: 14, batches: 0.into() };
+    let evaluator = CrashingEvaluator {
+        inner: evaluator(2, &experiment, toy_trial),
+        crash_at: 14,
+        batches: 0.into(),
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
         let mut store = Store::open_exploration(&crashed, &experiment).unwrap();
         explore(&experiment, &mut store, &evaluator, &mut Silent)
     }));
     assert!(result.is_err(), "the crash propagates");
     assert_eq!(count(&crashed, "SELECT count(*) FROM generations"), 14);
-    assert_eq!(count(&crashed, "SELECT max(generations_done) FROM checkpoints WHERE context_id = 2"), 2);
+    assert_eq!(
+        count(&crashed, "SELECT max(generations_done) FROM checkpoints WHERE context_id = 2"),
+        2
+    );
     run_silent(&experiment, &crashed, 2);
     assert_eq!(dump(&whole), dump(&crashed));
 }
@@ -129,12 +145,17 @@ fn a_panicking_trial_is_stored_as_an_error_trial_and_the_run_completes() {
         &store_path,
         "SELECT count(*) FROM trial_params p JOIN parameters q USING (param_index) WHERE q.id = 'gain' AND p.value > 1.5",
     );
-    assert!(errors > 0 && errors == high_gain, "{errors} error trials, {high_gain} with gain > 1.5");
+    assert!(
+        errors > 0 && errors == high_gain,
+        "{errors} error trials, {high_gain} with gain > 1.5"
+    );
     let conn = Connection::open(&store_path).unwrap();
     let (reason, success, fall_time): (String, bool, f64) = conn
-        .query_row("SELECT reason, success, fall_time FROM trials WHERE failure = 'error' LIMIT 1", [], |r| {
-            Ok((r.get(0)?, r.get(1)?, r.get(2)?))
-        })
+        .query_row(
+            "SELECT reason, success, fall_time FROM trials WHERE failure = 'error' LIMIT 1",
+            [],
+            |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
+        )
         .unwrap();
     assert!(reason.starts_with("trial panicked: gain 1."), "{reason}");
     assert!(!success);
@@ -148,11 +169,16 @@ fn a_panicking_trial_is_stored_as_an_error_trial_and_the_run_completes() {
         )
         .unwrap();
     assert_eq!(defined, 0);
-    let errors_counted: i64 = conn.query_row("SELECT sum(errors) FROM generations", [], |r| r.get(0)).unwrap();
+    let errors_counted: i64 =
+        conn.query_row("SELECT sum(errors) FROM generations", [], |r| r.get(0)).unwrap();
     assert_eq!(errors_counted, errors);
     // The optimizer saw them as bad: none is in a front.
     let in_front: i64 = conn
-        .query_row("SELECT count(*) FROM fronts JOIN trials USING (trial_id) WHERE failure IS NOT NULL", [], |r| r.get(0))
+        .query_row(
+            "SELECT count(*) FROM fronts JOIN trials USING (trial_id) WHERE failure IS NOT NULL",
+            [],
+            |r| r.get(0),
+        )
         .unwrap();
     assert_eq!(in_front, 0);
 }
@@ -169,7 +195,10 @@ fn a_store_of_another_config_is_refused_and_left_untouched() {
     let Err(error) = Store::open_exploration(&store_path, &changed) else { panic!("accepted") };
     assert!(matches!(error, StoreError::DifferentConfig { .. }) && error.is_usage());
     let message = error.to_string();
-    assert!(message.contains("differences (stored → now): nsga2.population: 8 → 10. "), "{message}");
+    assert!(
+        message.contains("differences (stored → now): nsga2.population: 8 → 10. "),
+        "{message}"
+    );
     assert!(!message.contains("seed:"), "only differences are listed: {message}");
     assert_eq!(std::fs::read(&store_path).unwrap(), before);
 
@@ -183,10 +212,14 @@ fn a_store_of_another_config_is_refused_and_left_untouched() {
     let Err(error) = Store::open_exploration(&foreign, &experiment) else { panic!("accepted") };
     assert!(matches!(error, StoreError::NotAStore { .. }), "{error}");
     let text_file = dir.join("notes.txt");
-    std::fs::write(&text_file, "not a database, just text that is long enough to have a header").unwrap();
+    std::fs::write(&text_file, "not a database, just text that is long enough to have a header")
+        .unwrap();
     let Err(error) = Store::open_exploration(&text_file, &experiment) else { panic!("accepted") };
     assert!(matches!(error, StoreError::NotAStore { .. }) && error.is_usage(), "{error}");
-    assert_eq!(std::fs::read_to_string(&text_file).unwrap(), "not a database, just text that is long enough to have a header");
+    assert_eq!(
+        std::fs::read_to_string(&text_file).unwrap(),
+        "not a database, just text that is long enough to have a header"
+    );
 }
 
 #[test]
@@ -217,14 +250,23 @@ fn the_front_is_non_dominated_filtered_and_gives_full_parameter_vectors() {
         let front: Vec<_> = members.iter().filter(|m| m.context_id == context_id).collect();
         assert!(!front.is_empty(), "context {context_id} has a front");
         let points: Vec<Vec<f64>> = front.iter().map(|m| objectives(m.trial_id)).collect();
-        let directions = [moo::Direction::Maximize, moo::Direction::Minimize, moo::Direction::Minimize];
-        assert_eq!(moo::pareto_front(&points, &directions).len(), points.len(), "members do not dominate each other");
+        let directions =
+            [moo::Direction::Maximize, moo::Direction::Minimize, moo::Direction::Minimize];
+        assert_eq!(
+            moo::pareto_front(&points, &directions).len(),
+            points.len(),
+            "members do not dominate each other"
+        );
         for (member, point) in front.iter().zip(&points) {
             assert!(point[0] >= 0.3, "filtered by front.min.v_mean: {point:?}");
             assert_eq!(member.params.len(), 4);
             assert_eq!(member.params[3], 1.0, "untuned period comes from the base file");
             let success: bool = conn
-                .query_row("SELECT success FROM trials WHERE trial_id = ?1", [member.trial_id], |r| r.get(0))
+                .query_row(
+                    "SELECT success FROM trials WHERE trial_id = ?1",
+                    [member.trial_id],
+                    |r| r.get(0),
+                )
                 .unwrap();
             assert!(success);
         }
@@ -260,7 +302,8 @@ fn generation_statistics_summarise_the_successful_trials() {
         )
         .unwrap();
     assert_eq!(failures_match, 0);
-    let falls: i64 = conn.query_row("SELECT sum(falls) FROM generations", [], |r| r.get(0)).unwrap();
+    let falls: i64 =
+        conn.query_row("SELECT sum(falls) FROM generations", [], |r| r.get(0)).unwrap();
     assert!(falls > 0, "the toy world has falls");
 }
 

@@ -64,18 +64,46 @@ fn trials_export_one_row_per_trial_with_every_parameter_and_feature() {
     let store = setup("export-trials");
     let (header, rows) = table(&store, Table::Trials);
     let expected_start = [
-        "context_id", "context", "slope", "trial_id", "generation", "individual", "success", "failure", "reason",
-        "fall_time", "duration", "wall_time", "gain", "lean", "stiffness",
+        "context_id",
+        "context",
+        "slope",
+        "trial_id",
+        "generation",
+        "individual",
+        "success",
+        "failure",
+        "reason",
+        "fall_time",
+        "duration",
+        "wall_time",
+        "gain",
+        "lean",
+        "stiffness",
     ];
     assert_eq!(header[..expected_start.len()], expected_start);
     // Features in catalog order, measured then penalized.
     assert_eq!(
         header[expected_start.len()..],
         [
-            "v_mean", "tau_total", "tau_mean", "fr_left", "fr_right", "fr_global", "traj_error_mean", "traj_mse",
-            "duty_factor_diff", "cop_distance",
-            "v_mean_penalized", "tau_total_penalized", "tau_mean_penalized", "fr_left_penalized", "fr_right_penalized",
-            "fr_global_penalized", "traj_error_mean_penalized", "traj_mse_penalized", "duty_factor_diff_penalized",
+            "v_mean",
+            "tau_total",
+            "tau_mean",
+            "fr_left",
+            "fr_right",
+            "fr_global",
+            "traj_error_mean",
+            "traj_mse",
+            "duty_factor_diff",
+            "cop_distance",
+            "v_mean_penalized",
+            "tau_total_penalized",
+            "tau_mean_penalized",
+            "fr_left_penalized",
+            "fr_right_penalized",
+            "fr_global_penalized",
+            "traj_error_mean_penalized",
+            "traj_mse_penalized",
+            "duty_factor_diff_penalized",
             "cop_distance_penalized",
         ]
     );
@@ -101,13 +129,16 @@ fn trials_export_one_row_per_trial_with_every_parameter_and_feature() {
     assert_eq!(column(&header, row, "v_mean").parse::<f64>().ok(), v_mean);
 
     // Errors: quoted reason, empty (NULL) features, penalized speed.
-    let error = rows.iter().find(|r| column(&header, r, "failure") == "error").expect("an error trial");
+    let error =
+        rows.iter().find(|r| column(&header, r, "failure") == "error").expect("an error trial");
     assert_eq!(column(&header, error, "reason"), "trial panicked: gain, \"too high\"");
     assert_eq!(column(&header, error, "success"), "false");
     assert_eq!(column(&header, error, "v_mean"), "");
     assert_eq!(column(&header, error, "v_mean_penalized"), "-1.0");
     assert!(rows.iter().any(|r| column(&header, r, "failure") == "fall"));
-    assert!(rows.iter().any(|r| column(&header, r, "success") == "true" && column(&header, r, "failure").is_empty()));
+    assert!(rows.iter().any(
+        |r| column(&header, r, "success") == "true" && column(&header, r, "failure").is_empty()
+    ));
 }
 
 #[test]
@@ -127,11 +158,28 @@ fn fronts_and_generations_export_their_tables() {
     assert_eq!(rows.len(), 3 * 6);
     assert_eq!(
         header[..11],
-        ["context_id", "context", "slope", "generation", "trials", "successes", "failures", "falls", "explosions", "errors", "wall_time"]
+        [
+            "context_id",
+            "context",
+            "slope",
+            "generation",
+            "trials",
+            "successes",
+            "failures",
+            "falls",
+            "explosions",
+            "errors",
+            "wall_time"
+        ]
     );
-    assert!(header.contains(&"v_mean_max".to_owned()) && header.contains(&"cop_distance_n".to_owned()));
+    assert!(
+        header.contains(&"v_mean_max".to_owned()) && header.contains(&"cop_distance_n".to_owned())
+    );
     let last = rows.last().unwrap();
-    assert_eq!((column(&header, last, "context"), column(&header, last, "generation")), ("slope=8", "5"));
+    assert_eq!(
+        (column(&header, last, "context"), column(&header, last, "generation")),
+        ("slope=8", "5")
+    );
     let (max, failures): (f64, i64) = store
         .connection()
         .query_row(

@@ -19,7 +19,8 @@ use lab::store::Store;
 fn exploring_through_the_analytic_worker_gives_the_in_process_store_with_1_and_2_workers() {
     let dir = scratch("external-explore");
     let experiment = experiment(&dir, &config("analytic.py"));
-    let (one, two, local) = (dir.join("one.sqlite"), dir.join("two.sqlite"), dir.join("local.sqlite"));
+    let (one, two, local) =
+        (dir.join("one.sqlite"), dir.join("two.sqlite"), dir.join("local.sqlite"));
     assert!(matches!(run(&experiment, &one, 1, &mut Silent), ExploreEnd::Complete(_)));
     run(&experiment, &two, 2, &mut Silent);
     // The same exploration with the same formulas in process.
@@ -27,12 +28,20 @@ fn exploring_through_the_analytic_worker_gives_the_in_process_store_with_1_and_2
     common::run(&toy, &local, 2, toy_trial, &mut Silent);
 
     assert_eq!(count(&one, "SELECT count(*) FROM trials"), 3 * 6 * 8);
-    assert!(count(&one, "SELECT count(*) FROM trials WHERE failure = 'fall'") > 0, "falls come back as falls");
+    assert!(
+        count(&one, "SELECT count(*) FROM trials WHERE failure = 'fall'") > 0,
+        "falls come back as falls"
+    );
     assert!(count(&one, "SELECT count(*) FROM fronts") > 0);
     assert_eq!(common::dump(&one), common::dump(&two), "1 and 2 workers");
-    assert_eq!(results(&one), results(&local), "the worker's trials are the in-process trials, to the bit");
+    assert_eq!(
+        results(&one),
+        results(&local),
+        "the worker's trials are the in-process trials, to the bit"
+    );
     // The comparison can fail: another seed gives other results.
-    let other = external_common::experiment(&dir, &config("analytic.py").replace("seed = 7", "seed = 8"));
+    let other =
+        external_common::experiment(&dir, &config("analytic.py").replace("seed = 7", "seed = 8"));
     let three = dir.join("three.sqlite");
     run(&other, &three, 2, &mut Silent);
     assert_ne!(results(&one), results(&three));
@@ -57,7 +66,9 @@ fn an_external_run_stopped_between_generations_resumes_to_the_uninterrupted_stor
     assert_eq!(count(&resumed, "SELECT count(*) FROM generations"), 8);
     assert_ne!(common::dump(&whole), common::dump(&resumed));
     // Resumed with another worker count, in fresh worker processes.
-    let ExploreEnd::Complete(summaries) = run(&experiment, &resumed, 1, &mut Silent) else { panic!("not complete") };
+    let ExploreEnd::Complete(summaries) = run(&experiment, &resumed, 1, &mut Silent) else {
+        panic!("not complete")
+    };
     assert_eq!(summaries[1].session_trials, 4 * 8);
     assert_eq!(common::dump(&whole), common::dump(&resumed));
 }
@@ -69,8 +80,15 @@ fn a_store_explored_externally_refuses_another_worker_command() {
     let store = dir.join("store.sqlite");
     run(&experiment, &store, 2, &mut StopAfter(1));
     let other = external_common::experiment(&dir, &config("crash.py"));
-    let Err(error) = Store::open_exploration(&store, &other) else { panic!("accepted another worker") };
-    assert!(error.to_string().contains("robot.external.command: [\"python3\",\"analytic.py\"] → [\"python3\",\"crash.py\"]"), "{error}");
+    let Err(error) = Store::open_exploration(&store, &other) else {
+        panic!("accepted another worker")
+    };
+    assert!(
+        error.to_string().contains(
+            "robot.external.command: [\"python3\",\"analytic.py\"] → [\"python3\",\"crash.py\"]"
+        ),
+        "{error}"
+    );
 }
 
 #[test]
@@ -81,7 +99,8 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
     run(&experiment, &external, 2, &mut Silent);
     let toy = common::experiment(&dir, common::CONFIG);
     common::run(&toy, &local, 2, toy_trial, &mut Silent);
-    let plan = Plan { min_speed: Some(0.0), contexts: vec![Context::from([("slope".to_owned(), 2.0)])] };
+    let plan =
+        Plan { min_speed: Some(0.0), contexts: vec![Context::from([("slope".to_owned(), 2.0)])] };
 
     // The later phase reads the backend from the store, not from the config.
     let mut store = Store::open_existing(&external).unwrap();
@@ -92,14 +111,22 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
     assert!(summary.complete && summary.solutions > 0);
 
     let mut store = Store::open_existing(&local).unwrap();
-    sensitivity::run(&mut store, &plan, &common::evaluator(2, &toy, toy_trial), &mut Quiet).unwrap();
+    sensitivity::run(&mut store, &plan, &common::evaluator(2, &toy, toy_trial), &mut Quiet)
+        .unwrap();
     assert_eq!(results(&external), results(&local));
 
     // A context the backend does not declare is refused before any trial.
     let bad = [Context::from([("mass_scale".to_owned(), 2.0)])];
-    let Err(error) = lab::backend::evaluator(&setup, &bad, 1, &dir.join("logs")) else { panic!("accepted") };
+    let Err(error) = lab::backend::evaluator(&setup, &bad, 1, &dir.join("logs")) else {
+        panic!("accepted")
+    };
     assert!(error.is_usage());
-    assert!(error.to_string().contains("`mass_scale` is not declared by the external backend; declared: slope, friction"), "{error}");
+    assert!(
+        error.to_string().contains(
+            "`mass_scale` is not declared by the external backend; declared: slope, friction"
+        ),
+        "{error}"
+    );
 }
 
 mod later_phases {
@@ -146,7 +173,8 @@ mod later_phases {
         let evaluator = stored_evaluator(&store, &plan.contexts, &dir);
         sensitivity::run(&mut store, &plan, evaluator.as_ref(), &mut Quiet).unwrap();
         let mut store = Store::open_existing(&local).unwrap();
-        sensitivity::run(&mut store, &plan, &common::evaluator(2, &toy, toy_trial), &mut Quiet).unwrap();
+        sensitivity::run(&mut store, &plan, &common::evaluator(2, &toy, toy_trial), &mut Quiet)
+            .unwrap();
         (dir, external, local)
     }
 
@@ -166,16 +194,25 @@ mod later_phases {
                 min_speed: 0.0075,
                 seed: 7,
             };
-            let EvalEnd::Complete(result) = evaluation::evaluate(&mut store, &data, &plan, evaluator, &mut Quiet).unwrap() else {
+            let EvalEnd::Complete(result) =
+                evaluation::evaluate(&mut store, &data, &plan, evaluator, &mut Quiet).unwrap()
+            else {
                 panic!("stopped")
             };
             result
         };
-        let worker = stored_evaluator(&Store::open_existing(&external).unwrap(), &slopes([0.5, 3.0, 6.5]), &dir);
+        let worker = stored_evaluator(
+            &Store::open_existing(&external).unwrap(),
+            &slopes([0.5, 3.0, 6.5]),
+            &dir,
+        );
         let through_worker = evaluate(&external, worker.as_ref());
         let in_process = evaluate(&local, &common::evaluator(2, &toy, toy_trial));
         assert_eq!(through_worker.results[0].identifications.len(), 3);
-        assert_eq!(through_worker.results, in_process.results, "the same identifications and choices");
+        assert_eq!(
+            through_worker.results, in_process.results,
+            "the same identifications and choices"
+        );
         assert_eq!(results(&external), results(&local), "every stored table, to the bit");
     }
 
@@ -204,18 +241,42 @@ mod later_phases {
         let data = dataset::load(&store).unwrap();
         let speed = requirements::parse("speed", &data.data).unwrap();
         let evaluator = stored_evaluator(&store, &slope5, &dir);
-        let automatic = online::adapt(&mut store, &data, 5.0, &options(), &speed, false, evaluator.as_ref(), &mut Quiet).unwrap();
+        let automatic = online::adapt(
+            &mut store,
+            &data,
+            5.0,
+            &options(),
+            &speed,
+            false,
+            evaluator.as_ref(),
+            &mut Quiet,
+        )
+        .unwrap();
 
         // The operator runs what is shown and answers with files of the measurements.
         let params = |solution: usize| data.solutions[solution].params.clone();
-        let id = answer_file(&dir, "id.json", &toy_trial(&params(automatic.id_solution.solution), &slope5[0]));
-        let last = answer_file(&dir, "final.json", &toy_trial(&params(automatic.selection.solution), &slope5[0]));
+        let id = answer_file(
+            &dir,
+            "id.json",
+            &toy_trial(&params(automatic.id_solution.solution), &slope5[0]),
+        );
+        let last = answer_file(
+            &dir,
+            "final.json",
+            &toy_trial(&params(automatic.selection.solution), &slope5[0]),
+        );
         let input = format!("{}\n{}\n", id.display(), last.display());
         let mut store = Store::open_existing(&manual_store).unwrap();
-        let setup = lab::setup::TrialSetup::from_store(&store, &lab::Vocabulary::builtin()).unwrap();
+        let setup =
+            lab::setup::TrialSetup::from_store(&store, &lab::Vocabulary::builtin()).unwrap();
         let operator = ManualTrial::for_setup(&setup, input.as_bytes(), Vec::new());
-        let manual = online::adapt(&mut store, &data, 5.0, &options(), &speed, false, &operator, &mut Quiet).unwrap();
-        assert_eq!((manual.identified.clone(), manual.selection.clone()), (automatic.identified.clone(), automatic.selection.clone()));
+        let manual =
+            online::adapt(&mut store, &data, 5.0, &options(), &speed, false, &operator, &mut Quiet)
+                .unwrap();
+        assert_eq!(
+            (manual.identified.clone(), manual.selection.clone()),
+            (automatic.identified.clone(), automatic.selection.clone())
+        );
         assert_eq!(manual.final_trial.penalized, automatic.final_trial.penalized);
         let shown = String::from_utf8(operator.into_inner().1).unwrap();
         assert!(shown.contains("== a trial to run on the robot: 2 s, context slope=5"), "{shown}");

@@ -15,12 +15,18 @@ fn problems(dir: &Path, config: &str) -> Vec<String> {
     let path = write_config(dir, config);
     match lab::config::load(&path, &lab::Vocabulary::builtin()) {
         Ok(_) => panic!("accepted:\n{config}"),
-        Err(error) => error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect(),
+        Err(error) => {
+            error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect()
+        }
     }
 }
 
 fn has(problems: &[String], expected: &str) {
-    assert!(problems.iter().any(|p| p == expected), "no problem is {expected:?}:\n{}", problems.join("\n"));
+    assert!(
+        problems.iter().any(|p| p == expected),
+        "no problem is {expected:?}:\n{}",
+        problems.join("\n")
+    );
 }
 
 #[test]
@@ -28,23 +34,47 @@ fn an_external_config_is_resolved_against_its_declarations() {
     let dir = scratch("external-config-valid");
     // The built-in vocabulary knows neither the toy controller nor its features' owner.
     let path = write_config(&dir, &config("analytic.py"));
-    let experiment = lab::config::load(&path, &lab::Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let experiment =
+        lab::config::load(&path, &lab::Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
     let RobotChoice::External(backend) = &experiment.robot else { panic!("not external") };
     assert_eq!((backend.robot.as_str(), backend.controller.as_str()), ("analytic", "toy"));
     assert_eq!(backend.command, ["python3", "analytic.py"]);
     assert_eq!(backend.cwd, fixtures().canonicalize().unwrap());
     assert_eq!((backend.timeout, backend.retries), (5.0, 1));
     assert_eq!(experiment.controller_name(), "toy");
-    let tuned: Vec<_> = experiment.space.tuned.iter().map(|p| (p.id, p.spec_index, p.min, p.max)).collect();
-    assert_eq!(tuned, [("gain", 0, 0.0, 2.0), ("lean", 2, -25.0, 25.0), ("stiffness", 1, 0.0, 10.0)]);
-    let objectives: Vec<_> = experiment.objectives.iter().map(|o| (o.feature, o.direction)).collect();
-    assert_eq!(objectives, [("v_mean", Direction::Maximize), ("tau_mean", Direction::Minimize), ("cop_distance", Direction::Minimize)]);
+    let tuned: Vec<_> =
+        experiment.space.tuned.iter().map(|p| (p.id, p.spec_index, p.min, p.max)).collect();
+    assert_eq!(
+        tuned,
+        [("gain", 0, 0.0, 2.0), ("lean", 2, -25.0, 25.0), ("stiffness", 1, 0.0, 10.0)]
+    );
+    let objectives: Vec<_> =
+        experiment.objectives.iter().map(|o| (o.feature, o.direction)).collect();
+    assert_eq!(
+        objectives,
+        [
+            ("v_mean", Direction::Maximize),
+            ("tau_mean", Direction::Minimize),
+            ("cop_distance", Direction::Minimize)
+        ]
+    );
     // Defaults.
-    let text = config("analytic.py").replace("timeout = 5.0\nretries = 1\n", "").replace("controller = \"toy\"\n", "").replace("base_params = \"base.toml\"\n", "").replace("tune = [\"gain\", \"lean\", \"stiffness\"]\n", "");
+    let text = config("analytic.py")
+        .replace("timeout = 5.0\nretries = 1\n", "")
+        .replace("controller = \"toy\"\n", "")
+        .replace("base_params = \"base.toml\"\n", "")
+        .replace("tune = [\"gain\", \"lean\", \"stiffness\"]\n", "");
     let experiment = common::experiment(&dir, &text);
     let RobotChoice::External(backend) = &experiment.robot else { panic!("not external") };
-    assert_eq!((backend.controller.as_str(), backend.timeout, backend.retries), ("external", 60.0 + 10.0 * 2.0, 2));
-    assert_eq!(experiment.space.tuned.len(), 4, "every declared parameter is tuned when `tune` is left out");
+    assert_eq!(
+        (backend.controller.as_str(), backend.timeout, backend.retries),
+        ("external", 60.0 + 10.0 * 2.0, 2)
+    );
+    assert_eq!(
+        experiment.space.tuned.len(),
+        4,
+        "every declared parameter is tuned when `tune` is left out"
+    );
 }
 
 #[test]
@@ -99,35 +129,67 @@ fn undeclared_names_and_missing_declarations_are_problems() {
             "contexts = []",
         );
     let problems = problems(&dir, &config);
-    has(&problems, &format!("backend.cwd: {} is not a folder (relative paths start at the config's folder)", dir.join("nowhere").display()));
-    has(&problems, "backend.contexts: is empty; declare at least one, e.g. { name = \"gain\", min = 0.0, max = 2.0, unit = \"1\" }");
+    has(
+        &problems,
+        &format!(
+            "backend.cwd: {} is not a folder (relative paths start at the config's folder)",
+            dir.join("nowhere").display()
+        ),
+    );
+    has(
+        &problems,
+        "backend.contexts: is empty; declare at least one, e.g. { name = \"gain\", min = 0.0, max = 2.0, unit = \"1\" }",
+    );
     has(&problems, "context.name: unknown context variable `mass_scale`; allowed: (none)");
-    has(&problems, "params.tune: unknown parameter `alpha` of controller `toy`; allowed: gain, stiffness, lean, period");
+    has(
+        &problems,
+        "params.tune: unknown parameter `alpha` of controller `toy`; allowed: gain, stiffness, lean, period",
+    );
     // The program is checked only once the folder it runs in is known.
     assert!(!problems.iter().any(|p| p.starts_with("backend.command")), "{}", problems.join("\n"));
 
-    let on_path = external_common::config("analytic.py").replace("\"python3\", \"analytic.py\"", "\"no-such-program-gaitlab\"");
-    has(&self::problems(&dir, &on_path), "backend.command: program `no-such-program-gaitlab` is not on PATH; give its path (e.g. \"./no-such-program-gaitlab\") or install it");
+    let on_path = external_common::config("analytic.py")
+        .replace("\"python3\", \"analytic.py\"", "\"no-such-program-gaitlab\"");
+    has(
+        &self::problems(&dir, &on_path),
+        "backend.command: program `no-such-program-gaitlab` is not on PATH; give its path (e.g. \"./no-such-program-gaitlab\") or install it",
+    );
 }
 
 #[test]
 fn the_mujoco_backend_takes_no_external_fields_and_needs_a_robot() {
     let dir = scratch("external-config-mujoco");
-    let config = common::CONFIG.replace("robot = \"toybot\"\n", "") + "[backend]\nkind = \"mujoco\"\ncommand = [\"python3\"]\nretries = 1\n";
+    let config = common::CONFIG.replace("robot = \"toybot\"\n", "")
+        + "[backend]\nkind = \"mujoco\"\ncommand = [\"python3\"]\nretries = 1\n";
     let path = write_config(&dir, &config);
     let Err(error) = lab::config::load(&path, &common::vocabulary()) else { panic!("accepted") };
-    let problems: Vec<String> = error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect();
-    has(&problems, "backend.command: only for kind = \"external\" (the MuJoCo backend knows its own)");
-    has(&problems, "backend.retries: only for kind = \"external\" (the MuJoCo backend knows its own)");
-    has(&problems, "robot: required: a built-in robot (toybot), an MJCF file or a joint map; or a [backend] with kind = \"external\"");
+    let problems: Vec<String> =
+        error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect();
+    has(
+        &problems,
+        "backend.command: only for kind = \"external\" (the MuJoCo backend knows its own)",
+    );
+    has(
+        &problems,
+        "backend.retries: only for kind = \"external\" (the MuJoCo backend knows its own)",
+    );
+    has(
+        &problems,
+        "robot: required: a built-in robot (toybot), an MJCF file or a joint map; or a [backend] with kind = \"external\"",
+    );
     assert_eq!(problems.len(), 3, "{}", problems.join("\n"));
 }
 
 #[test]
 fn a_misspelt_direction_is_a_shape_error_with_its_line() {
     let dir = scratch("external-config-shape");
-    let path = write_config(&dir, &config("analytic.py").replace("direction = \"maximize\"", "direction = \"up\""));
-    let Err(error) = lab::config::load(&path, &lab::Vocabulary::builtin()) else { panic!("accepted") };
+    let path = write_config(
+        &dir,
+        &config("analytic.py").replace("direction = \"maximize\"", "direction = \"up\""),
+    );
+    let Err(error) = lab::config::load(&path, &lab::Vocabulary::builtin()) else {
+        panic!("accepted")
+    };
     let error = error.to_string();
     assert!(error.contains("unknown variant `up`, expected `maximize` or `minimize`"), "{error}");
     assert!(error.contains("\n  - line 41: "), "{error}");

@@ -27,7 +27,13 @@ fn slope(value: f64) -> Context {
 
 /// gain, stiffness, lean, period: the fixtures misbehave when gain > 1.2.
 fn batch() -> Vec<Vec<f64>> {
-    vec![vec![1.0, 5.0, 0.0, 1.0], vec![1.8, 2.0, 3.0, 0.5], vec![0.5, 1.0, -5.0, 1.2], vec![1.9, 4.0, 10.0, 0.8], vec![0.1, 3.0, 25.0, 0.3]]
+    vec![
+        vec![1.0, 5.0, 0.0, 1.0],
+        vec![1.8, 2.0, 3.0, 0.5],
+        vec![0.5, 1.0, -5.0, 1.2],
+        vec![1.9, 4.0, 10.0, 0.8],
+        vec![0.1, 3.0, 25.0, 0.3],
+    ]
 }
 
 /// The batch through `worker` on `workers` workers (the lone retry of each
@@ -46,7 +52,10 @@ fn check(results: &[TrialResult], reason: &str) {
         if params[0] > 1.2 {
             assert_eq!(result.outcome.failure, Some(Failure::Error), "{params:?}");
             assert_eq!(result.outcome.reason.as_deref(), Some(reason), "{params:?}");
-            assert!(result.outcome.features.values().all(Option::is_none), "nothing malformed reaches the store");
+            assert!(
+                result.outcome.features.values().all(Option::is_none),
+                "nothing malformed reaches the store"
+            );
             assert_eq!(result.outcome.features.len(), 5, "the declared features, all undefined");
         } else {
             assert_eq!(result.outcome, toy_trial(params, &slope(4.0)), "{params:?}");
@@ -58,10 +67,19 @@ fn check(results: &[TrialResult], reason: &str) {
 fn a_worker_that_crashes_is_restarted_and_the_trial_retried_then_recorded() {
     let dir = scratch("fault-crash");
     let results = evaluate("crash.py", 2, &dir);
-    check(&results, "external worker: it exited before answering (exit status: 3) (2 attempts, each in a fresh worker; see the worker logs)");
-    let logs: String = ["worker-0.log", "worker-1.log"].iter().map(|f| std::fs::read_to_string(dir.join("logs").join(f)).unwrap()).collect();
+    check(
+        &results,
+        "external worker: it exited before answering (exit status: 3) (2 attempts, each in a fresh worker; see the worker logs)",
+    );
+    let logs: String = ["worker-0.log", "worker-1.log"]
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join("logs").join(f)).unwrap())
+        .collect();
     assert!(logs.contains("crashing on purpose"), "the worker's stderr is logged:\n{logs}");
-    assert!(logs.contains("[gaitlab] killing the worker: attempt 2 of 2: it exited before answering"), "{logs}");
+    assert!(
+        logs.contains("[gaitlab] killing the worker: attempt 2 of 2: it exited before answering"),
+        "{logs}"
+    );
 }
 
 #[test]
@@ -69,7 +87,10 @@ fn a_worker_that_hangs_is_killed_at_the_timeout() {
     let dir = scratch("fault-hang");
     let started = Instant::now();
     let results = evaluate("hang.py", 1, &dir);
-    check(&results, "external worker: no answer within 1 s (backend.timeout) (2 attempts, each in a fresh worker; see the worker logs)");
+    check(
+        &results,
+        "external worker: no answer within 1 s (backend.timeout) (2 attempts, each in a fresh worker; see the worker logs)",
+    );
     // Two hung trials × two attempts, one worker: four timeouts, not an hour.
     let seconds = started.elapsed().as_secs_f64();
     assert!((4.0 * TIMEOUT..4.0 * TIMEOUT + 20.0).contains(&seconds), "{seconds} s");
@@ -112,7 +133,9 @@ fn an_answer_without_a_declared_feature_is_an_error_at_once() {
 fn explorations_with_faulty_workers_complete_with_the_same_store_on_1_and_2_workers() {
     for worker in ["crash.py", "junk.py", "missing_feature.py"] {
         let dir = scratch(&format!("fault-explore-{}", worker.trim_end_matches(".py")));
-        let config = config_with(worker, TIMEOUT, 1).replace("values = [0, 4, 8]", "values = [4]").replace("generations = 6", "generations = 3");
+        let config = config_with(worker, TIMEOUT, 1)
+            .replace("values = [0, 4, 8]", "values = [4]")
+            .replace("generations = 6", "generations = 3");
         let experiment = experiment(&dir, &config);
         let (one, two) = (dir.join("one.sqlite"), dir.join("two.sqlite"));
         assert!(matches!(run(&experiment, &one, 1, &mut Silent), ExploreEnd::Complete(_)));
@@ -137,7 +160,11 @@ fn explorations_with_faulty_workers_complete_with_the_same_store_on_1_and_2_work
 fn a_worker_that_disagrees_with_the_declarations_is_refused_before_any_trial() {
     let dir = scratch("fault-mismatch");
     let experiment = experiment(&dir, &config("mismatch.py"));
-    let Err(error) = lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 2, &dir.join("logs")) else { panic!("started") };
+    let Err(error) =
+        lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 2, &dir.join("logs"))
+    else {
+        panic!("started")
+    };
     assert!(error.is_usage());
     let text = error.to_string();
     assert!(text.starts_with("external worker `python3 mismatch.py` (log: "), "{text}");
@@ -148,9 +175,14 @@ fn a_worker_that_disagrees_with_the_declarations_is_refused_before_any_trial() {
 fn a_worker_that_dies_at_start_is_reported_with_its_log() {
     let dir = scratch("fault-start");
     let command = r#"["python3", "-c", "import sys; print('no licence for this simulator', file=sys.stderr); sys.exit(1)"]"#;
-    let config = common::CONFIG.replace("robot = \"toybot\"", "") + &backend_section(command, TIMEOUT, 1);
+    let config =
+        common::CONFIG.replace("robot = \"toybot\"", "") + &backend_section(command, TIMEOUT, 1);
     let experiment = experiment(&dir, &config);
-    let Err(error) = lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 1, &dir.join("logs")) else { panic!("started") };
+    let Err(error) =
+        lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 1, &dir.join("logs"))
+    else {
+        panic!("started")
+    };
     assert!(!error.is_usage(), "the worker failed; the config is fine");
     let text = error.to_string();
     assert!(text.contains("it exited before answering (exit status: 1); the end of its log:\n    no licence for this simulator"), "{text}");

@@ -34,7 +34,11 @@ fn a_sigkilled_exploration_resumes_to_the_uninterrupted_store() {
     let experiment = experiment(&dir, CONFIG);
     let killed = dir.join("killed.sqlite");
     let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "a_sigkilled_exploration_resumes_to_the_uninterrupted_store", "--test-threads=1"])
+        .args([
+            "--exact",
+            "a_sigkilled_exploration_resumes_to_the_uninterrupted_store",
+            "--test-threads=1",
+        ])
         .env(CHILD, &dir)
         .stdout(Stdio::null())
         .spawn()

@@ -50,7 +50,11 @@ fn mpi_job(dir: &Path, test: &str) -> Command {
 }
 
 fn finished(output: &Output) -> String {
-    format!("{}\n{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr))
+    format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    )
 }
 
 /// Child mode: this process is one rank of the job. Rank 0 runs `root`
@@ -63,7 +67,11 @@ fn rank_main(dir: &Path, root: impl FnOnce(&Experiment, &dyn Evaluator)) {
             root(&experiment, &mpi.evaluator().unwrap());
         } else {
             // For the kill test: which process is this worker.
-            std::fs::write(dir.join(format!("rank-{}.pid", mpi.rank())), std::process::id().to_string()).unwrap();
+            std::fs::write(
+                dir.join(format!("rank-{}.pid", mpi.rank())),
+                std::process::id().to_string(),
+            )
+            .unwrap();
             let shape = ErrorShape::catalog(experiment.trial.duration, experiment.trial.penalty);
             assert!(mpi.serve(&uneven_trial, &shape) > 0, "every worker ran trials");
         }
@@ -71,7 +79,12 @@ fn rank_main(dir: &Path, root: impl FnOnce(&Experiment, &dyn Evaluator)) {
 }
 
 /// Rank 0's part of the exploration tests.
-fn explore_into(store: &Path, experiment: &Experiment, evaluator: &dyn Evaluator, observer: &mut dyn Observer) {
+fn explore_into(
+    store: &Path,
+    experiment: &Experiment,
+    evaluator: &dyn Evaluator,
+    observer: &mut dyn Observer,
+) {
     let mut store = Store::open_exploration(store, experiment).unwrap();
     let end = explore(experiment, &mut store, evaluator, observer).unwrap();
     assert!(matches!(end, ExploreEnd::Complete(_)));
@@ -83,7 +96,10 @@ fn child_dir() -> Option<PathBuf> {
 
 fn local_store(dir: &Path, experiment: &lab::Experiment) -> PathBuf {
     let path = dir.join("local.sqlite");
-    assert!(matches!(run(experiment, &path, 2, uneven_trial, &mut Silent), ExploreEnd::Complete(_)));
+    assert!(matches!(
+        run(experiment, &path, 2, uneven_trial, &mut Silent),
+        ExploreEnd::Complete(_)
+    ));
     path
 }
 
@@ -91,7 +107,9 @@ fn local_store(dir: &Path, experiment: &lab::Experiment) -> PathBuf {
 fn mpi_exploration_stores_what_a_local_run_stores() {
     const TEST: &str = "mpi_exploration_stores_what_a_local_run_stores";
     if let Some(dir) = child_dir() {
-        return rank_main(&dir, |experiment, evaluator| explore_into(&dir.join("mpi.sqlite"), experiment, evaluator, &mut Silent));
+        return rank_main(&dir, |experiment, evaluator| {
+            explore_into(&dir.join("mpi.sqlite"), experiment, evaluator, &mut Silent)
+        });
     }
     let dir = scratch("mpi-same");
     let experiment = experiment(&dir, CONFIG);
@@ -128,7 +146,9 @@ fn wait_at_most(child: &mut Child, limit: Duration, what: &str) -> ExitStatus {
 fn a_killed_worker_ends_the_job_and_a_rerun_resumes_to_the_local_store() {
     const TEST: &str = "a_killed_worker_ends_the_job_and_a_rerun_resumes_to_the_local_store";
     if let Some(dir) = child_dir() {
-        return rank_main(&dir, |experiment, evaluator| explore_into(&dir.join("killed.sqlite"), experiment, evaluator, &mut Silent));
+        return rank_main(&dir, |experiment, evaluator| {
+            explore_into(&dir.join("killed.sqlite"), experiment, evaluator, &mut Silent)
+        });
     }
     let dir = scratch("mpi-kill");
     let experiment = experiment(&dir, CONFIG);
@@ -149,7 +169,10 @@ fn a_killed_worker_ends_the_job_and_a_rerun_resumes_to_the_local_store() {
 
     let rerun = mpi_job(&dir, TEST).output().unwrap();
     assert!(rerun.status.success(), "{}", finished(&rerun));
-    let sessions: i64 = Connection::open(&killed).unwrap().query_row("SELECT count(*) FROM sessions", [], |r| r.get(0)).unwrap();
+    let sessions: i64 = Connection::open(&killed)
+        .unwrap()
+        .query_row("SELECT count(*) FROM sessions", [], |r| r.get(0))
+        .unwrap();
     assert_eq!(sessions, 2, "the rerun resumed the killed store");
     assert_eq!(dump(&local_store(&dir, &experiment)), dump(&killed));
 }
@@ -170,7 +193,9 @@ fn a_panic_outside_a_trial_aborts_the_job_instead_of_hanging_it() {
     const TEST: &str = "a_panic_outside_a_trial_aborts_the_job_instead_of_hanging_it";
     if let Some(dir) = child_dir() {
         let observer = &mut PanicAfterTwo(0);
-        return rank_main(&dir, |experiment, evaluator| explore_into(&dir.join("panic.sqlite"), experiment, evaluator, observer));
+        return rank_main(&dir, |experiment, evaluator| {
+            explore_into(&dir.join("panic.sqlite"), experiment, evaluator, observer)
+        });
     }
     let dir = scratch("mpi-panic");
     experiment(&dir, CONFIG);
@@ -180,8 +205,15 @@ fn a_panic_outside_a_trial_aborts_the_job_instead_of_hanging_it() {
     std::io::Read::read_to_string(&mut job.stderr.take().unwrap(), &mut stderr).unwrap();
     assert!(!status.success(), "{stderr}");
     assert!(stderr.contains("observer bug on rank 0"), "{stderr}");
-    assert!(stderr.contains("rank 0 on") && stderr.contains("panicked: aborting the MPI job"), "{stderr}");
-    assert_eq!(count_so_far(&dir.join("panic.sqlite"), "SELECT count(*) FROM generations"), 2, "what was committed stays");
+    assert!(
+        stderr.contains("rank 0 on") && stderr.contains("panicked: aborting the MPI job"),
+        "{stderr}"
+    );
+    assert_eq!(
+        count_so_far(&dir.join("panic.sqlite"), "SELECT count(*) FROM generations"),
+        2,
+        "what was committed stays"
+    );
 }
 
 /// Θ_s = Θ_t ∪ {slope 2}.
@@ -195,7 +227,11 @@ fn mpi_sensitivity_stores_what_a_local_run_stores() {
     if let Some(dir) = child_dir() {
         return rank_main(&dir, |_, evaluator| {
             let mut store = Store::open_existing(&dir.join("mpi.sqlite")).unwrap();
-            assert!(sensitivity::run(&mut store, &sensitivity_plan(), evaluator, &mut Quiet).unwrap().complete);
+            assert!(
+                sensitivity::run(&mut store, &sensitivity_plan(), evaluator, &mut Quiet)
+                    .unwrap()
+                    .complete
+            );
         });
     }
     let dir = scratch("mpi-sensitivity");
@@ -211,7 +247,10 @@ fn mpi_sensitivity_stores_what_a_local_run_stores() {
     assert!(summary.trials > 0);
     let output = mpi_job(&dir, TEST).output().unwrap();
     assert!(output.status.success(), "{}", finished(&output));
-    let trials: i64 = Connection::open(&mpi).unwrap().query_row("SELECT count(*) FROM sensitivity_trials", [], |r| r.get(0)).unwrap();
+    let trials: i64 = Connection::open(&mpi)
+        .unwrap()
+        .query_row("SELECT count(*) FROM sensitivity_trials", [], |r| r.get(0))
+        .unwrap();
     assert_eq!(trials as usize, summary.trials);
     assert_eq!(dump(&local), dump(&mpi));
     assert_ne!(dump(&explored), dump(&mpi), "D_s was added");

@@ -26,10 +26,20 @@ fn explored(name: &str) -> (std::path::PathBuf, Experiment, std::path::PathBuf) 
 }
 
 fn plan(contexts: &[f64]) -> Plan {
-    Plan { min_speed: None, contexts: contexts.iter().map(|&s| Context::from([("slope".to_owned(), s)])).collect() }
+    Plan {
+        min_speed: None,
+        contexts: contexts.iter().map(|&s| Context::from([("slope".to_owned(), s)])).collect(),
+    }
 }
 
-fn sensitivity<F>(store: &Path, experiment: &Experiment, plan: &Plan, workers: usize, trial: F, observer: &mut dyn TrialsObserver) -> Result<Summary, LabError>
+fn sensitivity<F>(
+    store: &Path,
+    experiment: &Experiment,
+    plan: &Plan,
+    workers: usize,
+    trial: F,
+    observer: &mut dyn TrialsObserver,
+) -> Result<Summary, LabError>
 where
     F: Fn(&[f64], &Context) -> TrialOutcome + Sync,
 {
@@ -53,8 +63,15 @@ fn d_s_holds_every_front_solution_in_every_context_whatever_the_workers() {
     assert_eq!(summary.contexts, plan(&[0.0, 2.0, 4.0, 8.0]).contexts, "Θ_t ∪ asked, ascending");
     assert_eq!(summary.added, plan(&[2.0]).contexts);
     let fronts = count(&one, "SELECT count(*) FROM fronts") as usize;
-    assert!(summary.solutions > 3 && summary.solutions <= fronts, "{} of {fronts}", summary.solutions);
-    assert_eq!(count(&one, "SELECT count(*) FROM sensitivity_trials") as usize, summary.solutions * 4);
+    assert!(
+        summary.solutions > 3 && summary.solutions <= fronts,
+        "{} of {fronts}",
+        summary.solutions
+    );
+    assert_eq!(
+        count(&one, "SELECT count(*) FROM sensitivity_trials") as usize,
+        summary.solutions * 4
+    );
     assert_eq!(dump(&one), dump(&two));
 
     // A stored trial is the toy trial of the solution's front parameters.
@@ -81,8 +98,12 @@ fn d_s_holds_every_front_solution_in_every_context_whatever_the_workers() {
 
     // A rerun has nothing to do; a later one may add contexts.
     let again = sensitivity(&one, &experiment, &plan(&[]), 2, toy_trial, &mut Quiet).unwrap();
-    assert_eq!((again.already, again.trials, again.added.len()), (summary.trials, summary.trials, 0));
-    let more = sensitivity(&one, &experiment, &plan(&[6.0, 2.0]), 2, toy_trial, &mut Quiet).unwrap();
+    assert_eq!(
+        (again.already, again.trials, again.added.len()),
+        (summary.trials, summary.trials, 0)
+    );
+    let more =
+        sensitivity(&one, &experiment, &plan(&[6.0, 2.0]), 2, toy_trial, &mut Quiet).unwrap();
     assert_eq!(more.added, plan(&[6.0]).contexts);
     assert_eq!(more.trials - more.already, summary.solutions);
 }
@@ -110,11 +131,17 @@ fn a_stopped_or_crashed_run_resumes_to_the_uninterrupted_d_s() {
 
     let stopped = copy(&explored, &dir.join("stopped.sqlite"));
     let mut stop = StopAfter { batches: 2, done: 0 };
-    let summary = sensitivity(&stopped, &experiment, &plan(&[1.0, 3.0]), 2, toy_trial, &mut stop).unwrap();
+    let summary =
+        sensitivity(&stopped, &experiment, &plan(&[1.0, 3.0]), 2, toy_trial, &mut stop).unwrap();
     assert!(!summary.complete);
-    assert_eq!(count(&stopped, "SELECT count(*) FROM sensitivity_trials") as usize, stop.done, "what the commits said");
+    assert_eq!(
+        count(&stopped, "SELECT count(*) FROM sensitivity_trials") as usize,
+        stop.done,
+        "what the commits said"
+    );
     assert_ne!(dump(&whole), dump(&stopped));
-    let resumed = sensitivity(&stopped, &experiment, &plan(&[1.0, 3.0]), 1, toy_trial, &mut Quiet).unwrap();
+    let resumed =
+        sensitivity(&stopped, &experiment, &plan(&[1.0, 3.0]), 1, toy_trial, &mut Quiet).unwrap();
     assert_eq!(resumed.already, stop.done);
     assert_eq!(dump(&whole), dump(&stopped));
 
@@ -137,7 +164,11 @@ fn a_stopped_or_crashed_run_resumes_to_the_uninterrupted_d_s() {
     }));
     assert!(result.is_err());
     let committed = calls.load(std::sync::atomic::Ordering::SeqCst) as i64;
-    assert_eq!(count(&crashed, "SELECT count(*) FROM sensitivity_trials"), committed, "three batches");
+    assert_eq!(
+        count(&crashed, "SELECT count(*) FROM sensitivity_trials"),
+        committed,
+        "three batches"
+    );
     sensitivity(&crashed, &experiment, &plan(&[1.0, 3.0]), 2, toy_trial, &mut Quiet).unwrap();
     assert_eq!(dump(&whole), dump(&crashed));
 }
@@ -155,13 +186,18 @@ fn a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s() {
     if let Some(dir) = std::env::var_os(CHILD) {
         let dir = Path::new(&dir);
         let experiment = lab::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
-        sensitivity(&dir.join("killed.sqlite"), &experiment, &wide, 2, slow_trial, &mut Quiet).unwrap();
+        sensitivity(&dir.join("killed.sqlite"), &experiment, &wide, 2, slow_trial, &mut Quiet)
+            .unwrap();
         return;
     }
     let (dir, experiment, explored) = explored("sens-kill");
     let killed = copy(&explored, &dir.join("killed.sqlite"));
     let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s", "--test-threads=1"])
+        .args([
+            "--exact",
+            "a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s",
+            "--test-threads=1",
+        ])
         .env(CHILD, &dir)
         .stdout(Stdio::null())
         .spawn()
@@ -177,7 +213,13 @@ fn a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s() {
     let done = count_so_far(&killed, "SELECT count(*) FROM sensitivity_trials");
     let total = count(&killed, "SELECT count(*) FROM sensitivity_solutions") * 9;
     assert!(done < total, "killed after {done} of {total} trials");
-    assert_eq!(count(&killed, "SELECT count(*) FROM sessions WHERE command = 'sensitivity' AND ended_at IS NULL"), 1);
+    assert_eq!(
+        count(
+            &killed,
+            "SELECT count(*) FROM sessions WHERE command = 'sensitivity' AND ended_at IS NULL"
+        ),
+        1
+    );
 
     sensitivity(&killed, &experiment, &wide, 1, toy_trial, &mut Quiet).unwrap();
     let whole = copy(&explored, &dir.join("whole.sqlite"));
@@ -194,14 +236,21 @@ fn what_cannot_be_tested_is_refused_and_nothing_is_written() {
         error.to_string()
     };
     // Another variable than Θ_t's.
-    let friction = Plan { min_speed: None, contexts: vec![Context::from([("friction".to_owned(), 0.5)])] };
+    let friction =
+        Plan { min_speed: None, contexts: vec![Context::from([("friction".to_owned(), 0.5)])] };
     let message = usage(sensitivity(&explored, &experiment, &friction, 1, toy_trial, &mut Quiet));
-    assert!(message.contains("--contexts friction=0.5") && message.contains("set slope"), "{message}");
+    assert!(
+        message.contains("--contexts friction=0.5") && message.contains("set slope"),
+        "{message}"
+    );
     // No front solution that fast.
     let fast = Plan { min_speed: Some(100.0), contexts: vec![] };
     let message = usage(sensitivity(&explored, &experiment, &fast, 1, toy_trial, &mut Quiet));
     assert!(message.contains("no front solution walks at least 100 m/s"), "{message}");
-    assert_eq!(count(&explored, "SELECT count(*) FROM sqlite_master WHERE name LIKE 'sensitivity%'"), 0);
+    assert_eq!(
+        count(&explored, "SELECT count(*) FROM sqlite_master WHERE name LIKE 'sensitivity%'"),
+        0
+    );
 
     // A second run must keep the minimum speed its solutions came from.
     let slow = Plan { min_speed: Some(0.1), contexts: vec![] };
@@ -228,9 +277,21 @@ fn the_report_covers_every_front_and_tested_context() {
     let (_dir, experiment, explored) = explored("sens-report");
     let fresh = _dir.join("fresh.sqlite");
     std::fs::copy(&explored, &fresh).unwrap();
-    let missing = lab::export::export(&Store::open_existing(&fresh).unwrap(), lab::export::Table::Sensitivity, &mut Vec::new());
+    let missing = lab::export::export(
+        &Store::open_existing(&fresh).unwrap(),
+        lab::export::Table::Sensitivity,
+        &mut Vec::new(),
+    );
     assert!(missing.unwrap_err().to_string().contains("run `gaitlab sensitivity"));
-    let summary = sensitivity(&explored, &experiment, &Plan { min_speed: Some(0.0), contexts: vec![] }, 2, toy_trial, &mut Quiet).unwrap();
+    let summary = sensitivity(
+        &explored,
+        &experiment,
+        &Plan { min_speed: Some(0.0), contexts: vec![] },
+        2,
+        toy_trial,
+        &mut Quiet,
+    )
+    .unwrap();
     let store = Store::open_existing(&explored).unwrap();
     let input = sensitivity::report_input(&store).unwrap();
     assert_eq!(input.torque.as_deref(), Some("tau_mean"));
@@ -247,7 +308,13 @@ fn the_report_covers_every_front_and_tested_context() {
           WHERE f.feature = 'v_mean' AND t.success = 1 AND f.penalized >= 0",
     );
     let row = &tables[1].rows[3];
-    let sum: i64 = row[2..5].iter().map(|v| match v { lab::table::Value::Int(n) => *n, _ => 0 }).sum();
+    let sum: i64 = row[2..5]
+        .iter()
+        .map(|v| match v {
+            lab::table::Value::Int(n) => *n,
+            _ => 0,
+        })
+        .sum();
     assert_eq!(sum, successes);
 
     // Exported: one CSV row per D_s trial, with the solution's front and parameters.
@@ -255,7 +322,15 @@ fn the_report_covers_every_front_and_tested_context() {
     lab::export::export(&store, lab::export::Table::Sensitivity, &mut csv).unwrap();
     let csv = String::from_utf8(csv).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.starts_with("test_context_id,test_context,slope,solution_id,front_context_id,front_context,success,"), "{header}");
-    assert!(header.contains(",gain,lean,stiffness,v_mean,") && header.ends_with("_penalized"), "{header}");
+    assert!(
+        header.starts_with(
+            "test_context_id,test_context,slope,solution_id,front_context_id,front_context,success,"
+        ),
+        "{header}"
+    );
+    assert!(
+        header.contains(",gain,lean,stiffness,v_mean,") && header.ends_with("_penalized"),
+        "{header}"
+    );
     assert_eq!(csv.lines().count(), 1 + summary.trials);
 }

@@ -68,7 +68,10 @@ fn main() {
         "problem", "settings", "median", "pymoo", "diff %", "optimum", "s/run", "median@55"
     );
     for (problem, pymoo_default, pymoo_thesis) in PYMOO {
-        let presets = [("pymoo", Settings::pymoo(), pymoo_default), ("thesis", Settings::thesis(), pymoo_thesis)];
+        let presets = [
+            ("pymoo", Settings::pymoo(), pymoo_default),
+            ("thesis", Settings::thesis(), pymoo_thesis),
+        ];
         for (name, preset, theirs) in presets {
             let settings = Settings { population: 100, generations: 250, ..preset };
             let (ours, more, seconds) = quality(problem, &settings);
@@ -82,14 +85,18 @@ fn main() {
     }
 
     let rng = &mut ChaCha8Rng::seed_from_u64(0);
-    let random: Vec<Vec<f64>> = (0..10_000).map(|_| (0..4).map(|_| rng.r#gen::<f64>()).collect()).collect();
+    let random: Vec<Vec<f64>> =
+        (0..10_000).map(|_| (0..4).map(|_| rng.r#gen::<f64>()).collect()).collect();
     // Points on the plane x0 + x1 + x2 + x3 = 1: a single front, the worst case.
     let one_front: Vec<Vec<f64>> =
         random.iter().map(|p| p.iter().map(|v| v / p.iter().sum::<f64>()).collect()).collect();
     println!();
     for (label, points) in [("uniform random", &random), ("all on one front", &one_front)] {
         let (time, fronts) = time_sort(points);
-        println!("non-dominated sort, 10,000 x 4, {label}: {:.1} ms ({fronts} fronts)", time.as_secs_f64() * 1e3);
+        println!(
+            "non-dominated sort, 10,000 x 4, {label}: {:.1} ms ({fronts} fronts)",
+            time.as_secs_f64() * 1e3
+        );
     }
 
     // Mutually non-dominated points on the unit sphere: every one counts.

@@ -18,9 +18,13 @@ pub fn crowding_distance(points: &[Vec<f64>], front: &[usize]) -> Vec<f64> {
         return vec![f64::INFINITY; n];
     }
     let m = points[front[0]].len();
-    assert!(front.iter().all(|&i| points[i].len() == m), "points of different lengths in one front");
+    assert!(
+        front.iter().all(|&i| points[i].len() == m),
+        "points of different lengths in one front"
+    );
     let mut distance = vec![0.0; n];
-    let columns = (0..m).map(|objective| front.iter().map(|&i| points[i][objective]).collect::<Vec<f64>>());
+    let columns =
+        (0..m).map(|objective| front.iter().map(|&i| points[i][objective]).collect::<Vec<f64>>());
     for values in columns {
         add_gaps(&values, &mut distance);
     }
@@ -53,14 +57,16 @@ mod tests {
 
     #[test]
     fn evenly_spread_front() {
-        let points = vec![vec![0.0, 4.0], vec![1.0, 3.0], vec![2.0, 2.0], vec![3.0, 1.0], vec![4.0, 0.0]];
+        let points =
+            vec![vec![0.0, 4.0], vec![1.0, 3.0], vec![2.0, 2.0], vec![3.0, 1.0], vec![4.0, 0.0]];
         // Interior gaps are 2/4 in each of the two objectives.
         assert_eq!(crowding_distance(&points, &[0, 1, 2, 3, 4]), vec![INF, 1.0, 1.0, 1.0, INF]);
     }
 
     #[test]
     fn follows_the_order_of_front_and_ignores_other_points() {
-        let points = vec![vec![9.0, 9.0], vec![0.0, 10.0], vec![1.0, 6.0], vec![10.0, 0.0], vec![4.0, 5.0]];
+        let points =
+            vec![vec![9.0, 9.0], vec![0.0, 10.0], vec![1.0, 6.0], vec![10.0, 0.0], vec![4.0, 5.0]];
         let d = crowding_distance(&points, &[3, 2, 4, 1]);
         // Point 2 sits between x = 0 and 4 and between y = 5 and 10.
         assert_eq!(d[0], INF);

@@ -71,7 +71,12 @@ impl MinRows {
         let width = directions.len();
         let mut data = Vec::with_capacity(points.len() * width);
         for (i, point) in points.iter().enumerate() {
-            assert_eq!(point.len(), width, "point {i} has {} objectives, expected {width}", point.len());
+            assert_eq!(
+                point.len(),
+                width,
+                "point {i} has {} objectives, expected {width}",
+                point.len()
+            );
             data.extend(point.iter().zip(directions).map(|(&v, d)| d.minimized(v)));
         }
         MinRows { data, width }

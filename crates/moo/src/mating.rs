@@ -28,9 +28,12 @@ pub(crate) fn offspring<R: Rng + ?Sized>(
         if remaining == 0 {
             break;
         }
-        let parents = settings.tournament.select(population, directions, 2 * remaining.div_ceil(2), rng);
+        let parents =
+            settings.tournament.select(population, directions, 2 * remaining.div_ceil(2), rng);
         for pair in parents.chunks(2) {
-            for mut child in crossover.cross(&population[pair[0]].genome, &population[pair[1]].genome, rng) {
+            for mut child in
+                crossover.cross(&population[pair[0]].genome, &population[pair[1]].genome, rng)
+            {
                 if batch.len() == count {
                     break;
                 }
@@ -49,7 +52,11 @@ pub(crate) fn offspring<R: Rng + ?Sized>(
 }
 
 fn is_duplicate(child: &[f64], population: &[Individual], batch: &[Vec<f64>]) -> bool {
-    population.iter().map(|p| p.genome.as_slice()).chain(batch.iter().map(Vec::as_slice)).any(|g| g == child)
+    population
+        .iter()
+        .map(|p| p.genome.as_slice())
+        .chain(batch.iter().map(Vec::as_slice))
+        .any(|g| g == child)
 }
 
 #[cfg(test)]
@@ -64,7 +71,12 @@ mod tests {
     }
 
     fn without_variation(eliminate_duplicates: bool) -> Settings {
-        Settings { crossover_rate: 0.0, mutant_rate: 0.0, eliminate_duplicates, ..Settings::thesis() }
+        Settings {
+            crossover_rate: 0.0,
+            mutant_rate: 0.0,
+            eliminate_duplicates,
+            ..Settings::thesis()
+        }
     }
 
     #[test]

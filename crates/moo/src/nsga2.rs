@@ -88,7 +88,10 @@ impl Nsga2 {
                 vector.len(),
                 self.directions.len()
             );
-            assert!(vector.iter().all(|v| v.is_finite()), "objective vector {i} is not finite: {vector:?}");
+            assert!(
+                vector.iter().all(|v| v.is_finite()),
+                "objective vector {i} is not finite: {vector:?}"
+            );
         }
         let children = std::mem::take(&mut self.pending)
             .into_iter()
@@ -182,7 +185,8 @@ mod tests {
 
     #[test]
     fn converges_to_the_front() {
-        for settings in [small(), Settings { population: 20, generations: 30, ..Settings::pymoo() }] {
+        for settings in [small(), Settings { population: 20, generations: 30, ..Settings::pymoo() }]
+        {
             let nsga2 = run(settings, 2, 30);
             assert!(nsga2.finished());
             let front = nsga2.front();

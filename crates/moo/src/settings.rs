@@ -91,13 +91,16 @@ impl Settings {
             ("mutant_rate", self.mutant_rate),
         ];
         let gene_rate = [("mutation_rate", self.mutation_rate)];
-        let per_gene = if self.mutation_scale == MutationScale::Gene { &gene_rate[..] } else { &[] };
+        let per_gene =
+            if self.mutation_scale == MutationScale::Gene { &gene_rate[..] } else { &[] };
         for &(field, value) in probabilities.iter().chain(per_gene) {
             if !(0.0..=1.0).contains(&value) {
                 return Err(SettingsError::Probability { field, value });
             }
         }
-        for (field, value) in [("eta_c", self.eta_c), ("eta_m", self.eta_m), ("mutation_rate", self.mutation_rate)] {
+        for (field, value) in
+            [("eta_c", self.eta_c), ("eta_m", self.eta_m), ("mutation_rate", self.mutation_rate)]
+        {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(SettingsError::NonNegative { field, value });
             }
@@ -158,7 +161,10 @@ mod tests {
             with(|s| s.mutation_rate = 2.0),
             Err(SettingsError::Probability { field: "mutation_rate", value: 2.0 })
         );
-        assert_eq!(with(|s| s.eta_m = -1.0), Err(SettingsError::NonNegative { field: "eta_m", value: -1.0 }));
+        assert_eq!(
+            with(|s| s.eta_m = -1.0),
+            Err(SettingsError::NonNegative { field: "eta_m", value: -1.0 })
+        );
         assert!(with(|s| s.eta_c = f64::NAN).is_err());
         // Per genome, the rate is an expected count and may exceed 1.
         let mut per_genome = Settings::pymoo();

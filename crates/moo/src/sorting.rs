@@ -73,7 +73,9 @@ impl Front {
     /// Newest members first: they are the lexicographically closest, hence
     /// the likeliest dominators.
     fn dominates(&self, point: &[f64]) -> bool {
-        self.rows.rchunks_exact(point.len()).any(|q| q[1..].iter().zip(&point[1..]).all(|(a, b)| a <= b) && q != point)
+        self.rows
+            .rchunks_exact(point.len())
+            .any(|q| q[1..].iter().zip(&point[1..]).all(|(a, b)| a <= b) && q != point)
     }
 
     fn into_indices(self) -> Vec<usize> {
@@ -101,7 +103,9 @@ mod tests {
             let remaining = |j: usize| ranks[j].is_none();
             let current: Vec<usize> = (0..n)
                 .filter(|&i| {
-                    remaining(i) && !(0..n).any(|j| remaining(j) && dominates(&points[j], &points[i], directions))
+                    remaining(i)
+                        && !(0..n)
+                            .any(|j| remaining(j) && dominates(&points[j], &points[i], directions))
                 })
                 .collect();
             for i in current {
@@ -124,8 +128,14 @@ mod tests {
 
     #[test]
     fn hand_made_two_objective_set() {
-        let points =
-            vec![vec![1.0, 4.0], vec![2.0, 2.0], vec![4.0, 1.0], vec![3.0, 3.0], vec![4.0, 4.0], vec![2.0, 5.0]];
+        let points = vec![
+            vec![1.0, 4.0],
+            vec![2.0, 2.0],
+            vec![4.0, 1.0],
+            vec![3.0, 3.0],
+            vec![4.0, 4.0],
+            vec![2.0, 5.0],
+        ];
         let fronts = non_dominated_sort(&points, &[Minimize, Minimize]);
         assert_eq!(fronts, vec![vec![0, 1, 2], vec![3, 5], vec![4]]);
     }
@@ -173,15 +183,21 @@ mod tests {
             let directions: Vec<Direction> =
                 (0..m).map(|_| if rng.gen_bool(0.5) { Maximize } else { Minimize }).collect();
             // A coarse grid of values makes ties and duplicates common.
-            let points: Vec<Vec<f64>> = (0..n).map(|_| (0..m).map(|_| rng.gen_range(0..5) as f64).collect()).collect();
+            let points: Vec<Vec<f64>> =
+                (0..n).map(|_| (0..m).map(|_| rng.gen_range(0..5) as f64).collect()).collect();
             let fronts = non_dominated_sort(&points, &directions);
-            assert_eq!(ranks_of(&fronts, n), brute_force_ranks(&points, &directions), "case {case}: {points:?}");
+            assert_eq!(
+                ranks_of(&fronts, n),
+                brute_force_ranks(&points, &directions),
+                "case {case}: {points:?}"
+            );
         }
     }
 
     #[test]
     fn keeps_non_dominated_points_and_duplicates() {
-        let points = vec![vec![1.0, 3.0], vec![2.0, 2.0], vec![2.0, 2.0], vec![3.0, 3.0], vec![3.0, 1.0]];
+        let points =
+            vec![vec![1.0, 3.0], vec![2.0, 2.0], vec![2.0, 2.0], vec![3.0, 3.0], vec![3.0, 1.0]];
         assert_eq!(pareto_front(&points, &[Minimize, Minimize]), vec![0, 1, 2, 4]);
         assert_eq!(pareto_front(&points, &[Maximize, Maximize]), vec![3]);
         assert_eq!(pareto_front(&points, &[Maximize, Minimize]), vec![4]);
@@ -191,9 +207,13 @@ mod tests {
     fn equals_the_first_front_of_the_sort() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for _ in 0..100 {
-            let points: Vec<Vec<f64>> = (0..40).map(|_| (0..3).map(|_| rng.gen_range(0..6) as f64).collect()).collect();
+            let points: Vec<Vec<f64>> =
+                (0..40).map(|_| (0..3).map(|_| rng.gen_range(0..6) as f64).collect()).collect();
             let directions = [Minimize, Maximize, Minimize];
-            assert_eq!(pareto_front(&points, &directions), non_dominated_sort(&points, &directions)[0]);
+            assert_eq!(
+                pareto_front(&points, &directions),
+                non_dominated_sort(&points, &directions)[0]
+            );
         }
     }
 }

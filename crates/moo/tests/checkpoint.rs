@@ -25,13 +25,21 @@ fn bits(nsga2: &Nsga2) -> Vec<u64> {
         .population()
         .iter()
         .flat_map(|i| {
-            i.genome.iter().chain(&i.objectives).chain([&i.crowding]).map(|v| v.to_bits()).chain([i.rank as u64])
+            i.genome
+                .iter()
+                .chain(&i.objectives)
+                .chain([&i.crowding])
+                .map(|v| v.to_bits())
+                .chain([i.rank as u64])
         })
         .collect()
 }
 
 fn presets() -> [Settings; 2] {
-    [Settings { population: 40, ..Settings::thesis() }, Settings { population: 40, ..Settings::pymoo() }]
+    [
+        Settings { population: 40, ..Settings::thesis() },
+        Settings { population: 40, ..Settings::pymoo() },
+    ]
 }
 
 #[test]
@@ -47,7 +55,10 @@ fn ten_generations_equal_five_checkpointed_and_five_resumed() {
         assert_eq!(bits(&resumed), bits(&straight));
         // The generator continued identically too.
         assert_eq!(resumed.ask(), straight.ask());
-        assert_eq!(serde_json::to_string(&resumed).unwrap(), serde_json::to_string(&straight).unwrap());
+        assert_eq!(
+            serde_json::to_string(&resumed).unwrap(),
+            serde_json::to_string(&straight).unwrap()
+        );
     }
 }
 

@@ -11,8 +11,9 @@ const TOLERANCE: f64 = 0.005;
 fn median_hypervolume(problem: TestProblem, preset: Settings) -> f64 {
     let settings = Settings { population: 100, generations: 250, ..preset };
     let reference = vec![1.1; problem.n_obj()];
-    let mut volumes: Vec<f64> =
-        (0..SEEDS).map(|seed| problem.front_hypervolume(&problem.solve(settings.clone(), seed), &reference)).collect();
+    let mut volumes: Vec<f64> = (0..SEEDS)
+        .map(|seed| problem.front_hypervolume(&problem.solve(settings.clone(), seed), &reference))
+        .collect();
     volumes.sort_by(f64::total_cmp);
     volumes[volumes.len() / 2]
 }
@@ -23,7 +24,11 @@ fn assert_matches(preset: Settings, pymoo: f64) {
     let optimum = problem.optimum_hypervolume(&[1.1, 1.1]);
     assert!(ours < optimum, "median {ours} above the optimum {optimum}");
     let difference = (ours - pymoo) / pymoo;
-    assert!(difference.abs() <= TOLERANCE, "median {ours} vs pymoo's {pymoo}: {:+.2}%", 100.0 * difference);
+    assert!(
+        difference.abs() <= TOLERANCE,
+        "median {ours} vs pymoo's {pymoo}: {:+.2}%",
+        100.0 * difference
+    );
 }
 
 #[test]

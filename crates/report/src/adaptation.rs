@@ -15,7 +15,8 @@ use crate::data::{Adaptation, EvaluationCell, IdentifiedVariable, Report, axis_l
 use crate::figure::{self, Figure, Plot};
 use crate::legend::{self, Entry, Glyph};
 use crate::style::{
-    self, AXIS, CATEGORY_MAP, GRID, LABEL_SIZE, MISSING, Marker, PANEL_TITLE_SIZE, TICK_SIZE, TITLE_SIZE, text,
+    self, AXIS, CATEGORY_MAP, GRID, LABEL_SIZE, MISSING, Marker, PANEL_TITLE_SIZE, TICK_SIZE,
+    TITLE_SIZE, text,
 };
 
 pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, ReportError> {
@@ -94,7 +95,8 @@ fn identification_panel<DB: DrawingBackend>(
     variable: &IdentifiedVariable,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     // One range on both axes, so the diagonal is at 45°.
-    let values = variable.points.iter().flat_map(|&(a, b)| [a, b]).chain(variable.sampled.iter().copied());
+    let values =
+        variable.points.iter().flat_map(|&(a, b)| [a, b]).chain(variable.sampled.iter().copied());
     let range = style::padded_range(values);
     let mut chart = ChartBuilder::on(area)
         .caption(format!("{}, {}", variable.name, variable.dataset), text(PANEL_TITLE_SIZE))
@@ -130,8 +132,20 @@ fn identification_panel<DB: DrawingBackend>(
     ))?;
     // Several unknown contexts often land on the same identified value:
     // a white rim keeps neighbours apart.
-    style::draw_markers(&mut chart, variable.points.iter().copied(), Marker::Circle, 7, WHITE.filled())?;
-    style::draw_markers(&mut chart, variable.points.iter().copied(), Marker::Circle, 5, POINT.filled())?;
+    style::draw_markers(
+        &mut chart,
+        variable.points.iter().copied(),
+        Marker::Circle,
+        7,
+        WHITE.filled(),
+    )?;
+    style::draw_markers(
+        &mut chart,
+        variable.points.iter().copied(),
+        Marker::Circle,
+        5,
+        POINT.filled(),
+    )?;
     Ok(())
 }
 
@@ -158,11 +172,18 @@ impl<'a> EvaluationPlot<'a> {
                 approaches.push(cell.approach.clone());
             }
         }
-        EvaluationPlot { cells: &adaptation.evaluation, speed_unit: &adaptation.speed_unit, presets, approaches }
+        EvaluationPlot {
+            cells: &adaptation.evaluation,
+            speed_unit: &adaptation.speed_unit,
+            presets,
+            approaches,
+        }
     }
 
     fn cell(&self, preset: usize, approach: usize) -> Option<&EvaluationCell> {
-        self.cells.iter().find(|c| c.preset == self.presets[preset] && c.approach == self.approaches[approach])
+        self.cells
+            .iter()
+            .find(|c| c.preset == self.presets[preset] && c.approach == self.approaches[approach])
     }
 
     /// Many bars stack the two panels, so that a bar keeps room for its value.
@@ -188,11 +209,21 @@ impl Plot for EvaluationPlot<'_> {
             .approaches
             .iter()
             .enumerate()
-            .map(|(i, a)| Entry { label: a.clone(), color: colors[i], glyph: Glyph::Marker(Marker::Square) })
+            .map(|(i, a)| Entry {
+                label: a.clone(),
+                color: colors[i],
+                glyph: Glyph::Marker(Marker::Square),
+            })
             .collect();
         legend::strip(&legend_area, &entries)?;
         let panels = panels.split_evenly(if self.stacked() { (2, 1) } else { (1, 2) });
-        self.bars(&panels[0], "success rate", |c| c.success_rate.map(|r| r * 100.0), "success rate (%)", &colors)?;
+        self.bars(
+            &panels[0],
+            "success rate",
+            |c| c.success_rate.map(|r| r * 100.0),
+            "success rate (%)",
+            &colors,
+        )?;
         let speed_label = axis_label("average v_mean", self.speed_unit);
         self.bars(&panels[1], "average speed", |c| c.mean_speed, &speed_label, &colors)
     }
@@ -233,7 +264,11 @@ impl EvaluationPlot<'_> {
             .y_labels(8)
             .x_label_formatter(&|v| {
                 let label = integer_label(v);
-                label.parse::<usize>().ok().and_then(|i| presets.get(i).cloned()).unwrap_or_default()
+                label
+                    .parse::<usize>()
+                    .ok()
+                    .and_then(|i| presets.get(i).cloned())
+                    .unwrap_or_default()
             })
             .y_label_formatter(&|v| style::tick(*v, span))
             .label_style(text(TICK_SIZE))
@@ -247,9 +282,17 @@ impl EvaluationPlot<'_> {
             for (a, color) in colors.iter().enumerate().take(n) {
                 let Some(v) = self.cell(p, a).and_then(&value) else { continue };
                 let left = p as f64 - 0.4 + a as f64 * width;
-                chart.draw_series([Rectangle::new([(left + 0.02, 0.0), (left + width - 0.02, v)], color.filled())])?;
-                let (at, style) = if v < 0.0 { (v - 0.01 * span, &below) } else { (v + 0.01 * span, &above) };
-                chart.draw_series([Text::new(style::number(v), (left + width / 2.0, at), style.clone())])?;
+                chart.draw_series([Rectangle::new(
+                    [(left + 0.02, 0.0), (left + width - 0.02, v)],
+                    color.filled(),
+                )])?;
+                let (at, style) =
+                    if v < 0.0 { (v - 0.01 * span, &below) } else { (v + 0.01 * span, &above) };
+                chart.draw_series([Text::new(
+                    style::number(v),
+                    (left + width / 2.0, at),
+                    style.clone(),
+                )])?;
             }
         }
         Ok(())

@@ -84,7 +84,10 @@ mod tests {
         assert!(close(Colormap::Cividis.rgb(127.0 / 255.0), [0.485141, 0.482451, 0.470384]));
         assert!(close(Colormap::Cividis.rgb(200.0 / 255.0), [0.769353, 0.707035, 0.408516]));
         let half = Colormap::Viridis.rgb(0.5 / 255.0);
-        assert!(close(half, [(0.267004 + 0.26851) / 2.0, (0.004874 + 0.009605) / 2.0, (0.329415 + 0.335427) / 2.0]));
+        assert!(close(
+            half,
+            [(0.267004 + 0.26851) / 2.0, (0.004874 + 0.009605) / 2.0, (0.329415 + 0.335427) / 2.0]
+        ));
         assert!(close(Colormap::Cividis.rgb(1.0), [0.995737, 0.909344, 0.217772]));
         assert_eq!(Colormap::Viridis.rgb(-1.0), Colormap::Viridis.rgb(0.0));
         assert_eq!(Colormap::Viridis.rgb(f64::NAN), Colormap::Viridis.rgb(0.0));
@@ -93,7 +96,8 @@ mod tests {
     #[test]
     fn lightness_rises_monotonically_so_grey_prints_keep_the_order() {
         for map in [Colormap::Viridis, Colormap::Cividis] {
-            let grey: Vec<f64> = (0..=100).map(|i| luminance(map.color(i as f64 / 100.0))).collect();
+            let grey: Vec<f64> =
+                (0..=100).map(|i| luminance(map.color(i as f64 / 100.0))).collect();
             assert!(grey.windows(2).all(|w| w[1] >= w[0] - 1e-3), "{map:?}: {grey:?}");
             assert!(grey[100] - grey[0] > 0.6, "{map:?} spans dark to light");
         }

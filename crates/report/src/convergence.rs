@@ -10,7 +10,9 @@ use plotters::prelude::*;
 use crate::data::{ContextConvergence, Objective, Report};
 use crate::figure::{self, Figure, Plot};
 use crate::legend::{self, Entry, Glyph};
-use crate::style::{self, AXIS, GRID, LABEL_SIZE, Marker, PANEL_TITLE_SIZE, TICK_SIZE, TITLE_SIZE, XyChart, text};
+use crate::style::{
+    self, AXIS, GRID, LABEL_SIZE, Marker, PANEL_TITLE_SIZE, TICK_SIZE, TITLE_SIZE, XyChart, text,
+};
 use crate::{ReportError, colormap::Colormap};
 
 /// One figure per context that has generations.
@@ -39,8 +41,11 @@ struct ConvergencePlot<'a> {
 
 /// Max / mean / min: dark to light, each with its own marker, so the three
 /// lines stay apart in grey.
-const LINES: [(&str, Marker, f64); 3] =
-    [("max", Marker::Triangle, 0.0), ("mean", Marker::Circle, 0.42), ("min", Marker::InvertedTriangle, 0.72)];
+const LINES: [(&str, Marker, f64); 3] = [
+    ("max", Marker::Triangle, 0.0),
+    ("mean", Marker::Circle, 0.42),
+    ("min", Marker::InvertedTriangle, 0.72),
+];
 
 const PANEL_HEIGHT: u32 = 360;
 
@@ -54,7 +59,8 @@ impl Plot for ConvergencePlot<'_> {
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let root = root.titled(&format!("Convergence, context {}", self.context.label), text(TITLE_SIZE))?;
+        let root =
+            root.titled(&format!("Convergence, context {}", self.context.label), text(TITLE_SIZE))?;
         // One legend for every panel, above them, so none hides a curve.
         let (legend_area, root) = root.split_vertically(40);
         let entries: Vec<Entry> = LINES
@@ -92,7 +98,9 @@ impl ConvergencePlot<'_> {
             .context
             .generations
             .iter()
-            .filter_map(|g| g.objectives.get(k).copied().flatten().map(|s| (g.generation as f64, s)))
+            .filter_map(|g| {
+                g.objectives.get(k).copied().flatten().map(|s| (g.generation as f64, s))
+            })
             .collect();
         if spreads.is_empty() {
             return figure::empty_panel(area, &title, "no successful trial in any generation");
@@ -112,7 +120,10 @@ impl ConvergencePlot<'_> {
         for run in consecutive_runs(&spreads) {
             let upper = run.iter().map(|(g, s)| (*g, s.max));
             let lower = run.iter().rev().map(|(g, s)| (*g, s.min));
-            chart.draw_series(std::iter::once(Polygon::new(upper.chain(lower).collect::<Vec<_>>(), band)))?;
+            chart.draw_series(std::iter::once(Polygon::new(
+                upper.chain(lower).collect::<Vec<_>>(),
+                band,
+            )))?;
         }
         for (name, marker, shade) in LINES {
             let color = Colormap::Viridis.color(shade);
@@ -122,9 +133,18 @@ impl ConvergencePlot<'_> {
                 _ => s.min,
             };
             for run in consecutive_runs(&spreads) {
-                chart.draw_series(LineSeries::new(run.iter().map(|(g, s)| (*g, value(s))), color.stroke_width(2)))?;
+                chart.draw_series(LineSeries::new(
+                    run.iter().map(|(g, s)| (*g, value(s))),
+                    color.stroke_width(2),
+                ))?;
             }
-            style::draw_markers(&mut chart, spreads.iter().map(|(g, s)| (*g, value(s))), marker, 5, color.filled())?;
+            style::draw_markers(
+                &mut chart,
+                spreads.iter().map(|(g, s)| (*g, value(s))),
+                marker,
+                5,
+                color.filled(),
+            )?;
         }
         Ok(())
     }
@@ -154,7 +174,11 @@ impl ConvergencePlot<'_> {
                 plotters::style::text_anchor::VPos::Bottom,
             ));
             chart.draw_series(generations.iter().map(|g| {
-                Text::new(g.failures.to_string(), (g.generation as f64, g.failures as f64 + most * 0.01), style.clone())
+                Text::new(
+                    g.failures.to_string(),
+                    (g.generation as f64, g.failures as f64 + most * 0.01),
+                    style.clone(),
+                )
             }))?;
         }
         Ok(())

@@ -24,7 +24,13 @@ pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, Report
          mark the parameters chosen for the next experiment.",
         correlation.method, correlation.basis
     );
-    Ok(vec![figure::render(&CorrelationPlot::new(correlation), dir, "correlation", "Correlation", &caption)?])
+    Ok(vec![figure::render(
+        &CorrelationPlot::new(correlation),
+        dir,
+        "correlation",
+        "Correlation",
+        &caption,
+    )?])
 }
 
 struct CorrelationPlot<'a> {
@@ -39,7 +45,13 @@ impl<'a> CorrelationPlot<'a> {
             .parameters
             .iter()
             .enumerate()
-            .map(|(i, p)| if data.chosen.get(i).copied().unwrap_or(false) { format!("★ {p}") } else { p.clone() })
+            .map(|(i, p)| {
+                if data.chosen.get(i).copied().unwrap_or(false) {
+                    format!("★ {p}")
+                } else {
+                    p.clone()
+                }
+            })
             .collect();
         CorrelationPlot { data, rows }
     }
@@ -51,7 +63,8 @@ fn coefficient(v: f64) -> String {
 
 impl Plot for CorrelationPlot<'_> {
     fn size(&self) -> (u32, u32) {
-        let width = heatmap::label_width(&self.rows) + 28 + 110 * self.data.columns.len() as u32 + 150;
+        let width =
+            heatmap::label_width(&self.rows) + 28 + 110 * self.data.columns.len() as u32 + 150;
         (width.max(600), 200 + 44 * self.rows.len() as u32)
     }
 
@@ -59,8 +72,10 @@ impl Plot for CorrelationPlot<'_> {
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let root =
-            root.titled(&format!("{} correlation: parameters × objectives", self.data.method), text(TITLE_SIZE))?;
+        let root = root.titled(
+            &format!("{} correlation: parameters × objectives", self.data.method),
+            text(TITLE_SIZE),
+        )?;
         HeatMap {
             title: "",
             rows: &self.rows,

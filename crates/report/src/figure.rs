@@ -58,14 +58,22 @@ pub(crate) fn render(
     }
     let svg_path = dir.join(format!("{name}.svg"));
     std::fs::write(&svg_path, svg).map_err(|source| ReportError::Io { path: svg_path, source })?;
-    let png = std::fs::read(&png_path).map_err(|source| ReportError::Io { path: png_path, source })?;
-    Ok(Figure { name: name.to_string(), title: title.to_string(), caption: caption.to_string(), png })
+    let png =
+        std::fs::read(&png_path).map_err(|source| ReportError::Io { path: png_path, source })?;
+    Ok(Figure {
+        name: name.to_string(),
+        title: title.to_string(),
+        caption: caption.to_string(),
+        png,
+    })
 }
 
 /// A file-name-safe form of a label (`slope=4` → `slope_4`).
 pub(crate) fn slug(label: &str) -> String {
-    let slug: String =
-        label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' }).collect();
+    let slug: String = label
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' })
+        .collect();
     if slug.is_empty() { "_".into() } else { slug }
 }
 
@@ -83,7 +91,10 @@ pub(crate) fn empty_panel<DB: DrawingBackend>(
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     use crate::style::{LABEL_SIZE, MISSING, PANEL_TITLE_SIZE, text};
     let (w, h) = area.dim_in_pixel();
-    area.draw(&Rectangle::new([(10, 40), (w as i32 - 10, h as i32 - 10)], MISSING.stroke_width(1)))?;
+    area.draw(&Rectangle::new(
+        [(10, 40), (w as i32 - 10, h as i32 - 10)],
+        MISSING.stroke_width(1),
+    ))?;
     area.draw_text(title, &text(PANEL_TITLE_SIZE), (20, 10))?;
     let style = text(LABEL_SIZE).pos(plotters::style::text_anchor::Pos::new(
         plotters::style::text_anchor::HPos::Center,

@@ -33,7 +33,9 @@ pub(crate) struct HeatMap<'a> {
 
 /// `n` cells on an axis. plotters' integer ranges are inclusive when
 /// segmented, so 0..n−1 gives n segments (callers never pass 0).
-fn segments(n: usize) -> plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordusize> {
+fn segments(
+    n: usize,
+) -> plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordusize> {
     (0..n.saturating_sub(1)).into_segmented()
 }
 
@@ -50,7 +52,8 @@ impl HeatMap<'_> {
             return range;
         }
         let values = self.values.iter().flatten().filter_map(|v| *v).filter(|v| v.is_finite());
-        let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        let (low, high) =
+            values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
         if !low.is_finite() { (0.0, 1.0) } else { (low, high) }
     }
 
@@ -115,7 +118,11 @@ impl HeatMap<'_> {
                     Rectangle::new(corners, WHITE.stroke_width(2)),
                 ])?;
                 let style = style::colored_text(CELL_SIZE, colormap::text_on(fill)).pos(centred);
-                chart.draw_series([Text::new(label, (SegmentValue::CenterOf(c), SegmentValue::CenterOf(y)), style)])?;
+                chart.draw_series([Text::new(
+                    label,
+                    (SegmentValue::CenterOf(c), SegmentValue::CenterOf(y)),
+                    style,
+                )])?;
             }
             if self.marked_rows.get(r).copied().unwrap_or(false) {
                 let corners = [
@@ -152,7 +159,10 @@ impl HeatMap<'_> {
         let step = (high - low) / STEPS as f64;
         bar.draw_series((0..STEPS).map(|i| {
             let v = low + step * i as f64;
-            Rectangle::new([(0.0, v), (1.0, v + step)], self.map.color(self.shade(v + step / 2.0)).filled())
+            Rectangle::new(
+                [(0.0, v), (1.0, v + step)],
+                self.map.color(self.shade(v + step / 2.0)).filled(),
+            )
         }))?;
         Ok(())
     }

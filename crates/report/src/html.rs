@@ -56,7 +56,13 @@ pub(crate) fn page(report: &Report, figures: &Figures, replay_json: &str) -> Str
     );
     header(&mut html, report, &title);
     summary(&mut html, report);
-    section(&mut html, "convergence", "Convergence", &figures.convergence, "No generation is stored yet.");
+    section(
+        &mut html,
+        "convergence",
+        "Convergence",
+        &figures.convergence,
+        "No generation is stored yet.",
+    );
     section(&mut html, "fronts", "Pareto fronts", &figures.pareto, &no_front_reason(report));
     section(
         &mut html,
@@ -189,8 +195,11 @@ fn summary(html: &mut String, report: &Report) {
             front.map_or(0, |f| f.points.len())
         );
         for (k, objective) in report.objectives.iter().enumerate() {
-            let values = front.into_iter().flat_map(|f| f.points.iter().filter_map(|p| p.get(k).copied().flatten()));
-            let best = if objective.maximize { values.reduce(f64::max) } else { values.reduce(f64::min) };
+            let values = front
+                .into_iter()
+                .flat_map(|f| f.points.iter().filter_map(|p| p.get(k).copied().flatten()));
+            let best =
+                if objective.maximize { values.reduce(f64::max) } else { values.reduce(f64::min) };
             let _ = write!(html, "<td>{}</td>", best.map_or("–".into(), number));
         }
         html.push_str("</tr>\n");
@@ -229,7 +238,8 @@ fn section(html: &mut String, id: &str, name: &str, figures: &[Figure], absent: 
 /// The identification figure's points, as numbers.
 fn identification_table(html: &mut String, report: &Report) {
     let Some(adaptation) = &report.adaptation else { return };
-    let variables: Vec<_> = adaptation.identification.iter().filter(|v| !v.points.is_empty()).collect();
+    let variables: Vec<_> =
+        adaptation.identification.iter().filter(|v| !v.points.is_empty()).collect();
     if variables.is_empty() {
         return;
     }
@@ -264,9 +274,9 @@ fn wilcoxon_table(html: &mut String, report: &Report) {
          <th>measure</th><th>comparison</th><th>pairs</th><th>p-value</th><th>p &lt; 0.05</th></tr></thead>\n<tbody>\n",
     );
     for test in &adaptation.tests {
-        let p = test
-            .p_value
-            .map_or("undefined".to_string(), |p| if p < 1e-3 { format!("{p:.1e}") } else { format!("{p:.3}") });
+        let p = test.p_value.map_or("undefined".to_string(), |p| {
+            if p < 1e-3 { format!("{p:.1e}") } else { format!("{p:.3}") }
+        });
         let significant = test.p_value.is_some_and(|p| p < 0.05);
         let _ = writeln!(
             html,
@@ -285,7 +295,9 @@ fn wilcoxon_table(html: &mut String, report: &Report) {
 fn replay_section(html: &mut String, report: &Report) {
     html.push_str("<section id=\"replay\">\n<h2>Replay</h2>\n");
     if report.replays.is_empty() {
-        html.push_str("<p class=\"absent\">No walk to replay: no front holds a solution.</p>\n</section>\n");
+        html.push_str(
+            "<p class=\"absent\">No walk to replay: no front holds a solution.</p>\n</section>\n",
+        );
         return;
     }
     html.push_str(
@@ -320,8 +332,14 @@ mod tests {
 
     #[test]
     fn text_and_json_cannot_break_out_of_their_elements() {
-        assert_eq!(escape("<b>\"a\" & 'b'</b>"), "&lt;b&gt;&quot;a&quot; &amp; &#39;b&#39;&lt;/b&gt;");
-        assert_eq!(script_safe(r#"{"title":"</script><script>"}"#), r#"{"title":"<\/script><script>"}"#);
+        assert_eq!(
+            escape("<b>\"a\" & 'b'</b>"),
+            "&lt;b&gt;&quot;a&quot; &amp; &#39;b&#39;&lt;/b&gt;"
+        );
+        assert_eq!(
+            script_safe(r#"{"title":"</script><script>"}"#),
+            r#"{"title":"<\/script><script>"}"#
+        );
     }
 
     #[test]

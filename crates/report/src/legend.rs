@@ -56,14 +56,23 @@ pub(crate) fn strip<DB: DrawingBackend>(
             let entry = &entries[i];
             match entry.glyph {
                 Glyph::Marker(marker) => {
-                    area.draw(&style::pixel_marker(marker, (x + 10, y), 7, BLACK.mix(0.35).filled()))?;
+                    area.draw(&style::pixel_marker(
+                        marker,
+                        (x + 10, y),
+                        7,
+                        BLACK.mix(0.35).filled(),
+                    ))?;
                     area.draw(&style::pixel_marker(marker, (x + 10, y), 6, entry.color.filled()))?;
                 }
-                Glyph::Line(width) => {
-                    area.draw(&PathElement::new(vec![(x, y), (x + 20, y)], entry.color.stroke_width(width)))?
-                }
+                Glyph::Line(width) => area.draw(&PathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    entry.color.stroke_width(width),
+                ))?,
                 Glyph::Series(marker) => {
-                    area.draw(&PathElement::new(vec![(x - 2, y), (x + 22, y)], entry.color.stroke_width(2)))?;
+                    area.draw(&PathElement::new(
+                        vec![(x - 2, y), (x + 22, y)],
+                        entry.color.stroke_width(2),
+                    ))?;
                     area.draw(&style::pixel_marker(marker, (x + 10, y), 6, entry.color.filled()))?;
                 }
             }

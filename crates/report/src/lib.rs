@@ -47,7 +47,8 @@ pub struct Written {
 pub fn write(report: &Report, out: &Path) -> Result<Written, ReportError> {
     let staging = output::Staging::new(out)?;
     let figures_dir = staging.path().join("figures");
-    std::fs::create_dir(&figures_dir).map_err(|source| ReportError::Io { path: figures_dir.clone(), source })?;
+    std::fs::create_dir(&figures_dir)
+        .map_err(|source| ReportError::Io { path: figures_dir.clone(), source })?;
     let figures = html::Figures {
         convergence: convergence::figures(report, &figures_dir)?,
         pareto: pareto::figures(report, &figures_dir)?,
@@ -59,12 +60,17 @@ pub fn write(report: &Report, out: &Path) -> Result<Written, ReportError> {
     let page = html::page(report, &figures, &replay_json);
     let index = staging.path().join("index.html");
     std::fs::write(&index, page).map_err(|source| ReportError::Io { path: index, source })?;
-    let names =
-        [&figures.convergence, &figures.pareto, &figures.sensitivity, &figures.correlation, &figures.adaptation]
-            .into_iter()
-            .flatten()
-            .map(|f| f.name.clone())
-            .collect();
+    let names = [
+        &figures.convergence,
+        &figures.pareto,
+        &figures.sensitivity,
+        &figures.correlation,
+        &figures.adaptation,
+    ]
+    .into_iter()
+    .flatten()
+    .map(|f| f.name.clone())
+    .collect();
     staging.commit()?;
     Ok(Written { index: out.join("index.html"), figures: names })
 }

@@ -34,11 +34,13 @@ impl Staging {
             _ => PathBuf::from("."),
         };
         let name = target.file_name().map_or("report".into(), |n| n.to_string_lossy().into_owned());
-        std::fs::create_dir_all(&parent).map_err(|source| ReportError::OutDir { path: target.into(), source })?;
+        std::fs::create_dir_all(&parent)
+            .map_err(|source| ReportError::OutDir { path: target.into(), source })?;
         let dir = parent.join(format!(".{name}.partial-{}", std::process::id()));
         // A leftover of an earlier run of this very process id.
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir(&dir).map_err(|source| ReportError::OutDir { path: target.into(), source })?;
+        std::fs::create_dir(&dir)
+            .map_err(|source| ReportError::OutDir { path: target.into(), source })?;
         Ok(Staging { dir, target: target.to_path_buf(), committed: false })
     }
 

@@ -11,7 +11,9 @@ use crate::ReportError;
 use crate::data::{Front, Objective, Report};
 use crate::figure::{self, Figure, Plot};
 use crate::legend::{self, Entry, Glyph};
-use crate::style::{self, AXIS, CATEGORY_MAP, GRID, LABEL_SIZE, PANEL_TITLE_SIZE, TICK_SIZE, TITLE_SIZE, text};
+use crate::style::{
+    self, AXIS, CATEGORY_MAP, GRID, LABEL_SIZE, PANEL_TITLE_SIZE, TICK_SIZE, TITLE_SIZE, text,
+};
 
 pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, ReportError> {
     let objectives = &report.objectives;
@@ -34,8 +36,9 @@ pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, Report
         ),
     )?);
     if objectives.len() >= 3 {
-        let pairs: Vec<(usize, usize)> =
-            (0..objectives.len()).flat_map(|a| (a + 1..objectives.len()).map(move |b| (a, b))).collect();
+        let pairs: Vec<(usize, usize)> = (0..objectives.len())
+            .flat_map(|a| (a + 1..objectives.len()).map(move |b| (a, b)))
+            .collect();
         let columns = if pairs.len() > 4 { 3 } else { 2 };
         let plot = FrontPlot { fronts: &fronts, objectives, pairs, columns };
         figures.push(figure::render(
@@ -90,7 +93,11 @@ impl Plot for FrontPlot<'_> {
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let title = if self.pairs.len() == 1 { "Pareto fronts: speed vs torque" } else { "Pareto fronts, pairwise" };
+        let title = if self.pairs.len() == 1 {
+            "Pareto fronts: speed vs torque"
+        } else {
+            "Pareto fronts, pairwise"
+        };
         let root = root.titled(title, text(TITLE_SIZE))?;
         let (legend_area, panels_area) = root.split_vertically(50);
         let colors = CATEGORY_MAP.categories(self.fronts.len());
@@ -121,15 +128,25 @@ impl FrontPlot<'_> {
         y: usize,
         colors: &[RGBColor],
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let point = |p: &Vec<Option<f64>>| Some((p.get(x).copied().flatten()?, p.get(y).copied().flatten()?));
-        let all: Vec<(f64, f64)> = self.fronts.iter().flat_map(|f| f.points.iter().filter_map(point)).collect();
+        let point = |p: &Vec<Option<f64>>| {
+            Some((p.get(x).copied().flatten()?, p.get(y).copied().flatten()?))
+        };
+        let all: Vec<(f64, f64)> =
+            self.fronts.iter().flat_map(|f| f.points.iter().filter_map(point)).collect();
         let (ox, oy) = (&self.objectives[x], &self.objectives[y]);
         let caption = format!("{} vs {}", oy.feature, ox.feature);
         if all.is_empty() {
-            return figure::empty_panel(area, &caption, "no front solution defines both objectives");
+            return figure::empty_panel(
+                area,
+                &caption,
+                "no front solution defines both objectives",
+            );
         }
         let mut chart = ChartBuilder::on(area)
-            .caption(if self.pairs.len() > 1 { caption.as_str() } else { "" }, text(PANEL_TITLE_SIZE))
+            .caption(
+                if self.pairs.len() > 1 { caption.as_str() } else { "" },
+                text(PANEL_TITLE_SIZE),
+            )
             .margin(14)
             .x_label_area_size(52)
             .y_label_area_size(84)
@@ -138,7 +155,8 @@ impl FrontPlot<'_> {
                 style::padded_range(all.iter().map(|p| p.1)),
             )?;
         let (x, y) = (chart.x_range(), chart.y_range());
-        let direction = |o: &Objective| if o.maximize { "higher is better" } else { "lower is better" };
+        let direction =
+            |o: &Objective| if o.maximize { "higher is better" } else { "lower is better" };
         chart
             .configure_mesh()
             .light_line_style(WHITE)
@@ -156,8 +174,20 @@ impl FrontPlot<'_> {
         for (i, front) in self.fronts.iter().enumerate() {
             let (marker, color) = (style::marker_of(i), colors[i]);
             // Filled markers with a white rim keep overlapping fronts readable.
-            style::draw_markers(&mut chart, front.points.iter().filter_map(point), marker, 7, WHITE.filled())?;
-            style::draw_markers(&mut chart, front.points.iter().filter_map(point), marker, 5, color.filled())?;
+            style::draw_markers(
+                &mut chart,
+                front.points.iter().filter_map(point),
+                marker,
+                7,
+                WHITE.filled(),
+            )?;
+            style::draw_markers(
+                &mut chart,
+                front.points.iter().filter_map(point),
+                marker,
+                5,
+                color.filled(),
+            )?;
         }
         Ok(())
     }
@@ -173,7 +203,11 @@ mod tests {
 
     #[test]
     fn speed_and_torque_are_found_by_name_then_by_direction() {
-        let three = [objective("cop_distance", false), objective("tau_mean", false), objective("v_mean", true)];
+        let three = [
+            objective("cop_distance", false),
+            objective("tau_mean", false),
+            objective("v_mean", true),
+        ];
         assert_eq!(performance_pair(&three), (2, 1));
         let no_names = [objective("fr_global", false), objective("traj_mse", false)];
         assert_eq!(performance_pair(&no_names), (0, 1));

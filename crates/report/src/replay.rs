@@ -14,8 +14,10 @@ fn round(x: f64) -> f64 {
 
 /// The page's JSON for `replays` (deterministic: same input, same text).
 pub(crate) fn json(replays: &[Replay]) -> Result<String, ReportError> {
-    let checked: Vec<Replay> = replays.iter().map(|r| check(r).map(|()| rounded(r))).collect::<Result<_, _>>()?;
-    serde_json::to_string(&checked).map_err(|e| ReportError::Replay { title: "(all)".into(), message: e.to_string() })
+    let checked: Vec<Replay> =
+        replays.iter().map(|r| check(r).map(|()| rounded(r))).collect::<Result<_, _>>()?;
+    serde_json::to_string(&checked)
+        .map_err(|e| ReportError::Replay { title: "(all)".into(), message: e.to_string() })
 }
 
 /// What the renderer relies on: consistent indexes and finite numbers.
@@ -26,16 +28,26 @@ fn check(replay: &Replay) -> Result<(), ReportError> {
         return fail("no frame".into());
     }
     if replay.times.len() != replay.poses.len() {
-        return fail(format!("{} times but {} frames of poses", replay.times.len(), replay.poses.len()));
+        return fail(format!(
+            "{} times but {} frames of poses",
+            replay.times.len(),
+            replay.poses.len()
+        ));
     }
     if replay.follow >= bodies {
-        return fail(format!("the followed body {} is not one of the {bodies} bodies", replay.follow));
+        return fail(format!(
+            "the followed body {} is not one of the {bodies} bodies",
+            replay.follow
+        ));
     }
     if let Some((i, frame)) = replay.poses.iter().enumerate().find(|(_, f)| f.len() != bodies) {
         return fail(format!("frame {i} has {} body poses, expected {bodies}", frame.len()));
     }
     if let Some(g) = replay.geoms.iter().position(|g| g.body.is_some_and(|b| b >= bodies)) {
-        return fail(format!("geom {g} is on body {:?}, beyond the {bodies} bodies", replay.geoms[g].body));
+        return fail(format!(
+            "geom {g} is on body {:?}, beyond the {bodies} bodies",
+            replay.geoms[g].body
+        ));
     }
     let finite = replay
         .times
@@ -43,7 +55,10 @@ fn check(replay: &Replay) -> Result<(), ReportError> {
         .chain(replay.poses.iter().flatten().flatten())
         .chain(&replay.gravity)
         .all(|x| x.is_finite())
-        && replay.geoms.iter().all(|g| g.size.iter().chain(&g.pos).chain(&g.quat).all(|x| x.is_finite()));
+        && replay
+            .geoms
+            .iter()
+            .all(|g| g.size.iter().chain(&g.pos).chain(&g.quat).all(|x| x.is_finite()));
     if !finite {
         return fail("a non-finite number in the recorded poses or shapes".into());
     }
@@ -56,7 +71,11 @@ fn check(replay: &Replay) -> Result<(), ReportError> {
 fn rounded(replay: &Replay) -> Replay {
     Replay {
         times: replay.times.iter().map(|&t| round(t)).collect(),
-        poses: replay.poses.iter().map(|frame| frame.iter().map(|pose| pose.map(round)).collect()).collect(),
+        poses: replay
+            .poses
+            .iter()
+            .map(|frame| frame.iter().map(|pose| pose.map(round)).collect())
+            .collect(),
         geoms: replay
             .geoms
             .iter()
@@ -92,7 +111,10 @@ mod tests {
                 rgba: [1.0, 0.5, 0.5, 1.0],
             }],
             times: vec![0.0, 0.032],
-            poses: vec![vec![[0.0, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0]], vec![[0.0123456, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0]]],
+            poses: vec![
+                vec![[0.0, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0]],
+                vec![[0.0123456, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0]],
+            ],
         }
     }
 

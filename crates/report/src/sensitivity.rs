@@ -25,7 +25,13 @@ pub(crate) fn figures(report: &Report, dir: &Path) -> Result<Vec<Figure>, Report
          successful solutions. Brighter is better in every panel; – marks no successful solution.",
         sensitivity.speed.feature, sensitivity.torque.feature
     );
-    Ok(vec![figure::render(&SensitivityPlot { data: sensitivity }, dir, "sensitivity", "Sensitivity", &caption)?])
+    Ok(vec![figure::render(
+        &SensitivityPlot { data: sensitivity },
+        dir,
+        "sensitivity",
+        "Sensitivity",
+        &caption,
+    )?])
 }
 
 struct SensitivityPlot<'a> {
@@ -46,8 +52,10 @@ fn percent(v: f64) -> String {
 impl Plot for SensitivityPlot<'_> {
     fn size(&self) -> (u32, u32) {
         let d = self.data;
-        let panel_width =
-            heatmap::label_width(&d.front_contexts) + 28 + CELL_WIDTH * d.tested_contexts.len() as u32 + 150;
+        let panel_width = heatmap::label_width(&d.front_contexts)
+            + 28
+            + CELL_WIDTH * d.tested_contexts.len() as u32
+            + 150;
         let panel_height = 140 + CELL_HEIGHT * d.front_contexts.len() as u32;
         (2 * panel_width.max(420), 60 + 2 * panel_height.max(300))
     }
@@ -62,7 +70,8 @@ impl Plot for SensitivityPlot<'_> {
         let speed_title = format!("best {}", d.speed.label());
         let torque_title = format!("best {}", d.torque.label());
         // (title, cells, colour range, brighter is higher, cell text)
-        type Panel<'a> = (&'a str, &'a [Vec<Option<f64>>], Option<(f64, f64)>, bool, fn(f64) -> String);
+        type Panel<'a> =
+            (&'a str, &'a [Vec<Option<f64>>], Option<(f64, f64)>, bool, fn(f64) -> String);
         let maps: [Panel; 4] = [
             ("success rate", &d.success_rate, Some((0.0, 1.0)), true, percent),
             ("successful solutions", &d.successes, None, true, count),

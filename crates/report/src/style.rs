@@ -43,8 +43,14 @@ pub(crate) enum Marker {
     InvertedTriangle,
 }
 
-const MARKERS: [Marker; 6] =
-    [Marker::Circle, Marker::Triangle, Marker::Square, Marker::Diamond, Marker::Cross, Marker::InvertedTriangle];
+const MARKERS: [Marker; 6] = [
+    Marker::Circle,
+    Marker::Triangle,
+    Marker::Square,
+    Marker::Diamond,
+    Marker::Cross,
+    Marker::InvertedTriangle,
+];
 
 /// The marker of the `i`-th category (cycles after six).
 pub(crate) fn marker_of(i: usize) -> Marker {
@@ -62,12 +68,24 @@ pub(crate) fn draw_markers<'c, 'b, DB: DrawingBackend>(
     style: ShapeStyle,
 ) -> Result<&'b mut SeriesAnno<'c, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     let shape = outline(kind, size);
-    chart.draw_series(points.into_iter().map(|at| EmptyElement::at(at) + Polygon::new(shape.clone(), style.filled())))
+    chart.draw_series(
+        points
+            .into_iter()
+            .map(|at| EmptyElement::at(at) + Polygon::new(shape.clone(), style.filled())),
+    )
 }
 
 /// The same marker at a pixel position (legends).
-pub(crate) fn pixel_marker(kind: Marker, (x, y): (i32, i32), size: i32, style: ShapeStyle) -> Polygon<(i32, i32)> {
-    Polygon::new(outline(kind, size).into_iter().map(|(dx, dy)| (x + dx, y + dy)).collect::<Vec<_>>(), style.filled())
+pub(crate) fn pixel_marker(
+    kind: Marker,
+    (x, y): (i32, i32),
+    size: i32,
+    style: ShapeStyle,
+) -> Polygon<(i32, i32)> {
+    Polygon::new(
+        outline(kind, size).into_iter().map(|(dx, dy)| (x + dx, y + dy)).collect::<Vec<_>>(),
+        style.filled(),
+    )
 }
 
 /// The marker's outline around (0, 0), in pixels (y down).
@@ -142,7 +160,11 @@ pub(crate) fn number(x: f64) -> String {
     }
     let decimals = (3 - magnitude.log10().floor() as i32 - 1).clamp(0, 4) as usize;
     let text = format!("{x:.decimals$}");
-    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }
 
 /// A tick label on an axis spanning `span`: plotters places ticks at

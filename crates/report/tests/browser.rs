@@ -24,13 +24,18 @@ fn the_page_renders_offline_without_console_errors_and_replays_the_walk() {
     let dir = scratch("browser");
     let out = dir.join("report");
     let written = report::write(&full(), &out).unwrap();
-    let browser = webdriver::Browser::start(&chromium, &chromedriver, &dir.join("profile"), (1280, 1000));
+    let browser =
+        webdriver::Browser::start(&chromium, &chromedriver, &dir.join("profile"), (1280, 1000));
     browser.open(&format!("file://{}", out.join("index.html").display()));
     browser.wait_for("window.gaitlabReplay && document.readyState === 'complete'");
 
-    let images = browser.script("return [...document.images].map(i => i.complete && i.naturalWidth > 100);");
+    let images =
+        browser.script("return [...document.images].map(i => i.complete && i.naturalWidth > 100);");
     assert_eq!(images.as_array().unwrap().len(), written.figures.len());
-    assert!(images.as_array().unwrap().iter().all(|ok| ok == &Value::Bool(true)), "every figure loads: {images}");
+    assert!(
+        images.as_array().unwrap().iter().all(|ok| ok == &Value::Bool(true)),
+        "every figure loads: {images}"
+    );
     std::fs::write(dir.join("page-top.png"), browser.screenshot()).unwrap();
 
     browser.script("document.getElementById('replay').scrollIntoView();");
@@ -40,7 +45,8 @@ fn the_page_renders_offline_without_console_errors_and_replays_the_walk() {
     assert_eq!(stats["replays"], 2);
     assert!(stats["drawnFaces"].as_u64().unwrap() > 50, "the robot's faces are drawn: {stats}");
     let robot = robot_box(&stats);
-    let (width, height) = (stats["canvas"][0].as_f64().unwrap(), stats["canvas"][1].as_f64().unwrap());
+    let (width, height) =
+        (stats["canvas"][0].as_f64().unwrap(), stats["canvas"][1].as_f64().unwrap());
     assert!(
         robot[0] >= 0.0 && robot[1] >= 0.0 && robot[2] <= width && robot[3] <= height,
         "robot inside the canvas: {stats}"
@@ -61,16 +67,23 @@ fn the_page_renders_offline_without_console_errors_and_replays_the_walk() {
     std::thread::sleep(Duration::from_millis(800));
     let playing = browser.script("return window.gaitlabReplay.stats();");
     assert!(playing["frame"].as_u64().unwrap() > 0, "playing advances the frames: {playing}");
-    browser.script("document.getElementById('replay-play').click(); window.gaitlabReplay.choose(1);");
+    browser
+        .script("document.getElementById('replay-play').click(); window.gaitlabReplay.choose(1);");
     let second = browser
         .script("return [document.getElementById('replay-outcome').textContent, window.gaitlabReplay.stats().frame];");
     assert_eq!(second[1], 0, "a newly chosen walk starts at its beginning");
 
-    let errors: Vec<_> = browser.console().into_iter().filter(|(level, _)| level == "SEVERE").collect();
+    let errors: Vec<_> =
+        browser.console().into_iter().filter(|(level, _)| level == "SEVERE").collect();
     assert!(errors.is_empty(), "console errors: {errors:?}");
     // The check above can fail: an error the page logs does reach it.
     browser.script("console.error('probe');");
-    assert!(browser.console().iter().any(|(level, message)| level == "SEVERE" && message.contains("probe")));
+    assert!(
+        browser
+            .console()
+            .iter()
+            .any(|(level, message)| level == "SEVERE" && message.contains("probe"))
+    );
     eprintln!("screenshots: {}", dir.display());
 }
 

@@ -38,7 +38,10 @@ fn a_full_study_draws_every_figure_as_png_and_svg_and_embeds_them() {
     let html = index(&out);
     assert_eq!(html.matches("src=\"data:image/png;base64,").count(), written.figures.len());
     let totals = full().run.totals;
-    assert!(html.contains(&format!("{} ({} successful", totals.trials, totals.successes)), "trial totals");
+    assert!(
+        html.contains(&format!("{} ({} successful", totals.trials, totals.successes)),
+        "trial totals"
+    );
     for fragment in [
         "<title>gaitlab report: hand-made.sqlite</title>",
         "# &lt;not html&gt;", // the config, escaped
@@ -53,7 +56,10 @@ fn a_full_study_draws_every_figure_as_png_and_svg_and_embeds_them() {
     ] {
         assert!(html.contains(fragment), "index.html lacks {fragment:?}");
     }
-    assert!(!html.contains("http://") && !html.contains("https://"), "nothing is fetched from the network");
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "nothing is fetched from the network"
+    );
 }
 
 #[test]
@@ -61,7 +67,10 @@ fn two_objectives_give_one_front_plot_and_four_give_six_projections() {
     let out = scratch("two").join("report");
     let written = report::write(&study(2, 2, 3, false), &out).unwrap();
     assert!(names(&written).contains(&"pareto-speed-torque"));
-    assert!(!names(&written).contains(&"pareto-pairs"), "two objectives: the one plot is the whole front");
+    assert!(
+        !names(&written).contains(&"pareto-pairs"),
+        "two objectives: the one plot is the whole front"
+    );
 
     let out = scratch("four").join("report");
     let written = report::write(&study(4, 2, 3, false), &out).unwrap();
@@ -79,7 +88,10 @@ fn one_context_still_draws_convergence_fronts_and_one_cell_heat_maps() {
     report.sensitivity = Some(sensitivity(1));
     let out = scratch("one").join("report");
     let written = report::write(&report, &out).unwrap();
-    assert_eq!(names(&written), ["convergence-0-slope_0", "pareto-speed-torque", "pareto-pairs", "sensitivity"]);
+    assert_eq!(
+        names(&written),
+        ["convergence-0-slope_0", "pareto-speed-torque", "pareto-pairs", "sensitivity"]
+    );
     assert!(is_png(&out.join("figures/sensitivity.png")));
 }
 
@@ -103,9 +115,12 @@ fn an_empty_store_gives_a_page_that_says_so() {
     let written = report::write(&report::Report::default(), &out).unwrap();
     assert!(written.figures.is_empty());
     let html = index(&out);
-    for absent in
-        ["This store holds no context yet", "No generation is stored yet", "No sensitivity analysis", "No adaptation"]
-    {
+    for absent in [
+        "This store holds no context yet",
+        "No generation is stored yet",
+        "No sensitivity analysis",
+        "No adaptation",
+    ] {
         assert!(html.contains(absent), "{absent}");
     }
 }
@@ -130,7 +145,10 @@ fn the_same_report_gives_the_same_bytes() {
     let dir = scratch("deterministic");
     report::write(&full(), &dir.join("a")).unwrap();
     report::write(&full(), &dir.join("b")).unwrap();
-    assert_eq!(std::fs::read(dir.join("a/index.html")).unwrap(), std::fs::read(dir.join("b/index.html")).unwrap());
+    assert_eq!(
+        std::fs::read(dir.join("a/index.html")).unwrap(),
+        std::fs::read(dir.join("b/index.html")).unwrap()
+    );
     for name in ["pareto-pairs.png", "sensitivity.svg"] {
         assert_eq!(
             std::fs::read(dir.join("a/figures").join(name)).unwrap(),

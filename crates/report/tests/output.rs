@@ -13,7 +13,8 @@ fn an_earlier_report_is_replaced_whole() {
     report::write(&study(2, 1, 2, false), &out).unwrap();
     assert!(!out.join("figures/stale.png").exists(), "nothing of the earlier report stays");
     assert!(out.join("figures/pareto-speed-torque.png").exists());
-    let siblings: Vec<_> = std::fs::read_dir(out.parent().unwrap()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let siblings: Vec<_> =
+        std::fs::read_dir(out.parent().unwrap()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(siblings, ["report"], "no staging folder is left behind");
 }
 
@@ -42,7 +43,8 @@ fn an_unwritable_place_is_a_usage_error_that_names_it() {
     let error = report::write(&full(), &out).unwrap_err();
     assert!(error.is_usage(), "{error}");
     assert!(
-        error.to_string().contains("cannot write the report into") && error.to_string().contains("plain-file"),
+        error.to_string().contains("cannot write the report into")
+            && error.to_string().contains("plain-file"),
         "{error}"
     );
 }
@@ -56,5 +58,9 @@ fn a_failure_while_writing_leaves_no_folder() {
     assert!(!error.is_usage());
     assert!(error.to_string().contains("slope=2"), "{error}");
     assert!(!out.exists());
-    assert_eq!(std::fs::read_dir(out.parent().unwrap()).unwrap().count(), 0, "the staging folder is removed");
+    assert_eq!(
+        std::fs::read_dir(out.parent().unwrap()).unwrap().count(),
+        0,
+        "the staging folder is removed"
+    );
 }

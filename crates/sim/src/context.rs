@@ -20,11 +20,41 @@ pub struct ContextVariable {
 }
 
 static VARIABLES: [ContextVariable; 5] = [
-    ContextVariable { name: "friction", unit: "1", min: 0.001, max: 10.0, doc: "floor friction coefficient (the floor's wins every contact)" },
-    ContextVariable { name: "slope", unit: "degrees", min: -45.0, max: 45.0, doc: "ramp angle; the robot walks uphill along +x (gravity is rotated about the lateral axis)" },
-    ContextVariable { name: "mass_scale", unit: "1", min: 0.01, max: 100.0, doc: "factor on every body's mass and inertia" },
-    ContextVariable { name: "height", unit: "m", min: 0.5, max: 2.5, doc: "robot manikin only: total height (the model is generated for it)" },
-    ContextVariable { name: "mass", unit: "kg", min: 5.0, max: 300.0, doc: "robot manikin only: total mass (the model is generated for it)" },
+    ContextVariable {
+        name: "friction",
+        unit: "1",
+        min: 0.001,
+        max: 10.0,
+        doc: "floor friction coefficient (the floor's wins every contact)",
+    },
+    ContextVariable {
+        name: "slope",
+        unit: "degrees",
+        min: -45.0,
+        max: 45.0,
+        doc: "ramp angle; the robot walks uphill along +x (gravity is rotated about the lateral axis)",
+    },
+    ContextVariable {
+        name: "mass_scale",
+        unit: "1",
+        min: 0.01,
+        max: 100.0,
+        doc: "factor on every body's mass and inertia",
+    },
+    ContextVariable {
+        name: "height",
+        unit: "m",
+        min: 0.5,
+        max: 2.5,
+        doc: "robot manikin only: total height (the model is generated for it)",
+    },
+    ContextVariable {
+        name: "mass",
+        unit: "kg",
+        min: 5.0,
+        max: 300.0,
+        doc: "robot manikin only: total mass (the model is generated for it)",
+    },
 ];
 
 /// The context variables of MuJoCo trials.
@@ -40,9 +70,8 @@ pub fn context_names() -> Vec<&'static str> {
 /// Checks every name and value of `context`.
 pub fn check_context(context: &Context) -> Result<(), SimError> {
     for (name, &value) in context {
-        let variable = VARIABLES.iter().find(|v| v.name == name).ok_or_else(|| SimError::UnknownContext {
-            name: name.clone(),
-            allowed: context_names().join(", "),
+        let variable = VARIABLES.iter().find(|v| v.name == name).ok_or_else(|| {
+            SimError::UnknownContext { name: name.clone(), allowed: context_names().join(", ") }
         })?;
         if !(variable.min..=variable.max).contains(&value) {
             let range = format!("{}..={} {}", variable.min, variable.max, variable.unit);
@@ -103,7 +132,10 @@ mod tests {
     fn checks_names_and_ranges() {
         assert!(check_context(&context(&[("slope", 4.0), ("friction", 0.6)])).is_ok());
         let unknown = check_context(&context(&[("gravity", 1.0)])).unwrap_err().to_string();
-        assert_eq!(unknown, "unknown context `gravity`; allowed: friction, slope, mass_scale, height, mass");
+        assert_eq!(
+            unknown,
+            "unknown context `gravity`; allowed: friction, slope, mass_scale, height, mass"
+        );
         let range = check_context(&context(&[("friction", 0.0)])).unwrap_err().to_string();
         assert_eq!(range, "context friction = 0 is outside its range 0.001..=10 1");
         assert!(check_context(&context(&[("slope", f64::NAN)])).is_err());

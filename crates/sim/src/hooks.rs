@@ -44,7 +44,8 @@ pub fn install() {
         // keep the default report for every other panic.
         let default_hook = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
-            let caught = CATCHING.with(Cell::get) && info.payload().downcast_ref::<MujocoError>().is_some();
+            let caught =
+                CATCHING.with(Cell::get) && info.payload().downcast_ref::<MujocoError>().is_some();
             if !caught {
                 default_hook(info);
             }

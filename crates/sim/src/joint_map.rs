@@ -97,7 +97,11 @@ mod tests {
     #[test]
     fn rejects_unknown_roles_bad_signs_and_fields() {
         let unknown = MINIMAL.replace("r_knee", "r_toe");
-        assert!(JointMap::parse(&unknown).unwrap_err().contains("unknown role `r_toe`; allowed: l_hip_yaw"));
+        assert!(
+            JointMap::parse(&unknown)
+                .unwrap_err()
+                .contains("unknown role `r_toe`; allowed: l_hip_yaw")
+        );
         let sign = MINIMAL.replace("sign = -1", "sign = 2");
         assert!(JointMap::parse(&sign).unwrap_err().contains("sign = 2 but must be 1 or -1"));
         let field = MINIMAL.replace("[torso]", "[torso]\nheight = 3");

@@ -180,10 +180,24 @@ pub(crate) fn joint_map() -> (JointMap, BTreeMap<Role, RoleJoint>) {
 /// The roles the manikin has joints for (no head joints: the head is part
 /// of the trunk).
 const ROLES: [Role; 18] = [
-    Role::LHipYaw, Role::LHipRoll, Role::LHipPitch, Role::LKnee, Role::LAnklePitch, Role::LAnkleRoll,
-    Role::RHipYaw, Role::RHipRoll, Role::RHipPitch, Role::RKnee, Role::RAnklePitch, Role::RAnkleRoll,
-    Role::LShoulderPitch, Role::LShoulderRoll, Role::LElbow,
-    Role::RShoulderPitch, Role::RShoulderRoll, Role::RElbow,
+    Role::LHipYaw,
+    Role::LHipRoll,
+    Role::LHipPitch,
+    Role::LKnee,
+    Role::LAnklePitch,
+    Role::LAnkleRoll,
+    Role::RHipYaw,
+    Role::RHipRoll,
+    Role::RHipPitch,
+    Role::RKnee,
+    Role::RAnklePitch,
+    Role::RAnkleRoll,
+    Role::LShoulderPitch,
+    Role::LShoulderRoll,
+    Role::LElbow,
+    Role::RShoulderPitch,
+    Role::RShoulderRoll,
+    Role::RElbow,
 ];
 
 /// Diagonal inertia (x, y, z) of a segment along z: Winter's radius of
@@ -274,7 +288,12 @@ pub(crate) fn mjcf(size: Size) -> String {
 fn role_is_arm(role: Role) -> bool {
     matches!(
         role,
-        Role::LShoulderPitch | Role::LShoulderRoll | Role::LElbow | Role::RShoulderPitch | Role::RShoulderRoll | Role::RElbow
+        Role::LShoulderPitch
+            | Role::LShoulderRoll
+            | Role::LElbow
+            | Role::RShoulderPitch
+            | Role::RShoulderRoll
+            | Role::RElbow
     )
 }
 
@@ -308,14 +327,24 @@ fn write_limb(w: &mut String, side: &str, mass: f64, links: &[Link], end: &str) 
         let [x, y, z] = link.pos;
         let _ = writeln!(w, r#"{pad}<body name="{side}_{}" pos="{x} {y} {z}">"#, link.name);
         for Joint { name, axis: [ax, ay, az], range } in &link.joints {
-            let _ = writeln!(w, r#"{pad}  <joint name="{side}_{name}" axis="{ax} {ay} {az}" range="{range}"/>"#);
+            let _ = writeln!(
+                w,
+                r#"{pad}  <joint name="{side}_{name}" axis="{ax} {ay} {az}" range="{range}"/>"#
+            );
         }
         let link_mass = link.segment.mass * mass;
         let [ix, iy, iz] = inertia(link_mass, link.length, link.segment, link.radius);
         let com = link.segment.com * link.length;
-        let _ = writeln!(w, r#"{pad}  <inertial pos="0 0 -{com}" mass="{link_mass}" diaginertia="{ix} {iy} {iz}"/>"#);
+        let _ = writeln!(
+            w,
+            r#"{pad}  <inertial pos="0 0 -{com}" mass="{link_mass}" diaginertia="{ix} {iy} {iz}"/>"#
+        );
         let [top, bottom] = link.capsule.map(|f| f * link.length);
-        let _ = writeln!(w, r#"{pad}  <geom name="{side}_{}" type="capsule" fromto="0 0 -{top} 0 0 -{bottom}" size="{}"/>"#, link.name, link.radius);
+        let _ = writeln!(
+            w,
+            r#"{pad}  <geom name="{side}_{}" type="capsule" fromto="0 0 -{top} 0 0 -{bottom}" size="{}"/>"#,
+            link.name, link.radius
+        );
     }
     w.push_str(end);
     for depth in (0..links.len()).rev() {
@@ -396,7 +425,11 @@ fn arm(h: f64, mirror: f64) -> [Link; 2] {
     [
         Link {
             name: "upper_arm",
-            pos: [0.0, mirror * (SHOULDER_WIDTH * h / 2.0 - UPPER_ARM_RADIUS * h), (SHOULDER - HIP) * h],
+            pos: [
+                0.0,
+                mirror * (SHOULDER_WIDTH * h / 2.0 - UPPER_ARM_RADIUS * h),
+                (SHOULDER - HIP) * h,
+            ],
             joints: vec![
                 Joint { name: "shoulder_pitch", axis: [0.0, -1.0, 0.0], range: "-1.0 2.5" },
                 Joint { name: "shoulder_roll", axis: [mirror, 0.0, 0.0], range: "0 2.5" },
@@ -468,12 +501,27 @@ mod tests {
     #[test]
     fn total_mass_and_height_are_the_requested_ones() {
         // The thesis's extremes, the default, and the corners of the context ranges.
-        for (height, mass) in [(1.60, 51.2), (1.75, DEFAULT_MASS), (1.90, 108.3), (0.5, 5.0), (0.5, 300.0), (2.5, 5.0), (2.5, 300.0)] {
+        for (height, mass) in [
+            (1.60, 51.2),
+            (1.75, DEFAULT_MASS),
+            (1.90, 108.3),
+            (0.5, 5.0),
+            (0.5, 300.0),
+            (2.5, 5.0),
+            (2.5, 300.0),
+        ] {
             let model = MjModel::from_xml_string(&mjcf(Size { height, mass })).unwrap();
             let total: f64 = model.body_mass().iter().sum();
-            assert!((total - mass).abs() < 1e-9 * mass, "{height} m: mass {total} kg, asked {mass}");
+            assert!(
+                (total - mass).abs() < 1e-9 * mass,
+                "{height} m: mass {total} kg, asked {mass}"
+            );
             let (top, bottom) = extent(&model);
-            assert!((top - bottom - height).abs() < 1e-9, "{mass} kg: height {} m, asked {height}", top - bottom);
+            assert!(
+                (top - bottom - height).abs() < 1e-9,
+                "{mass} kg: height {} m, asked {height}",
+                top - bottom
+            );
             assert!(bottom.abs() < 1e-9, "the soles touch the floor with straight legs: {bottom}");
         }
     }
@@ -482,14 +530,18 @@ mod tests {
     fn segments_scale_with_height_and_mass() {
         let small = MjModel::from_xml_string(&mjcf(Size { height: 1.6, mass: 50.0 })).unwrap();
         let large = MjModel::from_xml_string(&mjcf(Size { height: 1.9, mass: 100.0 })).unwrap();
-        let body = |model: &MjModel, name: &str| model.name_to_id(MjtObjBase::mjOBJ_BODY, name).unwrap();
+        let body =
+            |model: &MjModel, name: &str| model.name_to_id(MjtObjBase::mjOBJ_BODY, name).unwrap();
         for name in ["l_thigh", "r_shank", "l_foot", "r_forearm", "torso"] {
             let (a, b) = (body(&small, name), body(&large, name));
             // Masses ∝ M, lengths ∝ H, inertias ∝ M·H².
             assert!((large.body_mass()[b] / small.body_mass()[a] - 2.0).abs() < 1e-12, "{name}");
             let ratio = 2.0 * (1.9f64 / 1.6).powi(2);
             for k in 0..3 {
-                assert!((large.body_inertia()[b][k] / small.body_inertia()[a][k] - ratio).abs() < 1e-9, "{name}");
+                assert!(
+                    (large.body_inertia()[b][k] / small.body_inertia()[a][k] - ratio).abs() < 1e-9,
+                    "{name}"
+                );
             }
             for k in 0..3 {
                 let (p, q) = (small.body_pos()[a][k], large.body_pos()[b][k]);
@@ -507,7 +559,11 @@ mod tests {
         let (map, roles) = joint_map();
         assert_eq!(roles.len(), ROLES.len());
         for joint in roles.values() {
-            assert!(model.name_to_id(MjtObjBase::mjOBJ_JOINT, &joint.joint).is_some(), "{}", joint.joint);
+            assert!(
+                model.name_to_id(MjtObjBase::mjOBJ_JOINT, &joint.joint).is_some(),
+                "{}",
+                joint.joint
+            );
         }
         assert!(model.name_to_id(MjtObjBase::mjOBJ_BODY, &map.torso.body).is_some());
     }

@@ -39,14 +39,22 @@ impl Recorder {
             .filter(|&j| model.jnt_type()[j] == mjtJoint::mjJNT_HINGE)
             .collect();
         if !self.header_written {
-            let mut columns: Vec<String> =
-                ["time", "torso_x", "torso_y", "torso_z", "torso_qw", "torso_qx", "torso_qy", "torso_qz"]
-                    .map(String::from)
-                    .to_vec();
-            columns.extend(hinges.iter().map(|&j| model.id_to_name(MjtObjBase::mjOBJ_JOINT, j).unwrap_or("?").to_string()));
+            let mut columns: Vec<String> = [
+                "time", "torso_x", "torso_y", "torso_z", "torso_qw", "torso_qx", "torso_qy",
+                "torso_qz",
+            ]
+            .map(String::from)
+            .to_vec();
+            columns.extend(
+                hinges.iter().map(|&j| {
+                    model.id_to_name(MjtObjBase::mjOBJ_JOINT, j).unwrap_or("?").to_string()
+                }),
+            );
             for side in ["left", "right"] {
                 columns.extend(["normal_force", "tangential_force"].map(|c| format!("{side}_{c}")));
-                columns.extend((0..4).flat_map(|k| [format!("{side}_sole{k}_x"), format!("{side}_sole{k}_y")]));
+                columns.extend(
+                    (0..4).flat_map(|k| [format!("{side}_sole{k}_x"), format!("{side}_sole{k}_y")]),
+                );
             }
             columns.extend(["cop_x", "cop_y"].map(String::from));
             self.write_line(&columns);
@@ -63,7 +71,9 @@ impl Recorder {
             let sum = |f: fn(&ContactPoint) -> f64| feet[side].iter().map(f).sum::<f64>();
             values.push(number(sum(|p| p.normal)));
             values.push(number(sum(|p| p.tangential)));
-            values.extend(sole_outline(data, robot, side).iter().flat_map(|c| [number(c[0]), number(c[1])]));
+            values.extend(
+                sole_outline(data, robot, side).iter().flat_map(|c| [number(c[0]), number(c[1])]),
+            );
         }
         match centre_of_pressure([&feet[0], &feet[1]], threshold) {
             Some([x, y]) => values.extend([number(x), number(y)]),

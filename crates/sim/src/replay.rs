@@ -72,26 +72,37 @@ pub fn run_trial_replay(
     // The model's body id of each recorded body; set with the first frame.
     let mut body_ids: Vec<usize> = Vec::new();
     let mut next_time = 0.0;
-    let outcome = run_observed(robot, controller, params, context, settings, &mut |frame: &Frame| {
-        let recording = recording.get_or_insert_with(|| {
-            let (described, ids) = describe(frame);
-            body_ids = ids;
-            described
+    let outcome =
+        run_observed(robot, controller, params, context, settings, &mut |frame: &Frame| {
+            let recording = recording.get_or_insert_with(|| {
+                let (described, ids) = describe(frame);
+                body_ids = ids;
+                described
+            });
+            let time = frame.data.time();
+            if time + 1e-9 < next_time {
+                return;
+            }
+            next_time += frame_period;
+            let (xpos, xquat) = (frame.data.xpos(), frame.data.xquat());
+            recording.times.push(time);
+            recording.poses.push(
+                body_ids
+                    .iter()
+                    .map(|&b| {
+                        [
+                            xpos[b][0],
+                            xpos[b][1],
+                            xpos[b][2],
+                            xquat[b][0],
+                            xquat[b][1],
+                            xquat[b][2],
+                            xquat[b][3],
+                        ]
+                    })
+                    .collect(),
+            );
         });
-        let time = frame.data.time();
-        if time + 1e-9 < next_time {
-            return;
-        }
-        next_time += frame_period;
-        let (xpos, xquat) = (frame.data.xpos(), frame.data.xquat());
-        recording.times.push(time);
-        recording.poses.push(
-            body_ids
-                .iter()
-                .map(|&b| [xpos[b][0], xpos[b][1], xpos[b][2], xquat[b][0], xquat[b][1], xquat[b][2], xquat[b][3]])
-                .collect(),
-        );
-    });
     (outcome, recording)
 }
 
@@ -128,7 +139,8 @@ fn describe(frame: &Frame) -> (ReplayRecording, Vec<usize>) {
     let geoms = drawn
         .iter()
         .map(|&(g, shape)| {
-            let (mut size, mut pos, quat) = (model.geom_size()[g], model.geom_pos()[g], model.geom_quat()[g]);
+            let (mut size, mut pos, quat) =
+                (model.geom_size()[g], model.geom_pos()[g], model.geom_quat()[g]);
             if types[g] == MjtGeomBase::mjGEOM_MESH {
                 // The bounding box, (centre, half-sizes) in the geom's frame.
                 let aabb = model.geom_aabb()[g];
@@ -137,13 +149,21 @@ fn describe(frame: &Frame) -> (ReplayRecording, Vec<usize>) {
                 size = [aabb[3], aabb[4], aabb[5]];
             }
             let material = model.geom_matid()[g];
-            let rgba = if material >= 0 { model.mat_rgba()[material as usize] } else { model.geom_rgba()[g] };
+            let rgba = if material >= 0 {
+                model.mat_rgba()[material as usize]
+            } else {
+                model.geom_rgba()[g]
+            };
             ReplayGeom { body: body_index[bodies_of[g] as usize], shape, size, pos, quat, rgba }
         })
         .collect();
     let bodies = body_ids
         .iter()
-        .map(|&b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).map_or_else(|| format!("body{b}"), str::to_string))
+        .map(|&b| {
+            model
+                .id_to_name(MjtObjBase::mjOBJ_BODY, b)
+                .map_or_else(|| format!("body{b}"), str::to_string)
+        })
         .collect();
     let recording = ReplayRecording {
         bodies,
@@ -160,8 +180,9 @@ fn describe(frame: &Frame) -> (ReplayRecording, Vec<usize>) {
 fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
     let [w, x, y, z] = q;
     let u = [x, y, z];
-    let cross =
-        |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    };
     let t = cross(u, v).map(|c| 2.0 * c);
     let ut = cross(u, t);
     std::array::from_fn(|i| v[i] + w * t[i] + ut[i])
@@ -183,10 +204,13 @@ mod tests {
     fn darwin_walk(context: &Context) -> (TrialOutcome, ReplayRecording) {
         let robot = Robot::load("darwin", None).unwrap();
         let cpg = control::controller("cpg").unwrap();
-        let (_, values) = control::parse_param_file(include_str!("../../../params/cpg-darwin-default.toml")).unwrap();
+        let (_, values) =
+            control::parse_param_file(include_str!("../../../params/cpg-darwin-default.toml"))
+                .unwrap();
         let params = control::resolve_params(cpg.params(), &values).unwrap();
         let settings = TrialSettings { duration: 1.0, ..TrialSettings::default() };
-        let (outcome, recording) = run_trial_replay(&robot, cpg, &params, context, &settings, 0.032);
+        let (outcome, recording) =
+            run_trial_replay(&robot, cpg, &params, context, &settings, 0.032);
         // Recording changes nothing about the trial.
         assert_eq!(outcome, crate::run_trial(&robot, cpg, &params, context, &settings));
         (outcome, recording.expect("the walk started"))
@@ -203,10 +227,16 @@ mod tests {
         let floor: Vec<_> = replay.geoms.iter().filter(|g| g.shape == ReplayShape::Plane).collect();
         assert_eq!(floor.len(), 1);
         assert_eq!(floor[0].body, None);
-        assert!(replay.geoms.iter().filter(|g| g.shape == ReplayShape::Capsule).count() >= 8, "limbs");
+        assert!(
+            replay.geoms.iter().filter(|g| g.shape == ReplayShape::Capsule).count() >= 8,
+            "limbs"
+        );
         // The torso box has its material's colour, not MuJoCo's default grey.
-        let torso_box =
-            replay.geoms.iter().find(|g| g.body == Some(replay.torso) && g.shape == ReplayShape::Box).unwrap();
+        let torso_box = replay
+            .geoms
+            .iter()
+            .find(|g| g.body == Some(replay.torso) && g.shape == ReplayShape::Box)
+            .unwrap();
         assert_eq!(torso_box.rgba, [0.85, 0.85, 0.88, 1.0]);
         // Poses are world poses: the torso starts at its stand height, upright.
         let start = replay.poses[0][replay.torso];

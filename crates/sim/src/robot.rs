@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use control::{Body, ControllerKind, Leg, Role};
 use features::Context;
-use mujoco_rs::prelude::*;
 use mujoco_rs::mujoco_c::{mjtJoint, mjtTrn};
+use mujoco_rs::prelude::*;
 
 use crate::joint_map::{self, JointMap};
 use crate::manikin::{self, Variants};
@@ -121,7 +121,8 @@ impl Robot {
             if let Some(path) = joint_map {
                 return Err(SimError::JointMap {
                     path: path.display().to_string(),
-                    message: "robot `manikin` generates its own joint map; it takes no --joint-map".into(),
+                    message: "robot `manikin` generates its own joint map; it takes no --joint-map"
+                        .into(),
                 });
             }
             let mut base = manikin::build(manikin::Size::of(&Context::new()))?;
@@ -133,14 +134,20 @@ impl Robot {
                 Some(path) => (read(path)?, path.display().to_string()),
                 None => (built_in.joint_map.to_string(), format!("(built-in {robot}.joints.toml)")),
             };
-            let model = MjModel::from_xml_string(built_in.mjcf)
-                .map_err(|e| SimError::Model { model: robot.to_string(), message: e.to_string() })?;
+            let model = MjModel::from_xml_string(built_in.mjcf).map_err(|e| SimError::Model {
+                model: robot.to_string(),
+                message: e.to_string(),
+            })?;
             return Robot::bind_text(robot.to_string(), model, &map_text, &map_name);
         }
         let path = PathBuf::from(robot);
-        let is_file = |p: &Path| p.extension().is_some_and(|e| e == "xml" || e == "toml") || p.exists();
+        let is_file =
+            |p: &Path| p.extension().is_some_and(|e| e == "xml" || e == "toml") || p.exists();
         if !is_file(&path) {
-            return Err(SimError::UnknownRobot { name: robot.to_string(), allowed: robot_names().join(", ") });
+            return Err(SimError::UnknownRobot {
+                name: robot.to_string(),
+                allowed: robot_names().join(", "),
+            });
         }
         let (mjcf, map_path) = if path.extension().is_some_and(|e| e == "toml") {
             let text = read(&path)?;
@@ -154,14 +161,19 @@ impl Robot {
                 })?;
             (path.parent().unwrap_or(Path::new(".")).join(model), path.clone())
         } else {
-            (path.clone(), joint_map.ok_or_else(|| SimError::MissingJointMap(path.clone()))?.to_path_buf())
+            (
+                path.clone(),
+                joint_map.ok_or_else(|| SimError::MissingJointMap(path.clone()))?.to_path_buf(),
+            )
         };
         if !mjcf.is_file() {
             return Err(SimError::Read { path: mjcf, source: std::io::ErrorKind::NotFound.into() });
         }
         let map_text = read(&map_path)?;
-        let model = MjModel::from_xml(&mjcf)
-            .map_err(|e| SimError::Model { model: mjcf.display().to_string(), message: e.to_string() })?;
+        let model = MjModel::from_xml(&mjcf).map_err(|e| SimError::Model {
+            model: mjcf.display().to_string(),
+            message: e.to_string(),
+        })?;
         Robot::bind_text(robot.to_string(), model, &map_text, &map_path.display().to_string())
     }
 
@@ -208,9 +220,14 @@ impl Robot {
     pub fn check_context(&self, context: &Context) -> Result<(), SimError> {
         context::check_context(context)?;
         if self.variants.is_none()
-            && let Some(name) = context.keys().find(|name| manikin::VARIABLES.contains(&name.as_str()))
+            && let Some(name) =
+                context.keys().find(|name| manikin::VARIABLES.contains(&name.as_str()))
         {
-            return Err(SimError::ContextNotForRobot { name: name.clone(), robot: self.name.clone(), only: manikin::NAME });
+            return Err(SimError::ContextNotForRobot {
+                name: name.clone(),
+                robot: self.name.clone(),
+                only: manikin::NAME,
+            });
         }
         Ok(())
     }
@@ -221,13 +238,21 @@ impl Robot {
     pub fn for_context(&self, context: &Context) -> Result<ContextRobot<'_>, SimError> {
         match &self.variants {
             None => Ok(ContextRobot::Fixed(self)),
-            Some(variants) => Ok(ContextRobot::Generated(variants.get(manikin::Size::of(context))?)),
+            Some(variants) => {
+                Ok(ContextRobot::Generated(variants.get(manikin::Size::of(context))?))
+            }
         }
     }
 
     /// [`Robot::resolve`] of a joint-map file's text.
-    fn bind_text(name: String, model: MjModel, map_text: &str, map_name: &str) -> Result<Robot, SimError> {
-        let map = JointMap::parse(map_text).map_err(|message| SimError::JointMap { path: map_name.to_string(), message })?;
+    fn bind_text(
+        name: String,
+        model: MjModel,
+        map_text: &str,
+        map_name: &str,
+    ) -> Result<Robot, SimError> {
+        let map = JointMap::parse(map_text)
+            .map_err(|message| SimError::JointMap { path: map_name.to_string(), message })?;
         Robot::bind(name, model, map, map_name)
     }
 
@@ -250,23 +275,35 @@ impl Robot {
         (map, role_entries): (JointMap, BTreeMap<Role, joint_map::RoleJoint>),
         map_name: &str,
     ) -> Result<Robot, SimError> {
-        let map_error = |message: String| SimError::JointMap { path: map_name.to_string(), message };
+        let map_error =
+            |message: String| SimError::JointMap { path: map_name.to_string(), message };
 
         let mut roles = BTreeMap::new();
         for (role, entry) in role_entries {
-            let joint = find(&model, MjtObjBase::mjOBJ_JOINT, &entry.joint, "joint").map_err(map_error)?;
-            roles.insert(role, resolve_joint(&model, joint, entry.sign, entry.offset).map_err(|m| {
-                map_error(format!("role `{}` → joint `{}`: {m}", role.name(), entry.joint))
-            })?);
+            let joint =
+                find(&model, MjtObjBase::mjOBJ_JOINT, &entry.joint, "joint").map_err(map_error)?;
+            roles.insert(
+                role,
+                resolve_joint(&model, joint, entry.sign, entry.offset).map_err(|m| {
+                    map_error(format!("role `{}` → joint `{}`: {m}", role.name(), entry.joint))
+                })?,
+            );
         }
-        let torso = find(&model, MjtObjBase::mjOBJ_BODY, &map.torso.body, "torso body").map_err(map_error)?;
+        let torso = find(&model, MjtObjBase::mjOBJ_BODY, &map.torso.body, "torso body")
+            .map_err(map_error)?;
         let foot_bodies = [&map.feet.left, &map.feet.right]
             .map(|body| find(&model, MjtObjBase::mjOBJ_BODY, body, "foot body"));
-        let foot_bodies = [foot_bodies[0].clone().map_err(map_error)?, foot_bodies[1].clone().map_err(map_error)?];
+        let foot_bodies = [
+            foot_bodies[0].clone().map_err(map_error)?,
+            foot_bodies[1].clone().map_err(map_error)?,
+        ];
 
         let geoms = classify_geoms(&model, foot_bodies);
         if !geoms.contains(&GeomKind::Floor) {
-            return Err(SimError::Model { model: name, message: "the model has no floor: no collision geom on the world body".into() });
+            return Err(SimError::Model {
+                model: name,
+                message: "the model has no floor: no collision geom on the world body".into(),
+            });
         }
         give_floor_priority(&mut model, &geoms);
 
@@ -280,19 +317,33 @@ impl Robot {
             let body = foot_bodies[side];
             Foot { body, sole: sole_outline(&model, &data, &geoms, side, body) }
         });
-        let sole_height = [0, 1].map(|side| sole_world(&data, &feet[side]).iter().map(|c| c[2]).sum::<f64>() / 4.0);
+        let sole_height = [0, 1]
+            .map(|side| sole_world(&data, &feet[side]).iter().map(|c| c[2]).sum::<f64>() / 4.0);
         let torso_height = standing_height - (sole_height[0] + sole_height[1]) / 2.0;
         // The world body's subtree is the whole robot (the world has no mass).
         let com = to_frame(&data, torso, data.subtree_com()[0]);
         let legs = measure_legs(&model, &mut data, &roles, &feet, torso);
         drop(data);
         let body = Body { mass: model.body_mass().iter().sum(), torso_height, com, legs };
-        Ok(Robot { name, model, roles, geoms, feet, torso, qpos0, hold, standing_height, body, variants: None })
+        Ok(Robot {
+            name,
+            model,
+            roles,
+            geoms,
+            feet,
+            torso,
+            qpos0,
+            hold,
+            standing_height,
+            body,
+            variants: None,
+        })
     }
 }
 
 fn read(path: &Path) -> Result<String, SimError> {
-    std::fs::read_to_string(path).map_err(|source| SimError::Read { path: path.to_path_buf(), source })
+    std::fs::read_to_string(path)
+        .map_err(|source| SimError::Read { path: path.to_path_buf(), source })
 }
 
 fn find(model: &MjModel, kind: MjtObjBase, name: &str, what: &str) -> Result<usize, String> {
@@ -301,22 +352,24 @@ fn find(model: &MjModel, kind: MjtObjBase, name: &str, what: &str) -> Result<usi
 
 /// The addresses, actuator and limits of a hinge joint driven by a position
 /// actuator.
-fn resolve_joint(model: &MjModel, joint: usize, sign: f64, offset: f64) -> Result<RoleJoint, String> {
+fn resolve_joint(
+    model: &MjModel,
+    joint: usize,
+    sign: f64,
+    offset: f64,
+) -> Result<RoleJoint, String> {
     let kind = model.jnt_type()[joint];
     if kind != mjtJoint::mjJNT_HINGE {
         return Err(format!("is a {kind:?} joint; roles need hinge joints"));
     }
     let actuator = (0..model.ffi().nu as usize)
-        .find(|&a| model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT && model.actuator_trnid()[a][0] as usize == joint)
+        .find(|&a| {
+            model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT
+                && model.actuator_trnid()[a][0] as usize == joint
+        })
         .ok_or("has no actuator driving it")?;
     let range = model.jnt_limited()[joint].then(|| model.jnt_range()[joint]);
-    Ok(RoleJoint {
-        qpos: model.jnt_qposadr()[joint] as usize,
-        actuator,
-        sign,
-        offset,
-        range,
-    })
+    Ok(RoleJoint { qpos: model.jnt_qposadr()[joint] as usize, actuator, sign, offset, range })
 }
 
 /// Floor = collision geoms of the world body; foot = collision geoms in each
@@ -385,7 +438,13 @@ fn holding_controls(model: &MjModel, qpos0: &[f64]) -> Vec<f64> {
 /// The sole of a foot, in its body frame: the bounding rectangle of its
 /// collision geoms, seen along the body axis that points down in the initial
 /// pose, at the lowest level along that axis.
-fn sole_outline(model: &MjModel, data: &MjData<&MjModel>, geoms: &[GeomKind], side: usize, body: usize) -> [[f64; 3]; 4] {
+fn sole_outline(
+    model: &MjModel,
+    data: &MjData<&MjModel>,
+    geoms: &[GeomKind],
+    side: usize,
+    body: usize,
+) -> [[f64; 3]; 4] {
     let body_pos = data.xpos()[body];
     let body_mat = data.xmat()[body];
     // Points of the foot's geom bounding boxes, in the foot body frame.
@@ -400,12 +459,17 @@ fn sole_outline(model: &MjModel, data: &MjData<&MjModel>, geoms: &[GeomKind], si
             let local: [f64; 3] = std::array::from_fn(|i| {
                 aabb[i] + if corner >> i & 1 == 1 { aabb[i + 3] } else { -aabb[i + 3] }
             });
-            let world: [f64; 3] = std::array::from_fn(|r| pos[r] + (0..3).map(|c| mat[3 * r + c] * local[c]).sum::<f64>());
-            points.push(std::array::from_fn(|c| (0..3).map(|r| body_mat[3 * r + c] * (world[r] - body_pos[r])).sum::<f64>()));
+            let world: [f64; 3] = std::array::from_fn(|r| {
+                pos[r] + (0..3).map(|c| mat[3 * r + c] * local[c]).sum::<f64>()
+            });
+            points.push(std::array::from_fn(|c| {
+                (0..3).map(|r| body_mat[3 * r + c] * (world[r] - body_pos[r])).sum::<f64>()
+            }));
         }
     }
     // The body axis closest to world −z (row 2 of the rotation, negated).
-    let down_axis = (0..3).max_by(|&a, &b| body_mat[6 + a].abs().total_cmp(&body_mat[6 + b].abs())).unwrap();
+    let down_axis =
+        (0..3).max_by(|&a, &b| body_mat[6 + a].abs().total_cmp(&body_mat[6 + b].abs())).unwrap();
     let down_sign = -body_mat[6 + down_axis].signum();
     let [u, v] = [(down_axis + 1) % 3, (down_axis + 2) % 3];
     let extent = |axis: usize| {
@@ -426,7 +490,9 @@ fn sole_outline(model: &MjModel, data: &MjData<&MjModel>, geoms: &[GeomKind], si
 /// A foot's sole corners in world coordinates.
 fn sole_world(data: &MjData<&MjModel>, foot: &Foot) -> [[f64; 3]; 4] {
     let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
-    foot.sole.map(|c| std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * c[k]).sum::<f64>()))
+    foot.sole.map(|c| {
+        std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * c[k]).sum::<f64>())
+    })
 }
 
 /// World point `p` in the frame of `body`.
@@ -448,7 +514,13 @@ fn measure_legs(
     let chains = [[LHipPitch, LKnee, LAnklePitch], [RHipPitch, RKnee, RAnklePitch]];
     let joints: Vec<[&RoleJoint; 3]> = chains
         .iter()
-        .map(|chain| chain.iter().map(|role| roles.get(role)).collect::<Option<Vec<_>>>().map(|j| [j[0], j[1], j[2]]))
+        .map(|chain| {
+            chain
+                .iter()
+                .map(|role| roles.get(role))
+                .collect::<Option<Vec<_>>>()
+                .map(|j| [j[0], j[1], j[2]])
+        })
         .collect::<Option<_>>()?;
     for joint in roles.values() {
         data.qpos_mut()[joint.qpos] = joint.offset;
@@ -456,7 +528,9 @@ fn measure_legs(
     data.forward();
     let local = |p: [f64; 3]| to_frame(data, torso, p);
     let anchor = |joint: &RoleJoint| {
-        let id = (0..model.ffi().njnt as usize).find(|&j| model.jnt_qposadr()[j] as usize == joint.qpos).unwrap();
+        let id = (0..model.ffi().njnt as usize)
+            .find(|&j| model.jnt_qposadr()[j] as usize == joint.qpos)
+            .unwrap();
         local(data.xanchor()[id])
     };
     Some([0, 1].map(|side| {

@@ -2,7 +2,9 @@
 //! context → a simulated forward walk → features and outcome.
 
 use control::{ControllerKind, Observation};
-use features::{ContactPoint, Context, FeatureAccumulator, Failure, PenaltyMode, Sample, TrialOutcome, catalog};
+use features::{
+    ContactPoint, Context, Failure, FeatureAccumulator, PenaltyMode, Sample, TrialOutcome, catalog,
+};
 use mujoco_rs::mujoco_c::{mj_contactForce, mj_objectVelocity, mjtWarning};
 use mujoco_rs::prelude::*;
 
@@ -40,7 +42,10 @@ impl TrialSettings {
     pub fn check(&self, robot: &Robot) -> Result<(), SimError> {
         let dt = robot.timestep();
         if !(self.duration > 0.0 && self.duration.is_finite()) {
-            return Err(SimError::Settings(format!("duration = {} s must be a positive number", self.duration)));
+            return Err(SimError::Settings(format!(
+                "duration = {} s must be a positive number",
+                self.duration
+            )));
         }
         let ratio = self.control_period / dt;
         if !(ratio >= 1.0 && (ratio - ratio.round()).abs() < 1e-9) {
@@ -75,7 +80,11 @@ pub fn run_trial_recorded(
     recorder: Option<&mut Recorder>,
 ) -> TrialOutcome {
     match recorder {
-        Some(recorder) => run_observed(robot, controller, params, context, settings, &mut |frame| recorder.row(frame)),
+        Some(recorder) => {
+            run_observed(robot, controller, params, context, settings, &mut |frame| {
+                recorder.row(frame)
+            })
+        }
         None => run_observed(robot, controller, params, context, settings, &mut |_| {}),
     }
 }
@@ -99,8 +108,13 @@ pub(crate) fn run_observed(
     observe: &mut dyn FnMut(&Frame),
 ) -> TrialOutcome {
     let names: Vec<&str> = catalog().iter().map(|f| f.name).collect();
-    let error = |reason: String| TrialOutcome::error(reason, &names, settings.duration, settings.penalty);
-    if let Err(e) = robot.check_controller(controller).and(robot.check_context(context)).and(settings.check(robot)) {
+    let error =
+        |reason: String| TrialOutcome::error(reason, &names, settings.duration, settings.penalty);
+    if let Err(e) = robot
+        .check_controller(controller)
+        .and(robot.check_context(context))
+        .and(settings.check(robot))
+    {
         return error(e.to_string());
     }
     // A generated robot (the manikin) has its own model per context.
@@ -108,7 +122,8 @@ pub(crate) fn run_observed(
         Ok(robot) => robot,
         Err(e) => return error(e.to_string()),
     };
-    hooks::catch_mujoco(|| walk(&robot, controller, params, context, settings, observe)).unwrap_or_else(error)
+    hooks::catch_mujoco(|| walk(&robot, controller, params, context, settings, observe))
+        .unwrap_or_else(error)
 }
 
 fn walk(
@@ -172,7 +187,13 @@ fn walk(
                 }
                 data.ctrl_mut()[joint.actuator] = ctrl;
             }
-            observe(&Frame { model: &model, data: &data, robot, feet: &feet, contact_threshold: threshold });
+            observe(&Frame {
+                model: &model,
+                data: &data,
+                robot,
+                feet: &feet,
+                contact_threshold: threshold,
+            });
         }
 
         data.step();
@@ -190,12 +211,23 @@ fn walk(
         };
         let torque_sq = data.actuator_force().iter().map(|f| f * f).sum();
         let soles = [0, 1].map(|side| sole_outline(&data, robot, side));
-        accumulator.push(&Sample { time, torso, intended, torque_sq, feet: [&feet[0], &feet[1]], soles });
+        accumulator.push(&Sample {
+            time,
+            torso,
+            intended,
+            torque_sq,
+            feet: [&feet[0], &feet[1]],
+            soles,
+        });
 
         let mat = data.xmat()[robot.torso];
         let tilt_cos = mat[2] * up[0] + mat[5] * up[1] + mat[8] * up[2];
         if torso[2] < min_height || tilt_cos < max_tilt_cos {
-            let what = if torso[2] < min_height { "torso below its fall height" } else { "torso tilted past the fall limit" };
+            let what = if torso[2] < min_height {
+                "torso below its fall height"
+            } else {
+                "torso tilted past the fall limit"
+            };
             failure = Some((Failure::Fall, time, format!("{what} at t = {time:.3} s")));
             break;
         }
@@ -232,14 +264,20 @@ fn contact_points(
     for (i, contact) in data.contact().iter().enumerate() {
         let kinds = [geoms[contact.geom[0] as usize], geoms[contact.geom[1] as usize]];
         let side = match kinds {
-            [GeomKind::Foot(side), GeomKind::Floor] | [GeomKind::Floor, GeomKind::Foot(side)] => side,
+            [GeomKind::Foot(side), GeomKind::Floor] | [GeomKind::Floor, GeomKind::Foot(side)] => {
+                side
+            }
             _ => continue,
         };
         let mut wrench = [0.0f64; 6];
         // SAFETY: `i` < ncon, and the buffer holds the 6 numbers written.
         unsafe { mj_contactForce(model.ffi(), data.ffi(), i as i32, &mut wrench) };
         let normal = wrench[0].abs();
-        let point = ContactPoint { position: [contact.pos[0], contact.pos[1]], normal, tangential: wrench[1].hypot(wrench[2]) };
+        let point = ContactPoint {
+            position: [contact.pos[0], contact.pos[1]],
+            normal,
+            tangential: wrench[1].hypot(wrench[2]),
+        };
         force[side] += normal;
         feet[side].push(point);
     }
@@ -250,7 +288,11 @@ fn contact_points(
 pub(crate) fn sole_outline(data: &MjData<&MjModel>, robot: &Robot, side: usize) -> [[f64; 2]; 4] {
     let foot = &robot.feet[side];
     let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
-    foot.sole.map(|c| std::array::from_fn(|r| pos[r] + mat[3 * r] * c[0] + mat[3 * r + 1] * c[1] + mat[3 * r + 2] * c[2]))
+    foot.sole.map(|c| {
+        std::array::from_fn(|r| {
+            pos[r] + mat[3 * r] * c[0] + mat[3 * r + 1] * c[1] + mat[3 * r + 2] * c[2]
+        })
+    })
 }
 
 /// The torso's angular velocity in its own frame, rad/s.
@@ -258,7 +300,14 @@ fn torso_gyro(model: &MjModel, data: &MjData<&MjModel>, torso: usize) -> [f64; 3
     let mut velocity = [0.0f64; 6];
     // SAFETY: `torso` is a valid body id and the buffer holds 6 numbers.
     unsafe {
-        mj_objectVelocity(model.ffi(), data.ffi(), MjtObjBase::mjOBJ_BODY as i32, torso as i32, &mut velocity, 1)
+        mj_objectVelocity(
+            model.ffi(),
+            data.ffi(),
+            MjtObjBase::mjOBJ_BODY as i32,
+            torso as i32,
+            &mut velocity,
+            1,
+        )
     };
     [velocity[0], velocity[1], velocity[2]]
 }

@@ -48,8 +48,18 @@ pub struct Hold {
 }
 
 const LEGS: [Role; 12] = [
-    Role::LHipYaw, Role::LHipRoll, Role::LHipPitch, Role::LKnee, Role::LAnklePitch, Role::LAnkleRoll,
-    Role::RHipYaw, Role::RHipRoll, Role::RHipPitch, Role::RKnee, Role::RAnklePitch, Role::RAnkleRoll,
+    Role::LHipYaw,
+    Role::LHipRoll,
+    Role::LHipPitch,
+    Role::LKnee,
+    Role::LAnklePitch,
+    Role::LAnkleRoll,
+    Role::RHipYaw,
+    Role::RHipRoll,
+    Role::RHipPitch,
+    Role::RKnee,
+    Role::RAnklePitch,
+    Role::RAnkleRoll,
 ];
 
 impl ControllerKind for Hold {
@@ -63,7 +73,12 @@ impl ControllerKind for Hold {
         &[]
     }
     fn build(&self, _: &[f64], _: f64, _: &Body) -> Box<dyn Controller> {
-        Box::new(Holding { pose: Vec::new(), lean: self.lean, seen: self.seen.clone(), misbehave: self.misbehave })
+        Box::new(Holding {
+            pose: Vec::new(),
+            lean: self.lean,
+            seen: self.seen.clone(),
+            misbehave: self.misbehave,
+        })
     }
 }
 
@@ -88,7 +103,8 @@ impl Controller for Holding {
             fail();
         }
         targets.copy_from_slice(&self.pose);
-        *self.seen.lock().unwrap() = Seen { time: observation.time, foot_force: observation.foot_force };
+        *self.seen.lock().unwrap() =
+            Seen { time: observation.time, foot_force: observation.foot_force };
     }
 }
 

@@ -44,14 +44,19 @@ fn mass_and_size_follow_the_context() {
     // Without a size in the context: the default manikin, which is also the
     // one `load` measured.
     let default = robot.for_context(&context(&[("friction", 0.5)])).unwrap();
-    assert!((default.mass() - 25.0 * 1.75 * 1.75).abs() < 1e-9 && (robot.mass() - default.mass()).abs() < 1e-9);
+    assert!(
+        (default.mass() - 25.0 * 1.75 * 1.75).abs() < 1e-9
+            && (robot.mass() - default.mass()).abs() < 1e-9
+    );
 }
 
 #[test]
 fn each_size_is_compiled_once_and_shared() {
     let robot = manikin();
     let first = generated(&robot.for_context(&size(1.75, 61.25)).unwrap());
-    let again = generated(&robot.for_context(&context(&[("mass", 61.25), ("height", 1.75), ("slope", 2.0)])).unwrap());
+    let again = generated(
+        &robot.for_context(&context(&[("mass", 61.25), ("height", 1.75), ("slope", 2.0)])).unwrap(),
+    );
     assert!(Arc::ptr_eq(&first, &again), "the same size reuses the compiled model");
     let other = generated(&robot.for_context(&size(1.75, 76.5625)).unwrap());
     assert!(!Arc::ptr_eq(&first, &other));
@@ -62,7 +67,13 @@ fn stands_with_its_weight_on_the_feet_at_every_size() {
     let robot = manikin();
     for (height, mass) in [(1.60, 51.2), (1.90, 108.3)] {
         let (hold, seen) = hold();
-        let outcome = run_trial(&robot, &hold, &[], &size(height, mass), &TrialSettings { duration: 3.0, ..TrialSettings::default() });
+        let outcome = run_trial(
+            &robot,
+            &hold,
+            &[],
+            &size(height, mass),
+            &TrialSettings { duration: 3.0, ..TrialSettings::default() },
+        );
         assert!(outcome.success, "{height} m, {mass} kg: {outcome:?}");
         let moved = outcome.features["v_mean"].unwrap() * 3.0;
         assert!(moved.abs() < 0.01, "{height} m: the torso moved {moved} m");
@@ -99,10 +110,26 @@ fn height_and_mass_are_refused_on_robots_with_a_fixed_model() {
     let robot = darwin();
     let error = robot.check_context(&context(&[("height", 1.7)])).unwrap_err();
     assert!(matches!(error, SimError::ContextNotForRobot { .. }), "{error}");
-    assert_eq!(error.to_string(), "context `height` applies only to robot `manikin`; robot `darwin` has a fixed model");
-    let outcome = run_trial(&robot, cpg(), &default_params(), &context(&[("mass", 70.0)]), &TrialSettings::default());
+    assert_eq!(
+        error.to_string(),
+        "context `height` applies only to robot `manikin`; robot `darwin` has a fixed model"
+    );
+    let outcome = run_trial(
+        &robot,
+        cpg(),
+        &default_params(),
+        &context(&[("mass", 70.0)]),
+        &TrialSettings::default(),
+    );
     assert_eq!(outcome.failure, Some(features::Failure::Error));
-    assert!(outcome.reason.as_deref().unwrap().contains("context `mass` applies only to robot `manikin`"), "{outcome:?}");
+    assert!(
+        outcome
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("context `mass` applies only to robot `manikin`"),
+        "{outcome:?}"
+    );
     // Ranges are checked as for every context.
     let range = manikin().check_context(&context(&[("height", 4.0)])).unwrap_err().to_string();
     assert_eq!(range, "context height = 4 is outside its range 0.5..=2.5 m");
@@ -110,6 +137,8 @@ fn height_and_mass_are_refused_on_robots_with_a_fixed_model() {
 
 #[test]
 fn the_manikin_takes_no_joint_map_file() {
-    let error = Robot::load("manikin", Some(std::path::Path::new("models/darwin.joints.toml"))).err().unwrap();
+    let error = Robot::load("manikin", Some(std::path::Path::new("models/darwin.joints.toml")))
+        .err()
+        .unwrap();
     assert!(error.to_string().contains("robot `manikin` generates its own joint map"), "{error}");
 }

@@ -24,12 +24,15 @@ fn leg_geometry_is_measured_from_the_model() {
     let body = darwin().body().clone();
     assert!((body.mass - 2.8).abs() < 0.03);
     let [left, right] = body.legs.expect("darwin's joint map has every leg role");
-    let distance = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let distance =
+        |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
     for leg in [left, right] {
         // ROBOTIS DARwIn-OP: thigh and shin 93 mm, straight legs hang below the hips.
         assert!((distance(leg.hip, leg.knee) - 0.093).abs() < 1e-3, "{leg:?}");
         assert!((distance(leg.knee, leg.ankle) - 0.093).abs() < 1e-3, "{leg:?}");
-        assert!(leg.ankle[2] < leg.knee[2] && leg.knee[2] < leg.hip[2] && leg.sole[2] < leg.ankle[2]);
+        assert!(
+            leg.ankle[2] < leg.knee[2] && leg.knee[2] < leg.hip[2] && leg.sole[2] < leg.ankle[2]
+        );
     }
     assert!((left.hip[1] - right.hip[1] - 0.074).abs() < 1e-3, "hip width: {left:?} {right:?}");
     assert!(body.torso_height > 0.2 && body.torso_height < 0.4, "{}", body.torso_height);
@@ -38,12 +41,19 @@ fn leg_geometry_is_measured_from_the_model() {
 #[test]
 fn darwin_from_its_files_matches_the_built_in() {
     let models = repo().join("models");
-    let from_files = Robot::load(models.join("darwin.xml").to_str().unwrap(), Some(&models.join("darwin.joints.toml"))).unwrap();
+    let from_files = Robot::load(
+        models.join("darwin.xml").to_str().unwrap(),
+        Some(&models.join("darwin.joints.toml")),
+    )
+    .unwrap();
     let from_map = Robot::load(models.join("darwin.joints.toml").to_str().unwrap(), None).unwrap();
     let settings = TrialSettings { duration: 2.0, ..TrialSettings::default() };
     let reference = run_trial(&darwin(), cpg(), &default_params(), &context(&[]), &settings);
     for robot in [from_files, from_map] {
-        assert_eq!(run_trial(&robot, cpg(), &default_params(), &context(&[]), &settings), reference);
+        assert_eq!(
+            run_trial(&robot, cpg(), &default_params(), &context(&[]), &settings),
+            reference
+        );
     }
 }
 
@@ -52,7 +62,10 @@ fn op3_runs_the_cpg_through_its_joint_map() {
     let map = repo().join("models/op3.joints.toml");
     let scene = repo().join("../shared/robots/robotis_op3/scene.xml");
     if !scene.exists() {
-        eprintln!("SKIPPED: {} is absent (the shared robot models are not beside this checkout)", scene.display());
+        eprintln!(
+            "SKIPPED: {} is absent (the shared robot models are not beside this checkout)",
+            scene.display()
+        );
         return;
     }
     let robot = Robot::load(map.to_str().unwrap(), None).expect("OP3 loads through its joint map");
@@ -72,7 +85,8 @@ fn unknown_robot_names_the_built_in_ones() {
 
 #[test]
 fn mjcf_without_joint_map_is_refused() {
-    let error = Robot::load(repo().join("models/darwin.xml").to_str().unwrap(), None).err().unwrap();
+    let error =
+        Robot::load(repo().join("models/darwin.xml").to_str().unwrap(), None).err().unwrap();
     assert!(matches!(error, SimError::MissingJointMap(_)), "{error}");
 }
 
@@ -97,7 +111,10 @@ fn mujoco_rejections_carry_mujocos_message() {
     let wrong_joint = dir.join("wrong.joints.toml");
     let text = std::fs::read_to_string(&map).unwrap().replace("\"l_knee\"", "\"l_kne\"");
     std::fs::write(&wrong_joint, text).unwrap();
-    let error = Robot::load(repo().join("models/darwin.xml").to_str().unwrap(), Some(&wrong_joint)).err().unwrap().to_string();
+    let error = Robot::load(repo().join("models/darwin.xml").to_str().unwrap(), Some(&wrong_joint))
+        .err()
+        .unwrap()
+        .to_string();
     assert!(error.contains("the model has no joint named `l_kne`"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -108,7 +125,8 @@ fn built_in_icub_has_the_specified_size_and_leg_geometry() {
     assert!((robot.mass() - 24.0).abs() < 1e-9, "mass {}", robot.mass());
     let body = robot.body().clone();
     let [left, right] = body.legs.expect("icub's joint map has every leg role");
-    let distance = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let distance =
+        |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
     for leg in [left, right] {
         // iKin's iCub legs: thigh 0.2236 m, shank 0.213 m, sole 0.041 m below the ankle.
         assert!((distance(leg.hip, leg.knee) - 0.2236).abs() < 1e-9, "{leg:?}");

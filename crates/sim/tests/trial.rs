@@ -34,7 +34,13 @@ fn slope_slides_at_low_friction_and_holds_at_high() {
     let (mut hold, _) = hold();
     hold.lean = LEAN.to_radians();
     let slide = |friction| {
-        let outcome = run_trial(&robot, &hold, &[], &context(&[("slope", 10.0), ("friction", friction)]), &settings(3.0));
+        let outcome = run_trial(
+            &robot,
+            &hold,
+            &[],
+            &context(&[("slope", 10.0), ("friction", friction)]),
+            &settings(3.0),
+        );
         // Displacement along the slope (+x is uphill).
         outcome.features["v_mean"].unwrap() * outcome.fall_time.unwrap_or(3.0)
     };
@@ -49,7 +55,8 @@ fn mass_scale_changes_the_weight_on_the_feet() {
     let weight = robot.mass() * 9.81;
     for scale in [0.5, 1.5] {
         let (hold, seen) = hold();
-        let outcome = run_trial(&robot, &hold, &[], &context(&[("mass_scale", scale)]), &settings(2.0));
+        let outcome =
+            run_trial(&robot, &hold, &[], &context(&[("mass_scale", scale)]), &settings(2.0));
         assert!(outcome.success, "{outcome:?}");
         let load: f64 = seen.lock().unwrap().foot_force.iter().sum();
         assert!((load - scale * weight).abs() < 0.02 * scale * weight, "scale {scale}: {load} N");
@@ -78,7 +85,13 @@ fn extreme_parameters_fall_and_are_reported_as_falls() {
     let penalized = outcome.penalized["v_mean"].unwrap();
     assert!((penalized + (1.0 - t / 20.0)).abs() < 1e-12);
     assert!(outcome.features["v_mean"].is_some());
-    let fixed = run_trial(&darwin(), cpg(), &params, &context(&[]), &TrialSettings { penalty: PenaltyMode::Fixed, ..settings(20.0) });
+    let fixed = run_trial(
+        &darwin(),
+        cpg(),
+        &params,
+        &context(&[]),
+        &TrialSettings { penalty: PenaltyMode::Fixed, ..settings(20.0) },
+    );
     assert_eq!(fixed.penalized["tau_total"], Some(99999.0));
 }
 
@@ -119,7 +132,13 @@ fn a_mujoco_error_is_a_failed_trial_with_mujocos_message() {
 
 #[test]
 fn invalid_set_up_is_a_failed_trial_with_the_reason() {
-    let outcome = run_trial(&darwin(), cpg(), &default_params(), &context(&[("gravity", 1.0)]), &settings(1.0));
+    let outcome = run_trial(
+        &darwin(),
+        cpg(),
+        &default_params(),
+        &context(&[("gravity", 1.0)]),
+        &settings(1.0),
+    );
     assert_eq!(outcome.failure, Some(Failure::Error));
     assert!(outcome.reason.unwrap().contains("unknown context `gravity`"));
     let bad_period = TrialSettings { control_period: 0.003, ..settings(1.0) };

@@ -38,21 +38,28 @@ fn settings(duration: f64) -> TrialSettings {
 
 #[test]
 fn the_default_walk_on_icub_reaches_the_literature_speed_for_20_s() {
-    let outcome = run_trial(&icub(), zmp(), &icub_default(), &context(&[("friction", 1.0)]), &settings(20.0));
+    let outcome =
+        run_trial(&icub(), zmp(), &icub_default(), &context(&[("friction", 1.0)]), &settings(20.0));
     assert!(outcome.success, "{outcome:?}");
     let v = outcome.features["v_mean"].unwrap();
     assert!(v >= 0.15, "v_mean {v} m/s");
     // The torso follows the plan (eq. 5.4 against the controller's own path).
     let error = outcome.features["traj_error_mean"].unwrap();
     assert!(error < 0.05, "traj_error_mean {error} m");
-    assert!(outcome.features.values().all(Option::is_some), "every feature is defined on a walk: {outcome:?}");
+    assert!(
+        outcome.features.values().all(Option::is_some),
+        "every feature is defined on a walk: {outcome:?}"
+    );
 }
 
 #[test]
 fn a_controller_friction_below_what_the_gait_needs_makes_it_fall() {
     // The default gait's lateral sway needs about 0.6 m/s² (0.06 g): capped
     // at 0.05 g the CoM cannot follow the feet and the robot falls.
-    let params = zmp_params(include_str!("../../../params/zmp-icub-default.toml"), &[("controller_friction", 0.05)]);
+    let params = zmp_params(
+        include_str!("../../../params/zmp-icub-default.toml"),
+        &[("controller_friction", 0.05)],
+    );
     let outcome = run_trial(&icub(), zmp(), &params, &context(&[]), &settings(20.0));
     assert_eq!(outcome.failure, Some(Failure::Fall), "{outcome:?}");
 }
@@ -74,7 +81,12 @@ fn icub_stands_still_in_its_keyframe() {
 fn the_same_controller_walks_darwin_with_small_steps() {
     let params = zmp_params(
         include_str!("../../../params/zmp-icub-default.toml"),
-        &[("step_length", 0.07), ("step_width", 0.04), ("step_height", 0.015), ("step_duration", 0.5)],
+        &[
+            ("step_length", 0.07),
+            ("step_width", 0.04),
+            ("step_height", 0.015),
+            ("step_duration", 0.5),
+        ],
     );
     let outcome = run_trial(&darwin(), zmp(), &params, &context(&[]), &settings(20.0));
     assert!(outcome.success, "{outcome:?}");
@@ -86,17 +98,26 @@ fn the_zmp_controller_runs_on_op3_through_its_joint_map() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let scene = repo.join("../shared/robots/robotis_op3/scene.xml");
     if !scene.exists() {
-        eprintln!("SKIPPED: {} is absent (the shared robot models are not beside this checkout)", scene.display());
+        eprintln!(
+            "SKIPPED: {} is absent (the shared robot models are not beside this checkout)",
+            scene.display()
+        );
         return;
     }
-    let robot = Robot::load(repo.join("models/op3.joints.toml").to_str().unwrap(), None).expect("OP3 loads");
+    let robot = Robot::load(repo.join("models/op3.joints.toml").to_str().unwrap(), None)
+        .expect("OP3 loads");
     let legs = robot.body().legs.expect("OP3's joint map has every leg role");
     assert!((legs[0].hip[1] - legs[1].hip[1] - 0.108).abs() < 1e-3, "OP3 hips: {legs:?}");
     // Small, slow steps for a 0.3-m robot whose servos lag (kp 21 N·m/rad,
     // joint damping 1.08 N·m·s/rad in the Menagerie model).
     let params = zmp_params(
         include_str!("../../../params/zmp-icub-default.toml"),
-        &[("step_length", 0.07), ("step_width", 0.08), ("step_height", 0.015), ("step_duration", 1.5)],
+        &[
+            ("step_length", 0.07),
+            ("step_width", 0.08),
+            ("step_height", 0.015),
+            ("step_duration", 1.5),
+        ],
     );
     let outcome = run_trial(&robot, zmp(), &params, &context(&[]), &settings(8.0));
     assert_ne!(outcome.failure, Some(Failure::Error), "{outcome:?}");

@@ -57,8 +57,10 @@ fn approach_name(approach: &str) -> &str {
 
 /// `… at 11 unknown slope values (0 to 5); identification c_s=3,c_d=0.7,mode=thesis.`
 fn basis(stored: &StoredAdaptation, evaluation: &StoredEvaluation) -> String {
-    let unknown: Vec<f64> =
-        evaluation.datasets.first().map_or(Vec::new(), |(_, r)| r.identifications.iter().map(|i| i.unknown).collect());
+    let unknown: Vec<f64> = evaluation
+        .datasets
+        .first()
+        .map_or(Vec::new(), |(_, r)| r.identifications.iter().map(|i| i.unknown).collect());
     let range = match unknown.as_slice() {
         [] => String::new(),
         [first, .., last] if unknown.len() > 4 => format!(" ({first} to {last})"),
@@ -80,7 +82,9 @@ fn cells(results: &DatasetResults, requirements: usize, preset: &str) -> Vec<Eva
     approaches
         .into_iter()
         .map(|approach| {
-            let summary = summarize(results.runs_of(requirements, approach).map(|run| (run.success, run.v_mean)));
+            let summary = summarize(
+                results.runs_of(requirements, approach).map(|run| (run.success, run.v_mean)),
+            );
             EvaluationCell {
                 approach: approach_name(approach).to_string(),
                 preset: preset.to_string(),
@@ -94,7 +98,12 @@ fn cells(results: &DatasetResults, requirements: usize, preset: &str) -> Vec<Eva
 
 /// ID against random and naive on v_mean and the torque objective, as
 /// adapt-eval's Wilcoxon table.
-fn tests(results: &DatasetResults, requirements: usize, preset: &str, torque: Option<&str>) -> Vec<WilcoxonTest> {
+fn tests(
+    results: &DatasetResults,
+    requirements: usize,
+    preset: &str,
+    torque: Option<&str>,
+) -> Vec<WilcoxonTest> {
     let v_mean: fn(&Run) -> Option<f64> = |run| run.v_mean;
     let torque_of: fn(&Run) -> Option<f64> = |run| run.torque;
     let measures = std::iter::once(("v_mean", v_mean)).chain(torque.map(|t| (t, torque_of)));

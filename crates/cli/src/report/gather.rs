@@ -7,14 +7,18 @@ use lab::Store;
 use lab::adaptation::stored::StoredAdaptation;
 use lab::store::{FrontValues, GenerationRow, GenerationStat};
 use report::{
-    ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity, Spread, Totals,
+    ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity,
+    Spread, Totals,
 };
 
 use crate::CliError;
 use crate::common::lab_error;
 use crate::common::store_error;
 
-pub(crate) fn report(store: &Store, adaptation: Option<&StoredAdaptation>) -> Result<Report, CliError> {
+pub(crate) fn report(
+    store: &Store,
+    adaptation: Option<&StoredAdaptation>,
+) -> Result<Report, CliError> {
     let objectives = objectives(store)?;
     let features: Vec<String> = objectives.iter().map(|o| o.feature.clone()).collect();
     let contexts = store.contexts().map_err(store_error)?;
@@ -45,7 +49,8 @@ fn objectives(store: &Store) -> Result<Vec<Objective>, CliError> {
         .map_err(store_error)?
         .into_iter()
         .map(|row| Objective {
-            unit: features::feature_info(&row.feature).map_or(String::new(), |i| i.unit.to_string()),
+            unit: features::feature_info(&row.feature)
+                .map_or(String::new(), |i| i.unit.to_string()),
             maximize: row.direction == "maximize",
             feature: row.feature,
         })
@@ -54,10 +59,14 @@ fn objectives(store: &Store) -> Result<Vec<Objective>, CliError> {
 
 fn run_info(store: &Store) -> Result<RunInfo, CliError> {
     let record = store.run_record().map_err(store_error)?.ok_or_else(|| {
-        crate::error::usage(format!("{} holds no experiment; run `gaitlab explore` first", store.path().display()))
+        crate::error::usage(format!(
+            "{} holds no experiment; run `gaitlab explore` first",
+            store.path().display()
+        ))
     })?;
     let totals = store.run_totals().map_err(store_error)?;
-    let experiment: serde_json::Value = serde_json::from_str(&record.experiment).unwrap_or_default();
+    let experiment: serde_json::Value =
+        serde_json::from_str(&record.experiment).unwrap_or_default();
     Ok(RunInfo {
         title: store
             .path()
@@ -86,9 +95,15 @@ fn run_info(store: &Store) -> Result<RunInfo, CliError> {
 fn robot_name(robot: &serde_json::Value) -> String {
     match robot {
         serde_json::Value::String(name) => name.clone(),
-        other => other.get("file").and_then(|f| f.as_str()).map(str::to_string).unwrap_or_else(|| {
-            if other.get("external").is_some() { "external backend".into() } else { other.to_string() }
-        }),
+        other => {
+            other.get("file").and_then(|f| f.as_str()).map(str::to_string).unwrap_or_else(|| {
+                if other.get("external").is_some() {
+                    "external backend".into()
+                } else {
+                    other.to_string()
+                }
+            })
+        }
     }
 }
 
@@ -100,8 +115,9 @@ fn convergence(
     stats: &[GenerationStat],
 ) -> ContextConvergence {
     let spread = |generation: i64, feature: &String| {
-        let stat =
-            stats.iter().find(|s| s.context_id == context_id && s.generation == generation && &s.feature == feature)?;
+        let stat = stats.iter().find(|s| {
+            s.context_id == context_id && s.generation == generation && &s.feature == feature
+        })?;
         Some(Spread { min: stat.min?, mean: stat.mean?, max: stat.max? }).filter(|_| stat.n > 0)
     };
     ContextConvergence {
@@ -122,21 +138,30 @@ fn convergence(
 fn front(context_id: i64, label: &str, fronts: &[FrontValues]) -> Front {
     Front {
         label: label.to_string(),
-        points: fronts.iter().filter(|m| m.context_id == context_id).map(|m| m.values.clone()).collect(),
+        points: fronts
+            .iter()
+            .filter(|m| m.context_id == context_id)
+            .map(|m| m.values.clone())
+            .collect(),
     }
 }
 
 /// The sensitivity tables' cells as heat maps, when the store has D_s.
 fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensitivity>, CliError> {
-    let exists = lab::sensitivity::tables::exists(store.connection())
-        .map_err(|e| store_error(lab::StoreError::Sqlite { path: store.path().into(), source: e }))?;
+    let exists = lab::sensitivity::tables::exists(store.connection()).map_err(|e| {
+        store_error(lab::StoreError::Sqlite { path: store.path().into(), source: e })
+    })?;
     if !exists {
         return Ok(None);
     }
     let input = lab::sensitivity::report_input(store).map_err(lab_error)?;
     let grid = input.grid();
     let find = |name: &str| objectives.iter().find(|o| o.feature == name).cloned();
-    let speed = find("v_mean").unwrap_or(Objective { feature: "v_mean".into(), unit: "m/s".into(), maximize: true });
+    let speed = find("v_mean").unwrap_or(Objective {
+        feature: "v_mean".into(),
+        unit: "m/s".into(),
+        maximize: true,
+    });
     let torque = input.torque.as_deref().and_then(find).unwrap_or(Objective {
         feature: "torque (no torque objective)".into(),
         unit: String::new(),
@@ -149,11 +174,13 @@ fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensiti
         // The last row is every front together (X_Pf_all).
         front_contexts: grid
             .iter()
-            .map(
-                |(label, size, _)| {
-                    if label == "all" { format!("all fronts ({size})") } else { format!("{label} ({size})") }
-                },
-            )
+            .map(|(label, size, _)| {
+                if label == "all" {
+                    format!("all fronts ({size})")
+                } else {
+                    format!("{label} ({size})")
+                }
+            })
             .collect(),
         tested_contexts: input.tested.iter().map(|t| t.label.clone()).collect(),
         success_rate: matrix(&|c| c.success_rate().map(|percent| percent / 100.0)),
@@ -168,7 +195,11 @@ fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensiti
 /// Parameter × (objectives, success) correlations over D_t and the
 /// parameters `gaitlab correlate` keeps with its default weights (the
 /// analysis is a pure function of the stored trials, so it is recomputed).
-fn correlation(store: &Store, generations: &[GenerationRow], notes: &mut Vec<String>) -> Option<Correlation> {
+fn correlation(
+    store: &Store,
+    generations: &[GenerationRow],
+    notes: &mut Vec<String>,
+) -> Option<Correlation> {
     if generations.is_empty() {
         return None;
     }
@@ -179,9 +210,11 @@ fn correlation(store: &Store, generations: &[GenerationRow], notes: &mut Vec<Str
             return None;
         }
     };
-    let analysis = lab::correlation::analyse(&explored, &lab::correlation::ChoiceSettings::default());
+    let analysis =
+        lab::correlation::analyse(&explored, &lab::correlation::ChoiceSettings::default());
     let c = &analysis.correlations;
-    let kept: BTreeMap<usize, bool> = analysis.choices.iter().map(|choice| (choice.param, choice.kept)).collect();
+    let kept: BTreeMap<usize, bool> =
+        analysis.choices.iter().map(|choice| (choice.param, choice.kept)).collect();
     let mut columns = c.objectives.clone();
     columns.push("success".into());
     Some(Correlation {
@@ -193,7 +226,11 @@ fn correlation(store: &Store, generations: &[GenerationRow], notes: &mut Vec<Str
         ),
         parameters: c.params.clone(),
         columns,
-        values: c.stats.iter().map(|s| s.r_objectives.iter().copied().chain([s.r_success]).collect()).collect(),
+        values: c
+            .stats
+            .iter()
+            .map(|s| s.r_objectives.iter().copied().chain([s.r_success]).collect())
+            .collect(),
         chosen: (0..c.params.len()).map(|p| kept.get(&p).copied().unwrap_or(false)).collect(),
     })
 }

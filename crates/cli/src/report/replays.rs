@@ -52,9 +52,12 @@ pub(crate) fn replays(
     if walks.is_empty() {
         return Ok((Vec::new(), notes));
     }
-    let loaded =
-        TrialSetup::from_store(store, &lab::Vocabulary::builtin()).map_err(|e| e.to_string()).and_then(|setup| {
-            lab::backend::load_setup_robot(&setup).map(|robot| (setup, robot)).map_err(|e| e.to_string())
+    let loaded = TrialSetup::from_store(store, &lab::Vocabulary::builtin())
+        .map_err(|e| e.to_string())
+        .and_then(|setup| {
+            lab::backend::load_setup_robot(&setup)
+                .map(|robot| (setup, robot))
+                .map_err(|e| e.to_string())
         });
     let (setup, robot) = match loaded {
         Ok(loaded) => loaded,
@@ -75,18 +78,31 @@ pub(crate) fn replays(
             .map(|walk| {
                 let (robot, settings, controller) = (&robot, &settings, setup.controller);
                 scope.spawn(move || {
-                    sim::run_trial_replay(robot, controller, &walk.trial_params, &walk.context, settings, FRAME_PERIOD)
+                    sim::run_trial_replay(
+                        robot,
+                        controller,
+                        &walk.trial_params,
+                        &walk.context,
+                        settings,
+                        FRAME_PERIOD,
+                    )
                 })
             })
             .collect();
         runs.into_iter()
-            .map(|run| run.join().expect("a replay trial does not panic (the trial catches panics)"))
+            .map(|run| {
+                run.join().expect("a replay trial does not panic (the trial catches panics)")
+            })
             .collect()
     });
     let mut replays = Vec::new();
     for (walk, (outcome, recording)) in walks.into_iter().zip(recorded) {
         let Some(recording) = recording else {
-            notes.push(format!("{} could not be replayed: {}", walk.title, outcome.reason.unwrap_or_default()));
+            notes.push(format!(
+                "{} could not be replayed: {}",
+                walk.title,
+                outcome.reason.unwrap_or_default()
+            ));
             continue;
         };
         let replayed = outcome.penalized.get("v_mean").copied().flatten();
@@ -109,7 +125,11 @@ pub(crate) fn replays(
 }
 
 /// The fastest member of each non-empty front, as the optimizer saw it.
-fn fronts_best(store: &Store, data: &Report, notes: &mut Vec<String>) -> Result<Vec<Walk>, CliError> {
+fn fronts_best(
+    store: &Store,
+    data: &Report,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Walk>, CliError> {
     if !data.objectives.iter().any(|o| o.feature == "v_mean") {
         notes.push("no replay of the fronts: the exploration has no v_mean objective to pick the fastest walk".into());
         return Ok(Vec::new());
@@ -140,14 +160,24 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
     let label = |value: f64| format!("{}={value}", adaptation.variable);
     // (title, unknown value, solution, what was stored)
     let mut chosen: Vec<(String, f64, i64, Stored)> = Vec::new();
-    let simulated = |choice: &Choice| Stored::Speed(choice.trial.penalized.get("v_mean").copied().flatten());
+    let simulated =
+        |choice: &Choice| Stored::Speed(choice.trial.penalized.get("v_mean").copied().flatten());
     for online in &adaptation.online {
-        let by = if online.by_operator { ", the robot's trials typed in by its operator; walked here in simulation" } else { "" };
+        let by = if online.by_operator {
+            ", the robot's trials typed in by its operator; walked here in simulation"
+        } else {
+            ""
+        };
         let at = format!("adapt at {} ({}{by})", label(online.unknown), online.requirements);
-        let stored = |choice: &Choice| if online.by_operator { Stored::ByOperator } else { simulated(choice) };
+        let stored = |choice: &Choice| {
+            if online.by_operator { Stored::ByOperator } else { simulated(choice) }
+        };
         let x = &online.chosen;
-        let title =
-            format!("{at}: x*, solution {}, chosen for the identified {}", x.solution_id, label(online.identified));
+        let title = format!(
+            "{at}: x*, solution {}, chosen for the identified {}",
+            x.solution_id,
+            label(online.identified)
+        );
         chosen.push((title, online.unknown, x.solution_id, stored(x)));
         if let Some(naive) = &online.naive {
             chosen.push((
@@ -162,17 +192,27 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
         let results = evaluation.datasets.first().map(|(_, results)| results);
         let ids = results.map_or(&[][..], |r| &r.identifications[..]);
         if let (Some(results), Some(middle)) = (results, ids.get(ids.len().saturating_sub(1) / 2)) {
-            let at = format!("adapt-eval at {} ({})", label(middle.unknown), evaluation.requirements[0]);
+            let at =
+                format!("adapt-eval at {} ({})", label(middle.unknown), evaluation.requirements[0]);
             for (approach, name) in [("id", "ID's choice"), ("naive", "naive choice")] {
-                if let Some(run) = results.runs_of(0, approach).find(|run| run.unknown == middle.unknown) {
+                if let Some(run) =
+                    results.runs_of(0, approach).find(|run| run.unknown == middle.unknown)
+                {
                     let title = format!("{at}: {name}, solution {}", run.solution);
-                    chosen.push((title, middle.unknown, run.solution as i64, Stored::Speed(run.v_mean)));
+                    chosen.push((
+                        title,
+                        middle.unknown,
+                        run.solution as i64,
+                        Stored::Speed(run.v_mean),
+                    ));
                 }
             }
         }
     }
     let front_trials: HashMap<i64, i64> = lab::sensitivity::tables::solutions(store.connection())
-        .map_err(|source| store_error(lab::StoreError::Sqlite { path: store.path().into(), source }))?
+        .map_err(|source| {
+            store_error(lab::StoreError::Sqlite { path: store.path().into(), source })
+        })?
         .into_iter()
         .map(|(solution, _, _, trial)| (solution, trial))
         .collect();
@@ -180,12 +220,17 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
     for (title, unknown, solution, stored) in chosen {
         let context = Context::from([(adaptation.variable.clone(), unknown)]);
         // One walk chosen twice (ID and naive alike) is shown once.
-        if let Some((_, same)) = walks.iter_mut().find(|(s, w)| *s == solution && w.context == context) {
+        if let Some((_, same)) =
+            walks.iter_mut().find(|(s, w)| *s == solution && w.context == context)
+        {
             same.title.push_str(&format!("; {title}"));
             continue;
         }
         let trial = front_trials.get(&solution).ok_or_else(|| {
-            CliError::Failed(anyhow::anyhow!("{}: solution {solution} is not in D_s", store.path().display()))
+            CliError::Failed(anyhow::anyhow!(
+                "{}: solution {solution} is not in D_s",
+                store.path().display()
+            ))
         })?;
         let trial_params = store.trial_params(*trial).map_err(store_error)?;
         walks.push((solution, Walk { title, trial_params, context, stored }));
@@ -193,15 +238,27 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
     Ok(walks.into_iter().map(|(_, walk)| walk).collect())
 }
 
-fn replay(title: String, context: &Context, outcome: &TrialOutcome, recording: ReplayRecording) -> Replay {
+fn replay(
+    title: String,
+    context: &Context,
+    outcome: &TrialOutcome,
+    recording: ReplayRecording,
+) -> Replay {
     let v_mean = outcome.features.get("v_mean").copied().flatten();
     let speed = v_mean.map_or(String::new(), |v| format!(", v_mean {v:.3} m/s"));
-    let context_text =
-        if context.is_empty() { String::new() } else { format!(" on {}", lab::config::Contexts::label(context)) };
+    let context_text = if context.is_empty() {
+        String::new()
+    } else {
+        format!(" on {}", lab::config::Contexts::label(context))
+    };
     let outcome_text = match (outcome.success, outcome.fall_time) {
         (true, _) => format!("walked the whole {} s{context_text}{speed}", outcome.duration),
-        (false, Some(t)) => format!("fell at {t:.2} s of {} s{context_text}{speed}", outcome.duration),
-        (false, None) => format!("failed{context_text}: {}", outcome.reason.clone().unwrap_or_default()),
+        (false, Some(t)) => {
+            format!("fell at {t:.2} s of {} s{context_text}{speed}", outcome.duration)
+        }
+        (false, None) => {
+            format!("failed{context_text}: {}", outcome.reason.clone().unwrap_or_default())
+        }
     };
     Replay {
         title,

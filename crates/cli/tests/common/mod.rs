@@ -13,7 +13,11 @@ pub fn root() -> PathBuf {
 
 /// `gaitlab ARGS` run in `dir`.
 pub fn gaitlab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitlab")).current_dir(dir).args(args).output().expect("gaitlab runs")
+    Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("gaitlab runs")
 }
 
 pub fn text(bytes: &[u8]) -> String {
@@ -22,19 +26,31 @@ pub fn text(bytes: &[u8]) -> String {
 
 /// Asserts that the command succeeded (showing its output if not); its stdout.
 pub fn ok(output: &Output) -> String {
-    assert!(output.status.success(), "stdout: {}\nstderr: {}", text(&output.stdout), text(&output.stderr));
+    assert!(
+        output.status.success(),
+        "stdout: {}\nstderr: {}",
+        text(&output.stdout),
+        text(&output.stderr)
+    );
     text(&output.stdout)
 }
 
 /// Asserts that the command refused its input (exit 2); its stderr.
 pub fn usage_error(output: &Output) -> String {
-    assert_eq!(output.status.code(), Some(2), "stdout: {}\nstderr: {}", text(&output.stdout), text(&output.stderr));
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "stdout: {}\nstderr: {}",
+        text(&output.stdout),
+        text(&output.stderr)
+    );
     text(&output.stderr)
 }
 
 /// A fresh folder for one test, named after its file and `name`.
 pub fn scratch(file: &str, name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{file}-{name}-{}", std::process::id()));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("cli-{file}-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -47,7 +63,10 @@ pub fn small_quick(dir: &Path) -> PathBuf {
     let quick = std::fs::read_to_string(root.join("configs/quick.toml")).unwrap();
     let base = root.join("params/cpg-darwin-default.toml");
     let config = quick
-        .replace("\"../params/cpg-darwin-default.toml\"", &format!("{:?}", base.display().to_string()))
+        .replace(
+            "\"../params/cpg-darwin-default.toml\"",
+            &format!("{:?}", base.display().to_string()),
+        )
         .replace("population = 16", "population = 8")
         .replace("generations = 6", "generations = 3")
         .replace("duration = 5.0", "duration = 2.0");
@@ -73,6 +92,8 @@ pub fn count(store: &Path, sql: &str) -> i64 {
 pub fn committed_generations(store: &Path) -> i64 {
     lab::Store::open_existing(store)
         .ok()
-        .and_then(|s| s.connection().query_row("SELECT count(*) FROM generations", [], |r| r.get(0)).ok())
+        .and_then(|s| {
+            s.connection().query_row("SELECT count(*) FROM generations", [], |r| r.get(0)).ok()
+        })
         .unwrap_or(0)
 }

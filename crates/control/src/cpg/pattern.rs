@@ -41,7 +41,10 @@ struct Primitive {
 impl Primitive {
     /// `drives` lists (joint slot, sign, amplitude in degrees).
     fn new(shape: Shape, drives: &[(usize, f64, f64)]) -> Self {
-        let drives = drives.iter().map(|&(joint, sign, degrees)| (joint, sign * degrees.to_radians())).collect();
+        let drives = drives
+            .iter()
+            .map(|&(joint, sign, degrees)| (joint, sign * degrees.to_radians()))
+            .collect();
         Primitive { shape, drives }
     }
 }
@@ -68,13 +71,19 @@ impl Pattern {
             // stance foot); ankle roll follows hip roll so the sole stays flat.
             Primitive::new(
                 Shape::Sinusoid { shift: PI },
-                &[(HIP_ROLL, FLIPPED, p.a_balancing_hip), (ANKLE_ROLL, FLIPPED, p.a_balancing_ankle)],
+                &[
+                    (HIP_ROLL, FLIPPED, p.a_balancing_hip),
+                    (ANKLE_ROLL, FLIPPED, p.a_balancing_ankle),
+                ],
             ),
             // Flexion, hip bell: the printed dip is hip flexion (thigh forward).
             // The ankle takes the same dip to keep `ankle = hip + knee`.
             Primitive::new(
                 Shape::Bell { shift: 0.0, sigma: p.sigma_flexion_hip },
-                &[(HIP_PITCH, AS_PRINTED, p.a_flexion_hip), (ANKLE_PITCH, AS_PRINTED, p.a_flexion_ankle_h)],
+                &[
+                    (HIP_PITCH, AS_PRINTED, p.a_flexion_hip),
+                    (ANKLE_PITCH, AS_PRINTED, p.a_flexion_ankle_h),
+                ],
             ),
             // Flexion, knee bell: flipped, since bending the knee is positive.
             Primitive::new(
@@ -84,7 +93,10 @@ impl Pattern {
             // Compass: hip = −A·sin φ, furthest forward at heel strike.
             Primitive::new(
                 Shape::Sinusoid { shift: PI / 2.0 },
-                &[(HIP_PITCH, AS_PRINTED, p.a_compass_hip), (ANKLE_PITCH, AS_PRINTED, p.a_compass_ankle)],
+                &[
+                    (HIP_PITCH, AS_PRINTED, p.a_compass_hip),
+                    (ANKLE_PITCH, AS_PRINTED, p.a_compass_ankle),
+                ],
             ),
             // Knee yielding: knee most bent at φ = 3π/4, early stance.
             Primitive::new(
@@ -92,7 +104,10 @@ impl Pattern {
                 &[(KNEE, AS_PRINTED, p.a_yield_knee), (ANKLE_PITCH, AS_PRINTED, p.a_yield_ankle)],
             ),
             // Pelvis rotation: yaw = A·sin φ, toes out at heel strike.
-            Primitive::new(Shape::Sinusoid { shift: PI / 2.0 }, &[(HIP_YAW, FLIPPED, PELVIS_ROTATION_DEG)]),
+            Primitive::new(
+                Shape::Sinusoid { shift: PI / 2.0 },
+                &[(HIP_YAW, FLIPPED, PELVIS_ROTATION_DEG)],
+            ),
         ];
         Pattern { alpha: p.alpha, offsets: offsets.map(f64::to_radians), primitives }
     }

@@ -37,10 +37,14 @@ impl Rhythm {
     /// small (see the controller's substeps), so the phase error is negligible.
     pub fn advance(&mut self, h: f64) {
         let rate = |[left, right]: [f64; 2]| {
-            [self.omega + COUPLING * (right - left + PI).sin(),
-             self.omega + COUPLING * (left - right + PI).sin()]
+            [
+                self.omega + COUPLING * (right - left + PI).sin(),
+                self.omega + COUPLING * (left - right + PI).sin(),
+            ]
         };
-        let at = |base: [f64; 2], slope: [f64; 2], scale: f64| [base[0] + scale * slope[0], base[1] + scale * slope[1]];
+        let at = |base: [f64; 2], slope: [f64; 2], scale: f64| {
+            [base[0] + scale * slope[0], base[1] + scale * slope[1]]
+        };
         let k1 = rate(self.phases);
         let k2 = rate(at(self.phases, k1, h / 2.0));
         let k3 = rate(at(self.phases, k2, h / 2.0));
@@ -82,7 +86,11 @@ mod tests {
         let mut rhythm = Rhythm::new(0.5, [0.2, PI]);
         run(&mut rhythm, 1.0, 1e-3);
         let expected = 0.2 * (-2.0 * COUPLING * 1.0f64).exp();
-        assert!((anti_phase_error(&rhythm) - expected).abs() < 0.2 * expected, "{:?}", rhythm.phases());
+        assert!(
+            (anti_phase_error(&rhythm) - expected).abs() < 0.2 * expected,
+            "{:?}",
+            rhythm.phases()
+        );
     }
 
     #[test]

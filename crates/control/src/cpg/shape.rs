@@ -72,9 +72,13 @@ mod tests {
         for shape in shapes {
             for i in 0..200 {
                 let phase = -PI + 0.0313 * f64::from(i) + 0.001;
-                let slope = (shape.antiderivative(phase + h) - shape.antiderivative(phase - h)) / (2.0 * h);
+                let slope =
+                    (shape.antiderivative(phase + h) - shape.antiderivative(phase - h)) / (2.0 * h);
                 let expected = printed(shape, phase);
-                assert!((slope - expected).abs() < 1e-5 * (1.0 + expected.abs()), "{shape:?} at {phase}");
+                assert!(
+                    (slope - expected).abs() < 1e-5 * (1.0 + expected.abs()),
+                    "{shape:?} at {phase}"
+                );
             }
         }
     }

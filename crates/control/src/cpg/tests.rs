@@ -1,6 +1,8 @@
 //! Controller-level tests: the equations through `Controller::step`.
 
-use super::pattern::{ANKLE_PITCH, ANKLE_ROLL, HIP_PITCH, HIP_ROLL, HIP_YAW, KNEE, PELVIS_ROTATION_DEG};
+use super::pattern::{
+    ANKLE_PITCH, ANKLE_ROLL, HIP_PITCH, HIP_ROLL, HIP_YAW, KNEE, PELVIS_ROTATION_DEG,
+};
 use super::shape::wrap;
 use super::*;
 use crate::{Observation, controller};
@@ -38,13 +40,20 @@ fn value(values: &[f64], id: &str) -> f64 {
 
 /// The offsets O of `values` as a pose, rad.
 fn offset_pose(values: &[f64]) -> [f64; 12] {
-    let leg = ["o_hip_yaw", "o_hip_roll", "o_hip_pitch", "o_knee_pitch", "o_ankle_pitch", "o_ankle_roll"];
+    let leg =
+        ["o_hip_yaw", "o_hip_roll", "o_hip_pitch", "o_knee_pitch", "o_ankle_pitch", "o_ankle_roll"];
     std::array::from_fn(|role| value(values, leg[role % LEG_JOINTS]).to_radians())
 }
 
 /// An upright, unloaded robot in `pose`; the CPG reads only the pose.
 fn observation(time: f64, pose: &[f64]) -> Observation<'_> {
-    Observation { time, joint_angles: pose, gyro: [0.0; 3], torso_quat: [1.0, 0.0, 0.0, 0.0], foot_force: [0.0; 2] }
+    Observation {
+        time,
+        joint_angles: pose,
+        gyro: [0.0; 3],
+        torso_quat: [1.0, 0.0, 0.0, 0.0],
+        foot_force: [0.0; 2],
+    }
 }
 
 /// Steps a CPG like a trial does, landing exactly on requested times.
@@ -107,7 +116,10 @@ fn change(values: &[f64], from: f64, at: f64) -> [f64; 12] {
 }
 
 fn assert_close(actual: f64, expected: f64, tolerance: f64, what: &str) {
-    assert!((actual - expected).abs() <= tolerance, "{what}: {actual} vs {expected} (±{tolerance})");
+    assert!(
+        (actual - expected).abs() <= tolerance,
+        "{what}: {actual} vs {expected} (±{tolerance})"
+    );
 }
 
 #[test]
@@ -137,10 +149,14 @@ fn random_starting_phases_lock_to_anti_phase_within_four_seconds() {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let start = [rng.gen_range(0.0..TAU), rng.gen_range(0.0..TAU)];
         let values = values(&[]);
-        let mut driver = Driver::start(Cpg::with_initial_phases(&values, start), offset_pose(&values));
+        let mut driver =
+            Driver::start(Cpg::with_initial_phases(&values, start), offset_pose(&values));
         driver.advance_to(4.0, 0.008);
         let [left, right] = driver.cpg.phases();
-        assert!(wrap(left - right - PI).abs() < 1e-3, "seed {seed} from {start:?}: {left} vs {right}");
+        assert!(
+            wrap(left - right - PI).abs() < 1e-3,
+            "seed {seed} from {start:?}: {left} vs {right}"
+        );
     }
 }
 
@@ -161,7 +177,8 @@ fn first_target_is_the_measured_pose_then_joints_relax_to_offsets_at_rate_alpha(
         }
     }
     let yaw = driver.record(5.0, 0.008);
-    let excursion = yaw.iter().map(|t| (t[LEFT + HIP_YAW] - offsets[LEFT + HIP_YAW]).abs()).fold(0.0, f64::max);
+    let excursion =
+        yaw.iter().map(|t| (t[LEFT + HIP_YAW] - offsets[LEFT + HIP_YAW]).abs()).fold(0.0, f64::max);
     let residual = (pose[LEFT + HIP_YAW] - offsets[LEFT + HIP_YAW]).abs() * (-2.0f64 * 2.5).exp();
     let pelvis = PELVIS_ROTATION_DEG.to_radians();
     assert!((0.9 * pelvis..=pelvis + residual).contains(&excursion), "{excursion}");
@@ -175,7 +192,8 @@ fn targets_are_in_radians() {
     assert_close(targets[LEFT + HIP_ROLL], -30f64.to_radians(), 1e-9, "hip roll");
     assert_close(targets[RIGHT + KNEE], 46f64.to_radians(), 1e-9, "knee");
     let hip = driver.record(3.5, 0.001).iter().map(|t| t[LEFT + HIP_PITCH]).collect::<Vec<_>>();
-    let swing = hip.iter().fold(f64::MIN, |a, &b| a.max(b)) - hip.iter().fold(f64::MAX, |a, &b| a.min(b));
+    let swing =
+        hip.iter().fold(f64::MIN, |a, &b| a.max(b)) - hip.iter().fold(f64::MAX, |a, &b| a.min(b));
     // 20° peak to peak, less the high-pass of α = 10 at ω = 4π.
     let gain = TAU / 0.5 / (TAU / 0.5).hypot(10.0);
     assert_close(swing, 20f64.to_radians() * gain, 1e-3, "compass swing");
@@ -215,10 +233,15 @@ fn narrow_bell_is_traced_through_the_phase_seam_without_jumps() {
     let centre = when_left_at(&values, 0.0);
     let baseline = driver.advance_to(centre - 0.02, 0.008)[LEFT + HIP_PITCH];
     let dt = 2.5e-4;
-    let hip: Vec<f64> = driver.record(centre + 0.02, dt).iter().map(|t| t[LEFT + HIP_PITCH]).collect();
+    let hip: Vec<f64> =
+        driver.record(centre + 0.02, dt).iter().map(|t| t[LEFT + HIP_PITCH]).collect();
     let steepest = a * (-0.5f64).exp() / sigma * TAU / period * dt;
     for pair in hip.windows(2) {
-        assert!((pair[1] - pair[0]).abs() <= 1.05 * steepest, "jump {} > {steepest}", pair[1] - pair[0]);
+        assert!(
+            (pair[1] - pair[0]).abs() <= 1.05 * steepest,
+            "jump {} > {steepest}",
+            pair[1] - pair[0]
+        );
     }
     let deepest = hip.iter().fold(f64::MAX, |l, &z| l.min(z));
     assert_close(deepest - baseline, -a, 0.01 * a, "depth");
@@ -234,7 +257,8 @@ fn wide_bell_has_no_jump_where_its_argument_wraps() {
     let (seam, window, omega) = (when_left_at(&values, PI), 0.01, TAU / period);
     driver.advance_to(seam - window, 0.008);
     let dt = 2.5e-4;
-    let hip: Vec<f64> = driver.record(seam + window, dt).iter().map(|t| t[LEFT + HIP_PITCH]).collect();
+    let hip: Vec<f64> =
+        driver.record(seam + window, dt).iter().map(|t| t[LEFT + HIP_PITCH]).collect();
     // The bell's steepest slope in the window (at its edge, nearest the centre).
     let u = PI - omega * window;
     let forcing = a * u / (sigma * sigma) * (-u * u / (2.0 * sigma * sigma)).exp() * omega * dt;
@@ -286,8 +310,18 @@ fn primitives_move_joints_the_way_their_names_say() {
     }
     // Pelvis rotation needs no parameter: toes out at heel strike.
     let moved = change(&values(&[]), -PI / 2.0, PI / 2.0);
-    assert_close(moved[LEFT + HIP_YAW], 2.0 * PELVIS_ROTATION_DEG.to_radians(), 1e-4, "pelvis left");
-    assert_close(moved[RIGHT + HIP_YAW], -2.0 * PELVIS_ROTATION_DEG.to_radians(), 1e-4, "pelvis right");
+    assert_close(
+        moved[LEFT + HIP_YAW],
+        2.0 * PELVIS_ROTATION_DEG.to_radians(),
+        1e-4,
+        "pelvis left",
+    );
+    assert_close(
+        moved[RIGHT + HIP_YAW],
+        -2.0 * PELVIS_ROTATION_DEG.to_radians(),
+        1e-4,
+        "pelvis right",
+    );
 }
 
 #[test]
@@ -313,7 +347,10 @@ fn matched_ankle_amplitudes_keep_the_soles_flat() {
         for leg in [LEFT, RIGHT] {
             let pitch = targets[leg + ANKLE_PITCH] - targets[leg + HIP_PITCH] - targets[leg + KNEE];
             let roll = targets[leg + ANKLE_ROLL] - targets[leg + HIP_ROLL];
-            assert!(pitch.abs() < 1e-9 && roll.abs() < 1e-9, "sole tilted: pitch {pitch}, roll {roll}");
+            assert!(
+                pitch.abs() < 1e-9 && roll.abs() < 1e-9,
+                "sole tilted: pitch {pitch}, roll {roll}"
+            );
             knee_travel = knee_travel.max((targets[leg + KNEE] - 46f64.to_radians()).abs());
         }
     }

@@ -56,7 +56,10 @@ pub(crate) struct Footsteps {
 impl Footsteps {
     pub fn new(gait: Gait, start: [[f64; 2]; 2]) -> Self {
         assert!(
-            gait.step_duration > 0.0 && gait.single_support > 0.0 && gait.single_support < 1.0 && gait.startup >= 0.0,
+            gait.step_duration > 0.0
+                && gait.single_support > 0.0
+                && gait.single_support < 1.0
+                && gait.startup >= 0.0,
             "invalid gait timing {gait:?}"
         );
         Footsteps { gait, start }
@@ -112,7 +115,13 @@ mod tests {
     use super::*;
 
     fn walk() -> Footsteps {
-        let gait = Gait { step_length: 0.1, step_width: 0.12, step_duration: 0.6, single_support: 0.75, startup: 1.0 };
+        let gait = Gait {
+            step_length: 0.1,
+            step_width: 0.12,
+            step_duration: 0.6,
+            single_support: 0.75,
+            startup: 1.0,
+        };
         Footsteps::new(gait, [[0.01, 0.07], [0.01, -0.07]])
     }
 
@@ -136,8 +145,12 @@ mod tests {
         let steps = walk();
         assert_eq!(steps.phase(0.5), Phase::Startup);
         let close = |phase: Phase, step: usize, progress: f64, single: bool| match phase {
-            Phase::Double { step: s, progress: p } => !single && s == step && (p - progress).abs() < 1e-9,
-            Phase::Single { step: s, progress: p } => single && s == step && (p - progress).abs() < 1e-9,
+            Phase::Double { step: s, progress: p } => {
+                !single && s == step && (p - progress).abs() < 1e-9
+            }
+            Phase::Single { step: s, progress: p } => {
+                single && s == step && (p - progress).abs() < 1e-9
+            }
             Phase::Startup => false,
         };
         // Double support lasts 25% of 0.6 s = 0.15 s, single support 0.45 s.

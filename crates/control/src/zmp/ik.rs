@@ -44,7 +44,9 @@ pub(crate) const FLAT: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]
 
 /// A foot pose the leg cannot reach.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("the ankle would be {distance:.4} m from the hip, but the leg reaches only {min:.4}..={max:.4} m")]
+#[error(
+    "the ankle would be {distance:.4} m from the hip, but the leg reaches only {min:.4}..={max:.4} m"
+)]
 pub(crate) struct Unreachable {
     pub distance: f64,
     pub min: f64,
@@ -78,7 +80,10 @@ impl LegChain {
             mirror,
         };
         let (min, max) = chain.reach();
-        assert!(min < max && max > 0.0, "degenerate leg geometry {leg:?}: thigh or shin has no length");
+        assert!(
+            min < max && max > 0.0,
+            "degenerate leg geometry {leg:?}: thigh or shin has no length"
+        );
         chain
     }
 
@@ -170,7 +175,11 @@ impl LegChain {
         let thigh_frame = mul(&hip, &rot_y(pitch));
         let shin_frame = mul(&thigh_frame, &rot_y(knee));
         let foot_frame = mul(&mul(&shin_frame, &rot_y(ankle_pitch)), &rot_x(ankle_roll));
-        let (t, s, f) = (apply(&thigh_frame, self.thigh), apply(&shin_frame, self.shin), apply(&foot_frame, self.foot));
+        let (t, s, f) = (
+            apply(&thigh_frame, self.thigh),
+            apply(&shin_frame, self.shin),
+            apply(&foot_frame, self.foot),
+        );
         (std::array::from_fn(|k| self.hip[k] + t[k] + s[k] + f[k]), foot_frame)
     }
 }
@@ -223,10 +232,24 @@ mod tests {
     /// above the sole), plus one whose knee sits 2 cm ahead of the hip–ankle
     /// line at the zero pose, and its mirror image.
     fn legs() -> Vec<(LegChain, &'static str)> {
-        let straight = Leg { hip: [0.0, 0.068, -0.08], knee: [0.0, 0.068, -0.3036], ankle: [0.0, 0.068, -0.5166], sole: [0.03, 0.068, -0.5576] };
+        let straight = Leg {
+            hip: [0.0, 0.068, -0.08],
+            knee: [0.0, 0.068, -0.3036],
+            ankle: [0.0, 0.068, -0.5166],
+            sole: [0.03, 0.068, -0.5576],
+        };
         let offset = Leg { knee: [0.02, 0.068, -0.3036], ..straight };
-        let mirrored = Leg { hip: [0.0, -0.068, -0.08], knee: [0.02, -0.068, -0.3036], ankle: [0.0, -0.068, -0.5166], sole: [0.03, -0.068, -0.5576] };
-        vec![(LegChain::new(&straight, LEFT), "straight"), (LegChain::new(&offset, LEFT), "offset knee"), (LegChain::new(&mirrored, RIGHT), "right")]
+        let mirrored = Leg {
+            hip: [0.0, -0.068, -0.08],
+            knee: [0.02, -0.068, -0.3036],
+            ankle: [0.0, -0.068, -0.5166],
+            sole: [0.03, -0.068, -0.5576],
+        };
+        vec![
+            (LegChain::new(&straight, LEFT), "straight"),
+            (LegChain::new(&offset, LEFT), "offset knee"),
+            (LegChain::new(&mirrored, RIGHT), "right"),
+        ]
     }
 
     fn distance(a: Vec3, b: Vec3) -> f64 {
@@ -234,7 +257,10 @@ mod tests {
     }
 
     fn rotation_error(a: &Mat3, b: &Mat3) -> f64 {
-        (0..3).flat_map(|i| (0..3).map(move |j| (i, j))).map(|(i, j)| (a[i][j] - b[i][j]).abs()).fold(0.0, f64::max)
+        (0..3)
+            .flat_map(|i| (0..3).map(move |j| (i, j)))
+            .map(|(i, j)| (a[i][j] - b[i][j]).abs())
+            .fold(0.0, f64::max)
     }
 
     #[test]
@@ -263,8 +289,15 @@ mod tests {
                 tried += 1;
                 let solved = chain.solve(sole, &rotation).unwrap_or_else(|e| panic!("{name}: {e}"));
                 let (reached, orientation) = chain.forward(&solved);
-                assert!(distance(reached, sole) < 1e-6, "{name}: {roles:?} → {solved:?}: off by {}", distance(reached, sole));
-                assert!(rotation_error(&orientation, &rotation) < 1e-6, "{name}: orientation off for {roles:?}");
+                assert!(
+                    distance(reached, sole) < 1e-6,
+                    "{name}: {roles:?} → {solved:?}: off by {}",
+                    distance(reached, sole)
+                );
+                assert!(
+                    rotation_error(&orientation, &rotation) < 1e-6,
+                    "{name}: orientation off for {roles:?}"
+                );
                 // With the knee bent forward of the singularity the solution
                 // is the one we started from.
                 for k in 0..6 {

@@ -6,7 +6,10 @@
 /// An R×C matrix, row-major.
 pub(crate) type Mat<const R: usize, const C: usize> = [[f64; C]; R];
 
-pub(crate) fn mul<const R: usize, const K: usize, const C: usize>(a: &Mat<R, K>, b: &Mat<K, C>) -> Mat<R, C> {
+pub(crate) fn mul<const R: usize, const K: usize, const C: usize>(
+    a: &Mat<R, K>,
+    b: &Mat<K, C>,
+) -> Mat<R, C> {
     std::array::from_fn(|i| std::array::from_fn(|j| (0..K).map(|k| a[i][k] * b[k][j]).sum()))
 }
 

@@ -44,7 +44,10 @@ pub(crate) struct CartTable {
 impl CartTable {
     /// The model sampled every `dt` seconds with the CoM at `height` metres.
     pub fn new(dt: f64, height: f64) -> Self {
-        assert!(dt > 0.0 && height > 0.0, "cart-table model needs dt = {dt} s > 0 and CoM height = {height} m > 0");
+        assert!(
+            dt > 0.0 && height > 0.0,
+            "cart-table model needs dt = {dt} s > 0 and CoM height = {height} m > 0"
+        );
         CartTable {
             a: [[1.0, dt, dt * dt / 2.0], [0.0, 1.0, dt], [0.0, 0.0, 1.0]],
             b: [dt * dt * dt / 6.0, dt * dt / 2.0, dt],
@@ -140,7 +143,14 @@ pub(crate) fn solve_dare(a: &Mat<4, 4>, b: [f64; 4], q: &Mat<4, 4>, r: f64) -> M
 }
 
 /// `Q + AᵀPA − AᵀPB (R + BᵀPB)⁻¹ BᵀPA`.
-fn riccati_step(a: &Mat<4, 4>, at: &Mat<4, 4>, b: &Mat<4, 1>, q: &Mat<4, 4>, r: f64, p: &Mat<4, 4>) -> Mat<4, 4> {
+fn riccati_step(
+    a: &Mat<4, 4>,
+    at: &Mat<4, 4>,
+    b: &Mat<4, 1>,
+    q: &Mat<4, 4>,
+    r: f64,
+    p: &Mat<4, 4>,
+) -> Mat<4, 4> {
     let pa = mul(p, a);
     let bt_pa = mul(&transpose(b), &pa); // 1×4
     let denominator = r + mul(&mul(&transpose(b), p), b)[0][0];
@@ -174,9 +184,20 @@ impl ComPlanner {
         start: [f64; 2],
         reference: &dyn Fn(f64) -> [f64; 2],
     ) -> Self {
-        assert!(max_acceleration > 0.0, "the CoM acceleration bound {max_acceleration} m/s² must be positive");
+        assert!(
+            max_acceleration > 0.0,
+            "the CoM acceleration bound {max_acceleration} m/s² must be positive"
+        );
         let state = start.map(|c| [c, 0.0, 0.0]);
-        let mut planner = ComPlanner { model, gains, max_acceleration, state, error_sum: [0.0; 2], sample: 0, jerk: [0.0; 2] };
+        let mut planner = ComPlanner {
+            model,
+            gains,
+            max_acceleration,
+            state,
+            error_sum: [0.0; 2],
+            sample: 0,
+            jerk: [0.0; 2],
+        };
         planner.plan_jerk(reference);
         planner
     }
@@ -225,8 +246,9 @@ impl ComPlanner {
         for axis in 0..2 {
             let x = self.state[axis];
             self.error_sum[axis] += self.model.zmp(x) - now[axis];
-            self.jerk[axis] =
-                -self.gains.integral * self.error_sum[axis] - dot(&self.gains.state, &x) - preview[axis];
+            self.jerk[axis] = -self.gains.integral * self.error_sum[axis]
+                - dot(&self.gains.state, &x)
+                - preview[axis];
         }
         let next = [0, 1].map(|axis| self.state[axis][2] + self.jerk[axis] * dt);
         let magnitude = next[0].hypot(next[1]);
@@ -274,7 +296,8 @@ mod tests {
     fn track(horizon: f64, r_on_q: f64, max_acceleration: f64, duration: f64) -> Vec<(f64, f64)> {
         let model = CartTable::new(DT, HEIGHT);
         let gains = PreviewGains::new(&model, r_on_q, (horizon / DT).round() as usize);
-        let mut planner = ComPlanner::new(model, gains, max_acceleration, [0.0, 0.0], &step_reference);
+        let mut planner =
+            ComPlanner::new(model, gains, max_acceleration, [0.0, 0.0], &step_reference);
         let mut errors = Vec::new();
         while planner.time() < duration {
             let (zmp, goal) = (planner.zmp(), step_reference(planner.time()));
@@ -295,7 +318,8 @@ mod tests {
         assert!(gains.integral > 0.0 && gains.preview[0] == -gains.integral);
         let (a, b, q) = augmented_system(&model);
         let p = solve_dare(&a, b, &q, 1e-6);
-        let residual = max_abs(&sub(&riccati_step(&a, &transpose(&a), &column(b), &q, 1e-6, &p), &p));
+        let residual =
+            max_abs(&sub(&riccati_step(&a, &transpose(&a), &column(b), &q, 1e-6, &p), &p));
         assert!(residual < 1e-9 * max_abs(&p), "residual {residual}");
     }
 
@@ -314,11 +338,22 @@ mod tests {
     fn a_longer_horizon_tracks_better() {
         // A step cannot be tracked exactly (it would take infinite jerk), so
         // compare the error over the whole run and half a second after it.
-        let rms = |errors: &[(f64, f64)]| (errors.iter().map(|(_, e)| e * e).sum::<f64>() / errors.len() as f64).sqrt();
-        let (short, long) = (track(0.3, 1e-6, f64::INFINITY, 6.0), track(1.6, 1e-6, f64::INFINITY, 6.0));
-        assert!(rms(&long) < 0.5 * rms(&short), "RMS error: horizon 1.6 s {}, 0.3 s {}", rms(&long), rms(&short));
+        let rms = |errors: &[(f64, f64)]| {
+            (errors.iter().map(|(_, e)| e * e).sum::<f64>() / errors.len() as f64).sqrt()
+        };
+        let (short, long) =
+            (track(0.3, 1e-6, f64::INFINITY, 6.0), track(1.6, 1e-6, f64::INFINITY, 6.0));
+        assert!(
+            rms(&long) < 0.5 * rms(&short),
+            "RMS error: horizon 1.6 s {}, 0.3 s {}",
+            rms(&long),
+            rms(&short)
+        );
         let (short, long) = (max_error(&short, 2.5), max_error(&long, 2.5));
-        assert!(long < 0.01 * short, "0.5 s after the step: horizon 1.6 s {long} m, 0.3 s {short} m");
+        assert!(
+            long < 0.01 * short,
+            "0.5 s after the step: horizon 1.6 s {long} m, 0.3 s {short} m"
+        );
     }
 
     #[test]
@@ -369,6 +404,8 @@ mod tests {
         let predicted = planner.position_at(planner.time() + DT);
         planner.advance(&step_reference);
         let reached = planner.position();
-        assert!((predicted[0] - reached[0]).abs() < 1e-15 && (predicted[1] - reached[1]).abs() < 1e-15);
+        assert!(
+            (predicted[0] - reached[0]).abs() < 1e-15 && (predicted[1] - reached[1]).abs() < 1e-15
+        );
     }
 }

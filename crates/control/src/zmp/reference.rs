@@ -35,7 +35,13 @@ mod tests {
 
     #[test]
     fn sits_on_the_stance_foot_and_moves_between_feet() {
-        let gait = Gait { step_length: 0.1, step_width: 0.1, step_duration: 1.0, single_support: 0.8, startup: 1.0 };
+        let gait = Gait {
+            step_length: 0.1,
+            step_width: 0.1,
+            step_duration: 1.0,
+            single_support: 0.8,
+            startup: 1.0,
+        };
         let steps = Footsteps::new(gait, [[0.0, 0.05], [0.0, -0.05]]);
         // Standing: from the start (here 2 cm behind the feet) to their
         // midpoint, half-way at half the startup time.

@@ -26,7 +26,9 @@ mod tests {
         let (from, to) = ([0.0, 0.1], [0.2, 0.06]);
         assert_eq!(swing_position(from, to, 0.03, 0.0), [0.0, 0.1, 0.0]);
         let landed = swing_position(from, to, 0.03, 1.0);
-        assert!((landed[0] - 0.2).abs() < 1e-15 && (landed[1] - 0.06).abs() < 1e-15 && landed[2] == 0.0);
+        assert!(
+            (landed[0] - 0.2).abs() < 1e-15 && (landed[1] - 0.06).abs() < 1e-15 && landed[2] == 0.0
+        );
         let top = swing_position(from, to, 0.03, 0.5);
         assert!((top[2] - 0.03).abs() < 1e-15 && (top[0] - 0.1).abs() < 1e-15);
         // Velocity (finite differences) vanishes at both ends.

@@ -7,16 +7,78 @@ use crate::ParamSpec;
 
 /// The open parameters, in natural units.
 pub const PARAMS: [ParamSpec; 8] = [
-    ParamSpec::new("step_length", 1, "L_step", "m", 0.07, 0.15, "distance between consecutive footprints along the walk"),
-    ParamSpec::new("step_width", 2, "W_step", "m", 0.04, 0.15, "lateral distance between the left and right footprints"),
-    ParamSpec::new("step_height", 3, "H_step", "m", 0.003, 0.0395, "peak height of the swing foot above the floor"),
-    ParamSpec::new("step_duration", 4, "T_step", "s", 0.5, 3.5, "one step: double support followed by single support"),
-    ParamSpec::new("step_phase_ratio", 5, "r_ss", "1", 0.5, 0.95, "fraction of each step spent in single support"),
-    ParamSpec::new("zmp_horizon", 6, "T_preview", "s", 1.025, 2.0, "how far ahead the preview controller reads the ZMP reference"),
-    ParamSpec::new("r_on_q", 7, "R/Q", "1", 0.0, 0.00027,
-        "weight of the CoM jerk against the ZMP tracking error (larger = smoother, laggier CoM); floored at 1e-10"),
-    ParamSpec::new("controller_friction", 8, "μ_c", "1", 0.05, 2.0,
-        "friction the generator assumes: the planned horizontal CoM acceleration stays within μ_c·g"),
+    ParamSpec::new(
+        "step_length",
+        1,
+        "L_step",
+        "m",
+        0.07,
+        0.15,
+        "distance between consecutive footprints along the walk",
+    ),
+    ParamSpec::new(
+        "step_width",
+        2,
+        "W_step",
+        "m",
+        0.04,
+        0.15,
+        "lateral distance between the left and right footprints",
+    ),
+    ParamSpec::new(
+        "step_height",
+        3,
+        "H_step",
+        "m",
+        0.003,
+        0.0395,
+        "peak height of the swing foot above the floor",
+    ),
+    ParamSpec::new(
+        "step_duration",
+        4,
+        "T_step",
+        "s",
+        0.5,
+        3.5,
+        "one step: double support followed by single support",
+    ),
+    ParamSpec::new(
+        "step_phase_ratio",
+        5,
+        "r_ss",
+        "1",
+        0.5,
+        0.95,
+        "fraction of each step spent in single support",
+    ),
+    ParamSpec::new(
+        "zmp_horizon",
+        6,
+        "T_preview",
+        "s",
+        1.025,
+        2.0,
+        "how far ahead the preview controller reads the ZMP reference",
+    ),
+    ParamSpec::new(
+        "r_on_q",
+        7,
+        "R/Q",
+        "1",
+        0.0,
+        0.00027,
+        "weight of the CoM jerk against the ZMP tracking error (larger = smoother, laggier CoM); floored at 1e-10",
+    ),
+    ParamSpec::new(
+        "controller_friction",
+        8,
+        "μ_c",
+        "1",
+        0.05,
+        2.0,
+        "friction the generator assumes: the planned horizontal CoM acceleration stays within μ_c·g",
+    ),
 ];
 
 /// The parameter values by name, in the units of [`PARAMS`].
@@ -40,17 +102,42 @@ impl ZmpParams {
     /// If `values` does not hold exactly one value per parameter, or one is
     /// outside its range.
     pub fn from_values(values: &[f64]) -> Self {
-        let Ok([step_length, step_width, step_height, step_duration, step_phase_ratio, zmp_horizon, r_on_q, controller_friction]) =
-            <[f64; 8]>::try_from(values)
+        let Ok(
+            [
+                step_length,
+                step_width,
+                step_height,
+                step_duration,
+                step_phase_ratio,
+                zmp_horizon,
+                r_on_q,
+                controller_friction,
+            ],
+        ) = <[f64; 8]>::try_from(values)
         else {
-            panic!("the zmp controller takes {} parameter values, got {}", PARAMS.len(), values.len());
+            panic!(
+                "the zmp controller takes {} parameter values, got {}",
+                PARAMS.len(),
+                values.len()
+            );
         };
         for (spec, &value) in PARAMS.iter().zip(values) {
             let id = spec.id;
-            assert!(spec.contains(value), "zmp parameter `{id}` = {value:?} is outside {:?}..={:?}", spec.min, spec.max);
+            assert!(
+                spec.contains(value),
+                "zmp parameter `{id}` = {value:?} is outside {:?}..={:?}",
+                spec.min,
+                spec.max
+            );
         }
         ZmpParams {
-            step_length, step_width, step_height, step_duration, step_phase_ratio, zmp_horizon, r_on_q,
+            step_length,
+            step_width,
+            step_height,
+            step_duration,
+            step_phase_ratio,
+            zmp_horizon,
+            r_on_q,
             controller_friction,
         }
     }
@@ -65,9 +152,15 @@ mod tests {
         for (position, spec) in PARAMS.iter().enumerate() {
             assert_eq!(spec.thesis_index, position + 1, "{}", spec.id);
             assert!(spec.min < spec.max, "{}", spec.id);
-            assert!(PARAMS[..position].iter().all(|other| other.id != spec.id), "duplicate {}", spec.id);
+            assert!(
+                PARAMS[..position].iter().all(|other| other.id != spec.id),
+                "duplicate {}",
+                spec.id
+            );
         }
-        let range = |id: &str| PARAMS.iter().find(|spec| spec.id == id).map(|spec| (spec.min, spec.max)).unwrap();
+        let range = |id: &str| {
+            PARAMS.iter().find(|spec| spec.id == id).map(|spec| (spec.min, spec.max)).unwrap()
+        };
         assert_eq!(range("step_length"), (0.07, 0.15));
         assert_eq!(range("step_height"), (0.003, 0.0395));
         assert_eq!(range("step_duration"), (0.5, 3.5));
@@ -81,9 +174,14 @@ mod tests {
         let values: Vec<f64> = PARAMS.iter().map(|spec| (spec.min + spec.max) / 2.0).collect();
         let p = ZmpParams::from_values(&values);
         let fields = [
-            ("step_length", p.step_length), ("step_width", p.step_width), ("step_height", p.step_height),
-            ("step_duration", p.step_duration), ("step_phase_ratio", p.step_phase_ratio),
-            ("zmp_horizon", p.zmp_horizon), ("r_on_q", p.r_on_q), ("controller_friction", p.controller_friction),
+            ("step_length", p.step_length),
+            ("step_width", p.step_width),
+            ("step_height", p.step_height),
+            ("step_duration", p.step_duration),
+            ("step_phase_ratio", p.step_phase_ratio),
+            ("zmp_horizon", p.zmp_horizon),
+            ("r_on_q", p.r_on_q),
+            ("controller_friction", p.controller_friction),
         ];
         assert_eq!(fields.len(), PARAMS.len());
         for (id, value) in fields {

@@ -8,8 +8,18 @@ const PERIOD: f64 = 0.008;
 /// Legs of an iCub-class robot in its torso frame (thigh 0.2236 m, shin
 /// 0.213 m, hips 0.136 m apart).
 pub(super) fn body() -> Body {
-    let leg = |y: f64| Leg { hip: [0.0, y, -0.08], knee: [0.0, y, -0.3036], ankle: [0.0, y, -0.5166], sole: [0.02, y, -0.5576] };
-    Body { mass: 24.0, torso_height: 0.55, com: [0.015, 0.0, -0.04], legs: Some([leg(0.068), leg(-0.068)]) }
+    let leg = |y: f64| Leg {
+        hip: [0.0, y, -0.08],
+        knee: [0.0, y, -0.3036],
+        ankle: [0.0, y, -0.5166],
+        sole: [0.02, y, -0.5576],
+    };
+    Body {
+        mass: 24.0,
+        torso_height: 0.55,
+        com: [0.015, 0.0, -0.04],
+        legs: Some([leg(0.068), leg(-0.068)]),
+    }
 }
 
 /// step_length, step_width, step_height, step_duration, step_phase_ratio,
@@ -52,7 +62,10 @@ fn starts_from_the_measured_pose_and_blends_into_the_walk() {
     // The feet start where forward kinematics puts them.
     let walk = zmp.walk.as_ref().unwrap();
     let (left, _) = zmp.legs[LEFT].forward(&leg_angles(&crouch(), LEFT));
-    assert!((walk.steps.footprint(1)[1] - left[1]).abs() < 1e-12 && (walk.steps.footprint(1)[0] - left[0]).abs() < 1e-12);
+    assert!(
+        (walk.steps.footprint(1)[1] - left[1]).abs() < 1e-12
+            && (walk.steps.footprint(1)[0] - left[0]).abs() < 1e-12
+    );
 }
 
 #[test]
@@ -71,11 +84,18 @@ fn the_feet_follow_the_plan_flat_and_the_swing_foot_reaches_the_step_height() {
             // World position of the sole = torso + sole in the torso frame.
             let world = [sole[0] + torso[0], sole[1] + torso[1], sole[2] + zmp.walk_height];
             for k in 0..3 {
-                assert!((world[k] - feet[side][k]).abs() < 1e-6, "t = {time}: foot {side} at {world:?}, planned {:?}", feet[side]);
+                assert!(
+                    (world[k] - feet[side][k]).abs() < 1e-6,
+                    "t = {time}: foot {side} at {world:?}, planned {:?}",
+                    feet[side]
+                );
             }
             for (i, row) in rotation.iter().enumerate() {
                 for (j, value) in row.iter().enumerate() {
-                    assert!((value - if i == j { 1.0 } else { 0.0 }).abs() < 1e-9, "t = {time}: foot {side} not flat");
+                    assert!(
+                        (value - if i == j { 1.0 } else { 0.0 }).abs() < 1e-9,
+                        "t = {time}: foot {side} not flat"
+                    );
                 }
             }
             highest = highest.max(world[2]);

@@ -18,9 +18,9 @@
 use std::collections::HashMap;
 
 use analysis::{
-    ContextKey, IdentificationMode, IdentificationOptions, IdSolution, IdentifiedContext, Normalization, Row,
-    SensitivityData, WilcoxonError, identify_context, random_context, select_at_context, select_id_solution,
-    select_solution, summarize, wilcoxon,
+    ContextKey, IdSolution, IdentificationMode, IdentificationOptions, IdentifiedContext,
+    Normalization, Row, SensitivityData, WilcoxonError, identify_context, random_context,
+    select_at_context, select_id_solution, select_solution, summarize, wilcoxon,
 };
 use rusqlite::params;
 
@@ -92,17 +92,35 @@ pub struct DatasetResults {
 
 impl DatasetResults {
     /// The final trials of `approach` under the requirements at index `requirements`.
-    pub fn runs_of<'a>(&'a self, requirements: usize, approach: &'a str) -> impl Iterator<Item = &'a Run> + 'a {
-        self.runs.iter().filter(move |run| run.requirements == requirements && run.approach == approach)
+    pub fn runs_of<'a>(
+        &'a self,
+        requirements: usize,
+        approach: &'a str,
+    ) -> impl Iterator<Item = &'a Run> + 'a {
+        self.runs
+            .iter()
+            .filter(move |run| run.requirements == requirements && run.approach == approach)
     }
 
     /// The Wilcoxon test's pairs of ID against `other`: per unknown value
     /// where both are defined, `value` of ID's final trial and of `other`'s.
-    pub fn pairs(&self, requirements: usize, other: &str, value: fn(&Run) -> Option<f64>) -> (Vec<f64>, Vec<f64>) {
+    pub fn pairs(
+        &self,
+        requirements: usize,
+        other: &str,
+        value: fn(&Run) -> Option<f64>,
+    ) -> (Vec<f64>, Vec<f64>) {
         let pick = |unknown: f64, approach: &str| {
-            self.runs.iter().find(|run| run.requirements == requirements && run.approach == approach && run.unknown == unknown)
+            self.runs.iter().find(|run| {
+                run.requirements == requirements
+                    && run.approach == approach
+                    && run.unknown == unknown
+            })
         };
-        self.identifications.iter().filter_map(|i| Some((value(pick(i.unknown, "id")?)?, value(pick(i.unknown, other)?)?))).unzip()
+        self.identifications
+            .iter()
+            .filter_map(|i| Some((value(pick(i.unknown, "id")?)?, value(pick(i.unknown, other)?)?)))
+            .unzip()
     }
 }
 
@@ -160,7 +178,8 @@ pub fn evaluate(
     observer: &mut dyn TrialsObserver,
 ) -> Result<EvalEnd, LabError> {
     plan.options.validate().map_err(analysis_error)?;
-    let mut variants: Vec<(String, SensitivityData)> = vec![("full".to_owned(), dataset.data.clone())];
+    let mut variants: Vec<(String, SensitivityData)> =
+        vec![("full".to_owned(), dataset.data.clone())];
     if let Some(values) = &plan.reduced {
         let list: Vec<String> = values.iter().map(|v| v.to_string()).collect();
         variants.push((format!("reduced:{}", list.join(",")), dataset.restricted(values)?));
@@ -191,7 +210,10 @@ pub fn evaluate(
 
     // Stage 2: every decision, then the final trials they need.
     let truth: HashMap<u64, SensitivityData> = if plan.oracle {
-        plan.unknown.iter().map(|&u| Ok((u.to_bits(), truth_at(&cache, dataset, u)?))).collect::<Result<_, LabError>>()?
+        plan.unknown
+            .iter()
+            .map(|&u| Ok((u.to_bits(), truth_at(&cache, dataset, u)?)))
+            .collect::<Result<_, LabError>>()?
     } else {
         HashMap::new()
     };
@@ -203,24 +225,51 @@ pub fn evaluate(
             .iter()
             .map(|r| {
                 let all: Vec<usize> = (0..data.rows().len()).collect();
-                select_solution(data, &all, &r.requirements).map(|s| s.solution).map_err(analysis_error)
+                select_solution(data, &all, &r.requirements)
+                    .map(|s| s.solution)
+                    .map_err(analysis_error)
             })
             .collect::<Result<_, _>>()?;
         for &u in &plan.unknown {
             let trial = cache.get(id.solution, u).expect("stage 1 stored it");
-            let identified = identify_context(data, norm, id, &observation(trial)).map_err(analysis_error)?;
+            let identified =
+                identify_context(data, norm, id, &observation(trial)).map_err(analysis_error)?;
             let drawn = random_context(data, derive_seed(plan.seed, RANDOM, (u + 0.0).to_bits()));
             let mut choices = Vec::new();
             for (r, requirements) in plan.requirements.iter().enumerate() {
                 let at = |context: ContextKey| {
-                    select_at_context(data, context, &requirements.requirements).map(|s| s.solution).map_err(analysis_error)
+                    select_at_context(data, context, &requirements.requirements)
+                        .map(|s| s.solution)
+                        .map_err(analysis_error)
                 };
-                choices.push(Choice { requirements: r, approach: "id", theta: Some(identified.context.value()), solution: at(identified.context)? });
-                choices.push(Choice { requirements: r, approach: "random", theta: Some(drawn.value()), solution: at(drawn)? });
-                choices.push(Choice { requirements: r, approach: "naive", theta: None, solution: naive[r] });
+                choices.push(Choice {
+                    requirements: r,
+                    approach: "id",
+                    theta: Some(identified.context.value()),
+                    solution: at(identified.context)?,
+                });
+                choices.push(Choice {
+                    requirements: r,
+                    approach: "random",
+                    theta: Some(drawn.value()),
+                    solution: at(drawn)?,
+                });
+                choices.push(Choice {
+                    requirements: r,
+                    approach: "naive",
+                    theta: None,
+                    solution: naive[r],
+                });
                 if let Some(truth) = truth.get(&u.to_bits()) {
-                    let best = select_at_context(truth, ContextKey::new(u), &requirements.requirements).map_err(analysis_error)?;
-                    choices.push(Choice { requirements: r, approach: "oracle", theta: None, solution: best.solution });
+                    let best =
+                        select_at_context(truth, ContextKey::new(u), &requirements.requirements)
+                            .map_err(analysis_error)?;
+                    choices.push(Choice {
+                        requirements: r,
+                        approach: "oracle",
+                        theta: None,
+                        solution: best.solution,
+                    });
                 }
             }
             let identification = Identification {
@@ -231,12 +280,20 @@ pub fn evaluate(
                 distance: identified.distance,
                 random_theta: drawn.value(),
             };
-            decisions.identification(&prepared[v].0, cache.id(u), id, &identified, Some(drawn.value()));
+            decisions.identification(
+                &prepared[v].0,
+                cache.id(u),
+                id,
+                &identified,
+                Some(drawn.value()),
+            );
             decided.push((v, identification, choices));
         }
     }
-    let finals: Vec<(usize, f64)> =
-        decided.iter().flat_map(|(_, i, choices)| choices.iter().map(|c| (c.solution, i.unknown))).collect();
+    let finals: Vec<(usize, f64)> = decided
+        .iter()
+        .flat_map(|(_, i, choices)| choices.iter().map(|c| (c.solution, i.unknown)))
+        .collect();
     if !cache.run(store, &params, &finals, evaluator, observer)? {
         store.end_session(session)?;
         return Ok(EvalEnd::Stopped);
@@ -245,7 +302,11 @@ pub fn evaluate(
     // Stage 3: results.
     let mut results: Vec<DatasetResults> = prepared
         .iter()
-        .map(|(name, ..)| DatasetResults { dataset: name.clone(), identifications: Vec::new(), runs: Vec::new() })
+        .map(|(name, ..)| DatasetResults {
+            dataset: name.clone(),
+            identifications: Vec::new(),
+            runs: Vec::new(),
+        })
         .collect();
     for (v, identification, choices) in decided {
         let u = identification.unknown;
@@ -261,7 +322,14 @@ pub fn evaluate(
                 v_mean: trial.penalized.get("v_mean").copied().flatten(),
                 torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
             });
-            decisions.choice(&results[v].dataset, cache.id(u), &plan.requirements[r].name, approach, theta, solution);
+            decisions.choice(
+                &results[v].dataset,
+                cache.id(u),
+                &plan.requirements[r].name,
+                approach,
+                theta,
+                solution,
+            );
         }
         results[v].identifications.push(identification);
     }
@@ -289,7 +357,12 @@ fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<Sensitivity
                 solution: s.solution_id,
                 context: ContextKey::new(u),
                 success: trial.success,
-                features: trial.penalized.iter().filter(|(f, _)| names.contains(f)).map(|(f, v)| (f.clone(), *v)).collect(),
+                features: trial
+                    .penalized
+                    .iter()
+                    .filter(|(f, _)| names.contains(f))
+                    .map(|(f, v)| (f.clone(), *v))
+                    .collect(),
             }
         })
         .collect();
@@ -323,7 +396,15 @@ struct StoredIdentification {
 }
 
 impl Decisions {
-    pub(crate) fn choice(&mut self, dataset: &str, test_context_id: i64, requirements: &str, approach: &'static str, theta: Option<f64>, solution: usize) {
+    pub(crate) fn choice(
+        &mut self,
+        dataset: &str,
+        test_context_id: i64,
+        requirements: &str,
+        approach: &'static str,
+        theta: Option<f64>,
+        solution: usize,
+    ) {
         self.choices.push(StoredChoice {
             dataset: dataset.to_owned(),
             test_context_id,
@@ -355,7 +436,11 @@ impl Decisions {
 
     /// Stores them, replacing earlier decisions of the same settings,
     /// dataset, context (and requirements and approach).
-    pub(crate) fn save(&self, store: &mut Store, options: &IdentificationOptions) -> Result<(), LabError> {
+    pub(crate) fn save(
+        &self,
+        store: &mut Store,
+        options: &IdentificationOptions,
+    ) -> Result<(), LabError> {
         let path = store.path().to_owned();
         let fail = |source| LabError::Store(StoreError::Sqlite { path: path.clone(), source });
         let settings = settings_key(options);
@@ -370,7 +455,15 @@ impl Decisions {
                 .map_err(fail)?;
             for c in &self.choices {
                 choice
-                    .execute(params![settings, c.dataset, c.test_context_id, c.requirements, c.approach, c.theta, c.solution as i64])
+                    .execute(params![
+                        settings,
+                        c.dataset,
+                        c.test_context_id,
+                        c.requirements,
+                        c.approach,
+                        c.theta,
+                        c.solution as i64
+                    ])
                     .map_err(fail)?;
             }
             let mut identification = tx
@@ -411,8 +504,16 @@ impl Evaluation {
 
     fn dataset_tables(&self, results: &DatasetResults) -> Vec<Table> {
         let suffix = if results.dataset == "full" { String::new() } else { "-reduced".to_owned() };
-        let what = if results.dataset == "full" { "D_s".to_owned() } else { format!("D_s {}", results.dataset) };
-        vec![self.wilcoxon_table(results, &suffix, &what), self.summary_table(results, &suffix, &what), identification_table(results, &self.variable, &suffix, &what)]
+        let what = if results.dataset == "full" {
+            "D_s".to_owned()
+        } else {
+            format!("D_s {}", results.dataset)
+        };
+        vec![
+            self.wilcoxon_table(results, &suffix, &what),
+            self.summary_table(results, &suffix, &what),
+            identification_table(results, &self.variable, &suffix, &what),
+        ]
     }
 
     /// The measures compared: v_mean (higher is better) and the torque objective (lower).
@@ -425,7 +526,17 @@ impl Evaluation {
     }
 
     fn wilcoxon_table(&self, results: &DatasetResults, suffix: &str, what: &str) -> Table {
-        let header = ["requirements", "feature", "comparison", "pairs", "equal", "ranks_id_better", "ranks_other_better", "p_value", "method"];
+        let header = [
+            "requirements",
+            "feature",
+            "comparison",
+            "pairs",
+            "equal",
+            "ranks_id_better",
+            "ranks_other_better",
+            "p_value",
+            "method",
+        ];
         let mut table = Table::new(
             format!("adapt-eval-wilcoxon{suffix}"),
             format!(
@@ -437,15 +548,33 @@ impl Evaluation {
             for (feature, higher, value) in self.measures() {
                 for other in ["random", "naive"] {
                     let (x, y) = results.pairs(r, other, value);
-                    let mut row = vec![Value::text(name.clone()), Value::text(feature.clone()), Value::text(format!("ID vs {other}")), Value::Int(x.len() as i64)];
+                    let mut row = vec![
+                        Value::text(name.clone()),
+                        Value::text(feature.clone()),
+                        Value::text(format!("ID vs {other}")),
+                        Value::Int(x.len() as i64),
+                    ];
                     match wilcoxon(&x, &y) {
                         Ok(test) => {
-                            let (id, other) = if higher { (test.w_plus, test.w_minus) } else { (test.w_minus, test.w_plus) };
-                            row.extend([Value::Int(test.zeros as i64), Value::Real(id, 1), Value::Real(other, 1), Value::Real(test.p_value, 4)]);
+                            let (id, other) = if higher {
+                                (test.w_plus, test.w_minus)
+                            } else {
+                                (test.w_minus, test.w_plus)
+                            };
+                            row.extend([
+                                Value::Int(test.zeros as i64),
+                                Value::Real(id, 1),
+                                Value::Real(other, 1),
+                                Value::Real(test.p_value, 4),
+                            ]);
                             row.push(Value::text(format!("{:?}", test.method).to_lowercase()));
                         }
                         Err(error) => {
-                            let equal = if let WilcoxonError::AllZero { n } = error { Value::Int(n as i64) } else { Value::Empty };
+                            let equal = if let WilcoxonError::AllZero { n } = error {
+                                Value::Int(n as i64)
+                            } else {
+                                Value::Empty
+                            };
                             row.extend([equal, Value::Empty, Value::Empty, Value::Empty]);
                             row.push(Value::text(match error {
                                 WilcoxonError::AllZero { .. } => "all pairs equal".to_owned(),
@@ -463,9 +592,17 @@ impl Evaluation {
 
     fn summary_table(&self, results: &DatasetResults, suffix: &str, what: &str) -> Table {
         let torque = self.torque.clone().unwrap_or_else(|| "torque".to_owned());
-        let mut header: Vec<String> = ["requirements", "approach", "trials", "success_percent", "success_min_speed_percent", "v_mean_all", "v_mean_successful"]
-            .map(String::from)
-            .to_vec();
+        let mut header: Vec<String> = [
+            "requirements",
+            "approach",
+            "trials",
+            "success_percent",
+            "success_min_speed_percent",
+            "v_mean_all",
+            "v_mean_successful",
+        ]
+        .map(String::from)
+        .to_vec();
         header.extend([format!("{torque}_all"), format!("{torque}_successful")]);
         if self.oracle {
             header.extend(["v_mean_gap_to_oracle".to_owned(), format!("{torque}_gap_to_oracle")]);
@@ -475,7 +612,11 @@ impl Evaluation {
             format!(
                 "Final trials at the unknown contexts ({what}): success = no fall (and v_mean ≥ {} m/s); means over all and over successful trials{}",
                 self.min_speed,
-                if self.oracle { "; gap = oracle's mean − approach's (v_mean), approach's − oracle's (torque)" } else { "" }
+                if self.oracle {
+                    "; gap = oracle's mean − approach's (v_mean), approach's − oracle's (torque)"
+                } else {
+                    ""
+                }
             ),
             header,
         );
@@ -486,7 +627,10 @@ impl Evaluation {
             for approach in approaches(self.oracle) {
                 let v = summarize(of(approach).map(|run| (run.success, run.v_mean)));
                 let t = summarize(of(approach).map(|run| (run.success, run.torque)));
-                let fast = analysis::success_rate(of(approach).map(|run| run.success && run.v_mean.is_some_and(|x| x >= self.min_speed)));
+                let fast = analysis::success_rate(
+                    of(approach)
+                        .map(|run| run.success && run.v_mean.is_some_and(|x| x >= self.min_speed)),
+                );
                 let mut row = vec![
                     Value::text(name.clone()),
                     Value::text(approach),
@@ -509,11 +653,26 @@ impl Evaluation {
     }
 }
 
-fn identification_table(results: &DatasetResults, variable: &str, suffix: &str, what: &str) -> Table {
-    let header = [format!("{variable}_real"), format!("{variable}_identified"), "error".to_owned(), "x_id".to_owned(), "x_id_walked".to_owned(), "distance".to_owned(), format!("{variable}_random")];
+fn identification_table(
+    results: &DatasetResults,
+    variable: &str,
+    suffix: &str,
+    what: &str,
+) -> Table {
+    let header = [
+        format!("{variable}_real"),
+        format!("{variable}_identified"),
+        "error".to_owned(),
+        "x_id".to_owned(),
+        "x_id_walked".to_owned(),
+        "distance".to_owned(),
+        format!("{variable}_random"),
+    ];
     let mut table = Table::new(
         format!("adapt-eval-identification{suffix}"),
-        format!("Identification ({what}): the real unknown value, the identified θ_id (and its error), x_id and its walk there, the random draw"),
+        format!(
+            "Identification ({what}): the real unknown value, the identified θ_id (and its error), x_id and its walk there, the random draw"
+        ),
         header.to_vec(),
     );
     for i in &results.identifications {

@@ -28,7 +28,9 @@ use features::Context;
 
 use crate::error::LabError;
 use crate::evaluate::Evaluator;
-use crate::solution_trials::{Pending, StoredTrial, TrialTables, TrialsObserver, batch_size, run_pending};
+use crate::solution_trials::{
+    Pending, StoredTrial, TrialTables, TrialsObserver, batch_size, run_pending,
+};
 use crate::store::{Store, StoreError};
 
 pub use requirements::NamedRequirements;
@@ -116,16 +118,33 @@ impl TrialCache {
     /// Creates the adaptation tables if needed and records the unknown
     /// contexts (one transaction), those of `evaluator`'s trials: an
     /// operator's are not the backend's.
-    pub fn open(store: &mut Store, variable: &str, unknown: &[f64], evaluator: &dyn Evaluator) -> Result<TrialCache, LabError> {
+    pub fn open(
+        store: &mut Store,
+        variable: &str,
+        unknown: &[f64],
+        evaluator: &dyn Evaluator,
+    ) -> Result<TrialCache, LabError> {
         let path = store.path().to_owned();
         let fail = |source| LabError::Store(StoreError::Sqlite { path: path.clone(), source });
-        let extra = if evaluator.by_operator() { Context::from([(OPERATOR.to_owned(), 1.0)]) } else { Context::new() };
-        let mut cache = TrialCache { variable: variable.to_owned(), extra, ids: HashMap::new(), trials: HashMap::new() };
+        let extra = if evaluator.by_operator() {
+            Context::from([(OPERATOR.to_owned(), 1.0)])
+        } else {
+            Context::new()
+        };
+        let mut cache = TrialCache {
+            variable: variable.to_owned(),
+            extra,
+            ids: HashMap::new(),
+            trials: HashMap::new(),
+        };
         let contexts: Vec<Context> = unknown.iter().map(|&v| cache.context(v)).collect();
         let tx = store.transaction()?;
         tx.execute_batch(&create_sql()).map_err(fail)?;
-        tx.execute("INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.adaptation', ?1)", [SCHEMA_VERSION])
-            .map_err(fail)?;
+        tx.execute(
+            "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.adaptation', ?1)",
+            [SCHEMA_VERSION],
+        )
+        .map_err(fail)?;
         let ids = TRIALS.ensure_contexts(&tx, &contexts).map_err(fail)?;
         tx.commit().map_err(fail)?;
         cache.ids = unknown.iter().map(|v| v.to_bits()).zip(ids).collect();
@@ -169,7 +188,9 @@ impl TrialCache {
         let mut pending: Vec<Pending> = Vec::new();
         for &(solution, unknown) in pairs {
             let key = (solution as i64, self.id(unknown));
-            if self.trials.contains_key(&key) || pending.iter().any(|p| (p.solution_id, p.test_context_id) == key) {
+            if self.trials.contains_key(&key)
+                || pending.iter().any(|p| (p.solution_id, p.test_context_id) == key)
+            {
                 continue;
             }
             pending.push(Pending {

@@ -6,8 +6,8 @@
 use std::time::{Duration, Instant};
 
 use analysis::{
-    IdSolution, IdentificationOptions, IdentifiedContext, Normalization, Selection, identify_context,
-    select_at_context, select_id_solution, select_solution,
+    IdSolution, IdentificationOptions, IdentifiedContext, Normalization, Selection,
+    identify_context, select_at_context, select_id_solution, select_solution,
 };
 
 use super::evaluation::{Decisions, settings_key};
@@ -54,7 +54,8 @@ pub fn adapt(
     let data = &dataset.data;
     let mut cache = TrialCache::open(store, &dataset.variable, &[unknown], evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
-    let stopped = || LabError::Failed("the adaptation was stopped before its trials ran".to_owned());
+    let stopped =
+        || LabError::Failed("the adaptation was stopped before its trials ran".to_owned());
 
     let start = Instant::now();
     let norm = Normalization::of(data);
@@ -64,11 +65,16 @@ pub fn adapt(
     if !cache.run(store, &params, &[(id_solution.solution, unknown)], evaluator, observer)? {
         return Err(stopped());
     }
-    let id_trial = cache.get(id_solution.solution, unknown).expect("the identification trial is stored").clone();
+    let id_trial = cache
+        .get(id_solution.solution, unknown)
+        .expect("the identification trial is stored")
+        .clone();
 
     let start = Instant::now();
-    let identified = identify_context(data, &norm, &id_solution, &observation(&id_trial)).map_err(analysis_error)?;
-    let selection = select_at_context(data, identified.context, &requirements.requirements).map_err(analysis_error)?;
+    let identified = identify_context(data, &norm, &id_solution, &observation(&id_trial))
+        .map_err(analysis_error)?;
+    let selection = select_at_context(data, identified.context, &requirements.requirements)
+        .map_err(analysis_error)?;
     let naive_selection = if naive {
         let all: Vec<usize> = (0..data.rows().len()).collect();
         Some(select_solution(data, &all, &requirements.requirements).map_err(analysis_error)?)
@@ -82,7 +88,8 @@ pub fn adapt(
     if !cache.run(store, &params, &finals, evaluator, observer)? {
         return Err(stopped());
     }
-    let final_trial = cache.get(selection.solution, unknown).expect("the final trial is stored").clone();
+    let final_trial =
+        cache.get(selection.solution, unknown).expect("the final trial is stored").clone();
     let naive = naive_selection.map(|s| {
         let trial = cache.get(s.solution, unknown).expect("the naive trial is stored").clone();
         (s, trial)
@@ -92,7 +99,14 @@ pub fn adapt(
     let mut decisions = Decisions::default();
     let context_id = cache.id(unknown);
     decisions.identification("full", context_id, &id_solution, &identified, None);
-    decisions.choice("full", context_id, &requirements.name, "id", Some(identified.context.value()), selection.solution);
+    decisions.choice(
+        "full",
+        context_id,
+        &requirements.name,
+        "id",
+        Some(identified.context.value()),
+        selection.solution,
+    );
     if let Some((s, _)) = &naive {
         decisions.choice("full", context_id, &requirements.name, "naive", None, s.solution);
     }
@@ -105,5 +119,14 @@ pub fn adapt(
             rusqlite::params![settings_key(options), context_id, requirements.name, naive.is_some()],
         )
         .map_err(crate::error::sql(store))?;
-    Ok(Online { unknown, id_solution, id_trial, identified, selection, final_trial, naive, decision })
+    Ok(Online {
+        unknown,
+        id_solution,
+        id_trial,
+        identified,
+        selection,
+        final_trial,
+        naive,
+        decision,
+    })
 }

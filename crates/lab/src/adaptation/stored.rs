@@ -114,7 +114,8 @@ pub fn read(store: &Store) -> Result<Option<StoredAdaptation>, LabError> {
     if !table_exists(conn, "adaptation_results").map_err(sql(store))? {
         return Ok(None);
     }
-    let unknown: HashMap<i64, Context> = TRIALS.contexts(conn).map_err(sql(store))?.into_iter().collect();
+    let unknown: HashMap<i64, Context> =
+        TRIALS.contexts(conn).map_err(sql(store))?.into_iter().collect();
     // D_s's variable (an operator's contexts also set `operator`).
     let variable = unknown.values().find_map(|c| c.keys().find(|k| *k != super::OPERATOR).cloned());
     let Some(variable) = variable else { return Ok(None) };
@@ -152,8 +153,12 @@ impl Reader<'_> {
 
     fn value(&self, test_context_id: i64) -> Result<f64, LabError> {
         let value = self.unknown.get(&test_context_id).and_then(|c| c.get(&self.variable).copied());
-        value
-            .ok_or_else(|| self.corrupt(format!("adaptation context {test_context_id} has no {} value", self.variable)))
+        value.ok_or_else(|| {
+            self.corrupt(format!(
+                "adaptation context {test_context_id} has no {} value",
+                self.variable
+            ))
+        })
     }
 
     fn trial(&self, solution: i64, test_context_id: i64) -> Result<&StoredTrial, LabError> {
@@ -163,13 +168,18 @@ impl Reader<'_> {
     }
 
     fn choice(&self, d: &Decision) -> Result<Choice, LabError> {
-        Ok(Choice { solution_id: d.solution_id, trial: self.trial(d.solution_id, d.test_context_id)?.clone() })
+        Ok(Choice {
+            solution_id: d.solution_id,
+            trial: self.trial(d.solution_id, d.test_context_id)?.clone(),
+        })
     }
 
     /// Whether `d` is one of adapt-eval's decisions: its requirements there
     /// have a random choice.
     fn evaluated(&self, d: &Decision) -> bool {
-        self.decisions.iter().any(|r| r.approach == "random" && r.beside(d) && r.requirements == d.requirements)
+        self.decisions
+            .iter()
+            .any(|r| r.approach == "random" && r.beside(d) && r.requirements == d.requirements)
     }
 
     fn online(&self, marks: &[OnlineRow]) -> Result<Vec<OnlineAdaptation>, LabError> {
@@ -177,8 +187,19 @@ impl Reader<'_> {
         for mark in marks {
             let decision = |approach: &str| {
                 self.decisions.iter().find(|d| {
-                    (d.approach.as_str(), d.dataset.as_str(), &d.settings, d.test_context_id, &d.requirements)
-                        == (approach, "full", &mark.settings, mark.test_context_id, &mark.requirements)
+                    (
+                        d.approach.as_str(),
+                        d.dataset.as_str(),
+                        &d.settings,
+                        d.test_context_id,
+                        &d.requirements,
+                    ) == (
+                        approach,
+                        "full",
+                        &mark.settings,
+                        mark.test_context_id,
+                        &mark.requirements,
+                    )
                 })
             };
             let missing = |approach: &str| {
@@ -188,34 +209,51 @@ impl Reader<'_> {
                 ))
             };
             let id = decision("id").ok_or_else(|| missing("id"))?;
-            let naive = if mark.naive { Some(decision("naive").ok_or_else(|| missing("naive"))?) } else { None };
+            let naive = if mark.naive {
+                Some(decision("naive").ok_or_else(|| missing("naive"))?)
+            } else {
+                None
+            };
             online.push(OnlineAdaptation {
                 unknown: self.value(mark.test_context_id)?,
                 requirements: mark.requirements.clone(),
-                identified: id.theta.ok_or_else(|| self.corrupt("an ID decision has no identified context".into()))?,
+                identified: id.theta.ok_or_else(|| {
+                    self.corrupt("an ID decision has no identified context".into())
+                })?,
                 chosen: self.choice(id)?,
                 naive: naive.map(|n| self.choice(n)).transpose()?,
-                by_operator: self.unknown.get(&mark.test_context_id).is_some_and(|c| c.contains_key(super::OPERATOR)),
+                by_operator: self
+                    .unknown
+                    .get(&mark.test_context_id)
+                    .is_some_and(|c| c.contains_key(super::OPERATOR)),
             });
         }
-        online.sort_by(|a, b| a.unknown.total_cmp(&b.unknown).then_with(|| a.requirements.cmp(&b.requirements)));
+        online.sort_by(|a, b| {
+            a.unknown.total_cmp(&b.unknown).then_with(|| a.requirements.cmp(&b.requirements))
+        });
         Ok(online)
     }
 
-    fn evaluation(&self, identifications: &[IdentificationRow]) -> Result<Option<StoredEvaluation>, LabError> {
+    fn evaluation(
+        &self,
+        identifications: &[IdentificationRow],
+    ) -> Result<Option<StoredEvaluation>, LabError> {
         // Evaluated unknown contexts per settings; the most wins (ties: the first by name).
         let random = |i: &IdentificationRow| {
             self.decisions.iter().find(|d| {
                 d.approach == "random"
-                    && (&d.settings, &d.dataset, d.test_context_id) == (&i.settings, &i.dataset, i.test_context_id)
+                    && (&d.settings, &d.dataset, d.test_context_id)
+                        == (&i.settings, &i.dataset, i.test_context_id)
             })
         };
         let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
         for i in identifications.iter().filter(|i| random(i).is_some()) {
             *counts.entry(&i.settings).or_default() += 1;
         }
-        let Some(settings) =
-            counts.iter().max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0))).map(|(s, _)| s.to_string())
+        let Some(settings) = counts
+            .iter()
+            .max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0)))
+            .map(|(s, _)| s.to_string())
         else {
             return Ok(None);
         };
@@ -236,8 +274,12 @@ impl Reader<'_> {
         let order = approaches(true);
         let mut results = Vec::new();
         for dataset in datasets {
-            let mut result = DatasetResults { dataset, identifications: Vec::new(), runs: Vec::new() };
-            for i in identifications.iter().filter(|i| i.settings == settings && i.dataset == result.dataset) {
+            let mut result =
+                DatasetResults { dataset, identifications: Vec::new(), runs: Vec::new() };
+            for i in identifications
+                .iter()
+                .filter(|i| i.settings == settings && i.dataset == result.dataset)
+            {
                 let Some(random) = random(i) else { continue };
                 let unknown = self.value(i.test_context_id)?;
                 result.identifications.push(Identification {
@@ -248,25 +290,29 @@ impl Reader<'_> {
                     distance: i.distance,
                     // The random choice's θ is the draw (`adapt` rewriting
                     // the identification row at this context drops it there).
-                    random_theta: random
-                        .theta
-                        .ok_or_else(|| self.corrupt("a random decision has no drawn context".into()))?,
+                    random_theta: random.theta.ok_or_else(|| {
+                        self.corrupt("a random decision has no drawn context".into())
+                    })?,
                 });
                 for d in rows.iter().filter(|d| d.beside(random)) {
-                    let approach = order
-                        .iter()
-                        .find(|a| **a == d.approach)
-                        .ok_or_else(|| self.corrupt(format!("unknown adaptation approach {:?}", d.approach)))?;
+                    let approach = order.iter().find(|a| **a == d.approach).ok_or_else(|| {
+                        self.corrupt(format!("unknown adaptation approach {:?}", d.approach))
+                    })?;
                     let trial = self.trial(d.solution_id, d.test_context_id)?;
                     result.runs.push(Run {
                         unknown,
-                        requirements: requirements.iter().position(|r| *r == d.requirements).expect("listed above"),
+                        requirements: requirements
+                            .iter()
+                            .position(|r| *r == d.requirements)
+                            .expect("listed above"),
                         approach,
                         theta: d.theta,
                         solution: d.solution_id as usize,
                         success: trial.success,
                         v_mean: trial.penalized.get("v_mean").copied().flatten(),
-                        torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
+                        torque: torque
+                            .as_ref()
+                            .and_then(|f| trial.penalized.get(f).copied().flatten()),
                     });
                 }
             }
@@ -283,19 +329,29 @@ impl Reader<'_> {
                     .split(',')
                     .map(|v| v.parse().ok())
                     .collect::<Option<Vec<f64>>>()
-                    .ok_or_else(|| self.corrupt(format!("unreadable adaptation dataset {:?}", result.dataset)))?,
+                    .ok_or_else(|| {
+                        self.corrupt(format!("unreadable adaptation dataset {:?}", result.dataset))
+                    })?,
                 None => self.sampled()?,
             };
             results.push((sampled, result));
         }
-        let other_settings = counts.keys().filter(|s| **s != settings).map(|s| s.to_string()).collect();
-        Ok(Some(StoredEvaluation { settings, other_settings, requirements, torque, datasets: results }))
+        let other_settings =
+            counts.keys().filter(|s| **s != settings).map(|s| s.to_string()).collect();
+        Ok(Some(StoredEvaluation {
+            settings,
+            other_settings,
+            requirements,
+            torque,
+            datasets: results,
+        }))
     }
 
     /// Θ_s: the contexts of D_s, ascending.
     fn sampled(&self) -> Result<Vec<f64>, LabError> {
         let contexts = tables::TRIALS.contexts(self.store.connection()).map_err(sql(self.store))?;
-        let mut values: Vec<f64> = contexts.into_iter().filter_map(|(_, c)| c.get(&self.variable).copied()).collect();
+        let mut values: Vec<f64> =
+            contexts.into_iter().filter_map(|(_, c)| c.get(&self.variable).copied()).collect();
         values.sort_by(f64::total_cmp);
         Ok(values)
     }
@@ -330,7 +386,12 @@ fn online_rows(conn: &Connection) -> rusqlite::Result<Vec<OnlineRow>> {
     }
     conn.prepare("SELECT settings, test_context_id, requirements, naive FROM adaptation_online")?
         .query_map([], |r| {
-            Ok(OnlineRow { settings: r.get(0)?, test_context_id: r.get(1)?, requirements: r.get(2)?, naive: r.get(3)? })
+            Ok(OnlineRow {
+                settings: r.get(0)?,
+                test_context_id: r.get(1)?,
+                requirements: r.get(2)?,
+                naive: r.get(3)?,
+            })
         })?
         .collect()
 }

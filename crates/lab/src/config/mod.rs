@@ -162,7 +162,12 @@ pub struct ConfigError {
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let count = self.problems.len();
-        write!(f, "{}: {count} error{} in the experiment config", self.file.display(), if count == 1 { "" } else { "s" })?;
+        write!(
+            f,
+            "{}: {count} error{} in the experiment config",
+            self.file.display(),
+            if count == 1 { "" } else { "s" }
+        )?;
         for problem in &self.problems {
             if problem.field.is_empty() {
                 write!(f, "\n  - {}", problem.message)?;
@@ -178,19 +183,27 @@ impl fmt::Display for ConfigError {
 pub fn load(path: &Path, vocabulary: &Vocabulary) -> Result<Experiment, ConfigError> {
     let text = std::fs::read_to_string(path).map_err(|error| ConfigError {
         file: path.to_owned(),
-        problems: vec![Problem { field: String::new(), message: format!("cannot read the file: {error}") }],
+        problems: vec![Problem {
+            field: String::new(),
+            message: format!("cannot read the file: {error}"),
+        }],
     })?;
     parse(path, text, vocabulary)
 }
 
 /// Validates config `text`; `path` names it in messages and anchors the
 /// relative paths it contains.
-pub fn parse(path: &Path, text: String, vocabulary: &Vocabulary) -> Result<Experiment, ConfigError> {
+pub fn parse(
+    path: &Path,
+    text: String,
+    vocabulary: &Vocabulary,
+) -> Result<Experiment, ConfigError> {
     let raw: raw::RawConfig = toml::from_str(&text).map_err(|error| ConfigError {
         file: path.to_owned(),
         problems: vec![Problem { field: String::new(), message: shape_message(&text, &error) }],
     })?;
-    validate::validate(raw, path, text, vocabulary).map_err(|problems| ConfigError { file: path.to_owned(), problems })
+    validate::validate(raw, path, text, vocabulary)
+        .map_err(|problems| ConfigError { file: path.to_owned(), problems })
 }
 
 /// toml's message, flattened to one line and prefixed with the line number.
@@ -198,7 +211,11 @@ fn shape_message(text: &str, error: &toml::de::Error) -> String {
     let message = error.message().trim().replace('\n', " ");
     match error.span() {
         Some(span) => {
-            let line = text.as_bytes()[..span.start.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
+            let line = text.as_bytes()[..span.start.min(text.len())]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count()
+                + 1;
             format!("line {line}: {message}")
         }
         None => message,

@@ -44,8 +44,12 @@ pub(super) fn validate(
     let vocabulary = declared.as_ref().map_or(vocabulary, |d| &d.vocabulary);
     let catalog = declared.as_ref().map_or(features::catalog(), |d| d.catalog);
     let robot = match (&declared, raw.robot.as_deref()) {
-        (Some(declared), _) => declared.backend.clone().map(|backend| RobotChoice::External(Box::new(backend))),
-        (None, Some(name)) => robot(name, raw.joint_map.as_deref(), folder, vocabulary, &mut problems),
+        (Some(declared), _) => {
+            declared.backend.clone().map(|backend| RobotChoice::External(Box::new(backend)))
+        }
+        (None, Some(name)) => {
+            robot(name, raw.joint_map.as_deref(), folder, vocabulary, &mut problems)
+        }
         (None, None) => {
             problems.add(
                 "robot",
@@ -57,15 +61,26 @@ pub(super) fn validate(
             None
         }
     };
-    let controller_name = declared.as_ref().map(|d| d.controller.as_str()).or(raw.controller.as_deref());
+    let controller_name =
+        declared.as_ref().map(|d| d.controller.as_str()).or(raw.controller.as_deref());
     let controller = controller_name.and_then(|name| vocabulary.controller(name));
     match controller_name {
-        None => problems.add("controller", format!("required; allowed: {}", list(vocabulary.controller_names()))),
-        Some(name) if controller.is_none() => problems
-            .add("controller", format!("unknown controller `{name}`; allowed: {}", list(vocabulary.controller_names()))),
+        None => problems.add(
+            "controller",
+            format!("required; allowed: {}", list(vocabulary.controller_names())),
+        ),
+        Some(name) if controller.is_none() => problems.add(
+            "controller",
+            format!(
+                "unknown controller `{name}`; allowed: {}",
+                list(vocabulary.controller_names())
+            ),
+        ),
         Some(_) => {}
     }
-    let space = controller.and_then(|kind| params(kind, &raw.params, raw.base_params.as_deref(), folder, &mut problems));
+    let space = controller.and_then(|kind| {
+        params(kind, &raw.params, raw.base_params.as_deref(), folder, &mut problems)
+    });
     let objectives = objectives(&raw.objectives, catalog, &mut problems);
     let contexts = contexts(&raw.context, vocabulary, &mut problems);
     let trial = trial(&raw.trial, &mut problems);
@@ -103,7 +118,10 @@ fn robot(
 ) -> Option<RobotChoice> {
     if vocabulary.robots.contains(&name) {
         if joint_map.is_some() {
-            problems.add("joint_map", format!("only for robot files; built-in robot `{name}` has its own"));
+            problems.add(
+                "joint_map",
+                format!("only for robot files; built-in robot `{name}` has its own"),
+            );
             return None;
         }
         return Some(RobotChoice::Builtin(name.to_owned()));
@@ -127,9 +145,16 @@ fn robot(
     }
     let joint_map = joint_map.map(|map| folder.join(map));
     match (&joint_map, extension) {
-        (None, "xml") => problems.add("joint_map", "required for an MJCF robot: the file mapping controller roles to its joints"),
-        (Some(_), "toml") => problems.add("joint_map", format!("`{name}` is itself a joint map; remove joint_map")),
-        (Some(map), _) if !map.is_file() => problems.add("joint_map", format!("file {} does not exist", map.display())),
+        (None, "xml") => problems.add(
+            "joint_map",
+            "required for an MJCF robot: the file mapping controller roles to its joints",
+        ),
+        (Some(_), "toml") => {
+            problems.add("joint_map", format!("`{name}` is itself a joint map; remove joint_map"))
+        }
+        (Some(map), _) if !map.is_file() => {
+            problems.add("joint_map", format!("file {} does not exist", map.display()))
+        }
         _ => {}
     }
     // Absolute paths: resuming from another working directory is the same experiment.
@@ -158,7 +183,10 @@ fn params(
         None => specs.iter().map(|spec| spec.id).collect(),
         Some(ids) => {
             if ids.is_empty() {
-                problems.add("params.tune", "is empty; name at least one parameter (or leave `tune` out to tune all)");
+                problems.add(
+                    "params.tune",
+                    "is empty; name at least one parameter (or leave `tune` out to tune all)",
+                );
             }
             let mut tuned: Vec<&str> = Vec::new();
             for id in ids {
@@ -181,7 +209,10 @@ fn params(
             continue;
         };
         if !tuned_ids.contains(&id.as_str()) {
-            problems.add(field, format!("`{id}` is not tuned; add it to params.tune or remove its range"));
+            problems.add(
+                field,
+                format!("`{id}` is not tuned; add it to params.tune or remove its range"),
+            );
             continue;
         }
         let spec = &specs[index];
@@ -192,7 +223,10 @@ fn params(
         } else if min < spec.min || max > spec.max {
             problems.add(
                 field,
-                format!("[{min:?}, {max:?}] is outside the controller's range [{:?}, {:?}]{unit}", spec.min, spec.max),
+                format!(
+                    "[{min:?}, {max:?}] is outside the controller's range [{:?}, {:?}]{unit}",
+                    spec.min, spec.max
+                ),
             );
         }
     }
@@ -207,7 +241,8 @@ fn params(
         })
         .collect();
 
-    let untuned: Vec<&str> = specs.iter().map(|s| s.id).filter(|id| !tuned_ids.contains(id)).collect();
+    let untuned: Vec<&str> =
+        specs.iter().map(|s| s.id).filter(|id| !tuned_ids.contains(id)).collect();
     let base = match base_params {
         Some(file) => base_values(kind, &folder.join(file), problems),
         None if untuned.is_empty() => Some(vec![None; specs.len()]),
@@ -224,11 +259,19 @@ fn params(
             None
         }
     };
-    (problems.0.len() == before).then(|| ParameterSpace { specs, tuned, base: base.expect("no base problem") })
+    (problems.0.len() == before).then(|| ParameterSpace {
+        specs,
+        tuned,
+        base: base.expect("no base problem"),
+    })
 }
 
 /// The full value vector of a base parameter file, checked against the table.
-fn base_values(kind: &dyn ControllerKind, file: &Path, problems: &mut Problems) -> Option<Vec<Option<f64>>> {
+fn base_values(
+    kind: &dyn ControllerKind,
+    file: &Path,
+    problems: &mut Problems,
+) -> Option<Vec<Option<f64>>> {
     let shown = file.display();
     let text = match std::fs::read_to_string(file) {
         Ok(text) => text,
@@ -241,7 +284,10 @@ fn base_values(kind: &dyn ControllerKind, file: &Path, problems: &mut Problems) 
         if controller != kind.name() {
             problems.add(
                 "base_params",
-                format!("{shown} is for controller `{controller}`, but the config's controller is `{}`", kind.name()),
+                format!(
+                    "{shown} is for controller `{controller}`, but the config's controller is `{}`",
+                    kind.name()
+                ),
             );
             return Ok(None);
         }
@@ -256,16 +302,28 @@ fn base_values(kind: &dyn ControllerKind, file: &Path, problems: &mut Problems) 
     }
 }
 
-fn objectives(names: &[String], catalog: &'static [FeatureInfo], problems: &mut Problems) -> Vec<Objective> {
+fn objectives(
+    names: &[String],
+    catalog: &'static [FeatureInfo],
+    problems: &mut Problems,
+) -> Vec<Objective> {
     if names.is_empty() {
-        problems.add("objectives", format!("is empty; name at least one feature of: {}", feature_names(catalog)));
+        problems.add(
+            "objectives",
+            format!("is empty; name at least one feature of: {}", feature_names(catalog)),
+        );
     }
     let mut seen = BTreeSet::new();
     let mut objectives = Vec::new();
     for name in names {
         match catalog.iter().find(|f| f.name == name).map(Objective::from_info) {
-            None => problems.add("objectives", format!("unknown feature `{name}`; allowed: {}", feature_names(catalog))),
-            Some(_) if !seen.insert(name.as_str()) => problems.add("objectives", format!("feature `{name}` is listed twice")),
+            None => problems.add(
+                "objectives",
+                format!("unknown feature `{name}`; allowed: {}", feature_names(catalog)),
+            ),
+            Some(_) if !seen.insert(name.as_str()) => {
+                problems.add("objectives", format!("feature `{name}` is listed twice"))
+            }
             Some(objective) => objectives.push(objective),
         }
     }
@@ -276,7 +334,11 @@ fn feature_names(catalog: &[FeatureInfo]) -> String {
     list(catalog.iter().map(|f| f.name))
 }
 
-fn contexts(raw: &RawContext, vocabulary: &Vocabulary, problems: &mut Problems) -> Option<Contexts> {
+fn contexts(
+    raw: &RawContext,
+    vocabulary: &Vocabulary,
+    problems: &mut Problems,
+) -> Option<Contexts> {
     let before = problems.0.len();
     let allowed = list(vocabulary.contexts.iter().map(|v| v.name));
     let check_name = |field: &str, name: &str, problems: &mut Problems| {
@@ -299,7 +361,8 @@ fn contexts(raw: &RawContext, vocabulary: &Vocabulary, problems: &mut Problems) 
             if points.is_empty() {
                 problems.add("context.points", "is empty; give at least one point");
             }
-            let first: BTreeSet<&String> = points.first().map(|p| p.keys().collect()).unwrap_or_default();
+            let first: BTreeSet<&String> =
+                points.first().map(|p| p.keys().collect()).unwrap_or_default();
             for name in &first {
                 check_name("context.points", name, problems);
             }
@@ -315,7 +378,10 @@ fn contexts(raw: &RawContext, vocabulary: &Vocabulary, problems: &mut Problems) 
                     );
                 }
                 for (name, value) in point.iter().filter(|(_, v)| !v.is_finite()) {
-                    problems.add(format!("context.points[{index}].{name}"), format!("{value:?} is not a finite number"));
+                    problems.add(
+                        format!("context.points[{index}].{name}"),
+                        format!("{value:?} is not a finite number"),
+                    );
                 }
             }
             points.iter().map(|point| point.clone().into_iter().collect()).collect()
@@ -335,7 +401,10 @@ fn contexts(raw: &RawContext, vocabulary: &Vocabulary, problems: &mut Problems) 
             if value.is_finite() && !(variable.min..=variable.max).contains(&value) {
                 problems.add(
                     "context",
-                    format!("{name} = {value} is outside its range [{}, {}] {}", variable.min, variable.max, variable.unit),
+                    format!(
+                        "{name} = {value} is outside its range [{}, {}] {}",
+                        variable.min, variable.max, variable.unit
+                    ),
                 );
             }
         }
@@ -350,25 +419,42 @@ fn contexts(raw: &RawContext, vocabulary: &Vocabulary, problems: &mut Problems) 
 fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSpec> {
     let before = problems.0.len();
     if !(raw.duration.is_finite() && raw.duration > 0.0) {
-        problems.add("trial.duration", format!("{:?} must be a positive number of seconds", raw.duration));
-    }
-    let control_period = raw.control_period.unwrap_or_else(|| sim::TrialSettings::default().control_period);
-    if !(control_period.is_finite() && control_period > 0.0 && control_period <= raw.duration.max(0.0)) {
         problems.add(
-            "trial.control_period",
-            format!("{control_period:?} must be a positive number of seconds, at most trial.duration"),
+            "trial.duration",
+            format!("{:?} must be a positive number of seconds", raw.duration),
         );
     }
-    (problems.0.len() == before).then_some(TrialSpec { duration: raw.duration, control_period, penalty: raw.penalty })
+    let control_period =
+        raw.control_period.unwrap_or_else(|| sim::TrialSettings::default().control_period);
+    if !(control_period.is_finite()
+        && control_period > 0.0
+        && control_period <= raw.duration.max(0.0))
+    {
+        problems.add(
+            "trial.control_period",
+            format!(
+                "{control_period:?} must be a positive number of seconds, at most trial.duration"
+            ),
+        );
+    }
+    (problems.0.len() == before).then_some(TrialSpec {
+        duration: raw.duration,
+        control_period,
+        penalty: raw.penalty,
+    })
 }
 
 fn nsga2(raw: &RawNsga2, problems: &mut Problems) -> Option<moo::Settings> {
     let before = problems.0.len();
     if raw.population < MIN_POPULATION {
-        problems.add("nsga2.population", format!("{} must be at least {MIN_POPULATION}", raw.population));
+        problems.add(
+            "nsga2.population",
+            format!("{} must be at least {MIN_POPULATION}", raw.population),
+        );
     }
     if raw.generations == 0 {
-        problems.add("nsga2.generations", "must be at least 1 (the initial population counts as one)");
+        problems
+            .add("nsga2.generations", "must be at least 1 (the initial population counts as one)");
     }
     let mut settings = match raw.preset {
         Preset::Thesis => moo::Settings::thesis(),
@@ -391,7 +477,8 @@ fn nsga2(raw: &RawNsga2, problems: &mut Problems) -> Option<moo::Settings> {
     // mutation rate may exceed 1); ask it, one field at a time.
     while let Err(error) = settings.validate() {
         let field = match &error {
-            moo::SettingsError::Probability { field, .. } | moo::SettingsError::NonNegative { field, .. } => *field,
+            moo::SettingsError::Probability { field, .. }
+            | moo::SettingsError::NonNegative { field, .. } => *field,
             moo::SettingsError::Population(_) => "population",
         };
         problems.add(format!("nsga2.{field}"), error.to_string());
@@ -416,7 +503,10 @@ fn front(raw: &RawFront, catalog: &[FeatureInfo], problems: &mut Problems) -> Fr
     for (name, value) in &raw.min {
         let field = format!("front.min.{name}");
         if !catalog.iter().any(|f| f.name == name) {
-            problems.add(field, format!("unknown feature `{name}`; allowed: {}", feature_names(catalog)));
+            problems.add(
+                field,
+                format!("unknown feature `{name}`; allowed: {}", feature_names(catalog)),
+            );
         } else if !value.is_finite() {
             problems.add(field, format!("{value:?} is not a finite number"));
         }

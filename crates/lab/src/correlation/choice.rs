@@ -39,22 +39,23 @@ impl Weights {
     pub fn parse(text: &str) -> Result<Weights, String> {
         let mut weights = Weights::default();
         for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-            let (name, value) = part
-                .split_once('=')
-                .ok_or_else(|| format!("--weights {text}: expected NAME=WEIGHT, e.g. --weights cv=0.5,others=1"))?;
-            let value: f64 = value
-                .trim()
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| format!("--weights {text}: `{}` must be a number ≥ 0", value.trim()))?;
+            let (name, value) = part.split_once('=').ok_or_else(|| {
+                format!("--weights {text}: expected NAME=WEIGHT, e.g. --weights cv=0.5,others=1")
+            })?;
+            let value: f64 =
+                value.trim().parse().ok().filter(|v: &f64| v.is_finite() && *v >= 0.0).ok_or_else(
+                    || format!("--weights {text}: `{}` must be a number ≥ 0", value.trim()),
+                )?;
             match name.trim() {
                 "cv" => weights.cv = value,
                 "objectives" => weights.objectives = value,
                 "success" => weights.success = value,
                 "others" => weights.others = value,
                 other => {
-                    return Err(format!("--weights {text}: unknown column `{other}`; allowed: {}", Weights::NAMES.join(", ")));
+                    return Err(format!(
+                        "--weights {text}: unknown column `{other}`; allowed: {}",
+                        Weights::NAMES.join(", ")
+                    ));
                 }
             }
         }
@@ -97,16 +98,25 @@ pub struct Choice {
 pub fn choose(table: &Correlations, weights: &Weights, rule: Rule, redundancy: f64) -> Vec<Choice> {
     let n = table.params.len();
     let max_cv = table.stats.iter().filter_map(|s| s.cv).fold(0.0, f64::max);
-    let cv: Vec<Option<f64>> = table.stats.iter().map(|s| s.cv.filter(|_| max_cv > 0.0).map(|c| c / max_cv)).collect();
-    let objectives: Vec<Option<f64>> = table.stats.iter().map(|s| s.mean_abs_r_objectives).collect();
+    let cv: Vec<Option<f64>> =
+        table.stats.iter().map(|s| s.cv.filter(|_| max_cv > 0.0).map(|c| c / max_cv)).collect();
+    let objectives: Vec<Option<f64>> =
+        table.stats.iter().map(|s| s.mean_abs_r_objectives).collect();
     let success: Vec<Option<f64>> = table.stats.iter().map(|s| s.r_success.map(f64::abs)).collect();
     let others: Vec<Option<f64>> = table.stats.iter().map(|s| s.mean_abs_r_params).collect();
     let columns = [center(&cv), center(&objectives), center(&success), center(&others)];
     let signed = [weights.cv, weights.objectives, weights.success, -weights.others];
     let mut choices: Vec<Choice> = (0..n)
         .map(|p| {
-            let terms: [f64; 4] = std::array::from_fn(|c| signed[c] * columns[c][p].unwrap_or(0.0) + 0.0);
-            Choice { param: p, score: terms.iter().sum(), terms, kept: false, reason: String::new() }
+            let terms: [f64; 4] =
+                std::array::from_fn(|c| signed[c] * columns[c][p].unwrap_or(0.0) + 0.0);
+            Choice {
+                param: p,
+                score: terms.iter().sum(),
+                terms,
+                kept: false,
+                reason: String::new(),
+            }
         })
         .collect();
     choices.sort_by(|a, b| b.score.total_cmp(&a.score).then(a.param.cmp(&b.param)));
@@ -142,8 +152,15 @@ mod tests {
 
     #[test]
     fn weights_parse_by_name_and_reject_the_rest() {
-        assert_eq!(Weights::parse("others=2, cv=0").unwrap(), Weights { cv: 0.0, others: 2.0, ..Weights::default() });
-        assert!(Weights::parse("speed=1").unwrap_err().contains("unknown column `speed`; allowed: cv, objectives"));
+        assert_eq!(
+            Weights::parse("others=2, cv=0").unwrap(),
+            Weights { cv: 0.0, others: 2.0, ..Weights::default() }
+        );
+        assert!(
+            Weights::parse("speed=1")
+                .unwrap_err()
+                .contains("unknown column `speed`; allowed: cv, objectives")
+        );
         assert!(Weights::parse("cv=-1").unwrap_err().contains("must be a number ≥ 0"));
         assert!(Weights::parse("cv").unwrap_err().contains("expected NAME=WEIGHT"));
     }

@@ -58,16 +58,25 @@ fn mean_abs(values: impl IntoIterator<Item = Option<f64>>) -> Option<f64> {
 pub fn correlate(data: &Dataset) -> Correlations {
     let n = data.params.len();
     let successful: Vec<&Trial> = data.trials.iter().filter(|t| t.success).collect();
-    let column = |trials: &[&Trial], p: usize| trials.iter().map(|t| t.params[p]).collect::<Vec<f64>>();
+    let column =
+        |trials: &[&Trial], p: usize| trials.iter().map(|t| t.params[p]).collect::<Vec<f64>>();
     let all: Vec<&Trial> = data.trials.iter().collect();
     let good: Vec<Vec<f64>> = (0..n).map(|p| column(&successful, p)).collect();
-    let r_params: Vec<Vec<Option<f64>>> =
-        (0..n).map(|i| (0..n).map(|j| if i == j { Some(1.0) } else { pearson(&good[i], &good[j]) }).collect()).collect();
+    let r_params: Vec<Vec<Option<f64>>> = (0..n)
+        .map(|i| {
+            (0..n).map(|j| if i == j { Some(1.0) } else { pearson(&good[i], &good[j]) }).collect()
+        })
+        .collect();
     let outcome: Vec<f64> = data.trials.iter().map(|t| if t.success { 1.0 } else { 0.0 }).collect();
     let stats = (0..n)
         .map(|p| {
             let r_objectives: Vec<Option<f64>> = (0..data.objectives.len())
-                .map(|o| pearson_defined(&good[p], &successful.iter().map(|t| t.objectives[o]).collect::<Vec<_>>()))
+                .map(|o| {
+                    pearson_defined(
+                        &good[p],
+                        &successful.iter().map(|t| t.objectives[o]).collect::<Vec<_>>(),
+                    )
+                })
                 .collect();
             ParamStats {
                 cv: cv(&good[p]),
@@ -93,13 +102,22 @@ impl Correlations {
     pub fn columns(&self) -> Vec<(String, Vec<Option<f64>>)> {
         let mut columns = vec![
             ("cv_percent".to_owned(), self.stats.iter().map(|s| s.cv).collect()),
-            ("mean_abs_r_params".to_owned(), self.stats.iter().map(|s| s.mean_abs_r_params).collect()),
+            (
+                "mean_abs_r_params".to_owned(),
+                self.stats.iter().map(|s| s.mean_abs_r_params).collect(),
+            ),
         ];
         for (o, name) in self.objectives.iter().enumerate() {
-            columns.push((format!("r_{name}"), self.stats.iter().map(|s| s.r_objectives[o]).collect()));
+            columns.push((
+                format!("r_{name}"),
+                self.stats.iter().map(|s| s.r_objectives[o]).collect(),
+            ));
         }
         columns.push(("r_success".to_owned(), self.stats.iter().map(|s| s.r_success).collect()));
-        columns.push(("mean_abs_r_objectives".to_owned(), self.stats.iter().map(|s| s.mean_abs_r_objectives).collect()));
+        columns.push((
+            "mean_abs_r_objectives".to_owned(),
+            self.stats.iter().map(|s| s.mean_abs_r_objectives).collect(),
+        ));
         columns
     }
 
@@ -117,7 +135,11 @@ impl Correlations {
             let mut table = Table::new(name, title, header);
             for (p, param) in self.params.iter().enumerate() {
                 let mut row = vec![Value::text(param.clone())];
-                row.extend(columns.iter().map(|(c, v)| Value::real(v[p], if c == "cv_percent" { 1 } else { 3 })));
+                row.extend(
+                    columns
+                        .iter()
+                        .map(|(c, v)| Value::real(v[p], if c == "cv_percent" { 1 } else { 3 })),
+                );
                 table.rows.push(row);
             }
             table
@@ -150,7 +172,11 @@ mod tests {
 
     #[test]
     fn success_uses_every_trial_and_features_the_successful_ones() {
-        let trial = |success, a: f64, b: f64, v: f64| Trial { success, params: vec![a, b], objectives: vec![Some(v)] };
+        let trial = |success, a: f64, b: f64, v: f64| Trial {
+            success,
+            params: vec![a, b],
+            objectives: vec![Some(v)],
+        };
         let data = Dataset {
             params: vec!["a".into(), "b".into()],
             objectives: vec!["v_mean".into()],
@@ -174,7 +200,17 @@ mod tests {
         assert_eq!(c.stats[0].r_success, Some(expected));
         assert_eq!(center(&[Some(1.0), Some(-3.0), None]), [Some(-1.0), Some(-5.0), None]);
         let [table, centered] = c.tables("every trial", "");
-        assert_eq!(table.header, ["parameter", "cv_percent", "mean_abs_r_params", "r_v_mean", "r_success", "mean_abs_r_objectives"]);
+        assert_eq!(
+            table.header,
+            [
+                "parameter",
+                "cv_percent",
+                "mean_abs_r_params",
+                "r_v_mean",
+                "r_success",
+                "mean_abs_r_objectives"
+            ]
+        );
         assert_eq!(centered.name, "correlation-centered");
     }
 }

@@ -47,7 +47,11 @@ pub struct Explored {
 impl Explored {
     /// The file-name suffix of the scope: "" or `-slope_2`.
     pub fn suffix(&self) -> String {
-        if self.context_id.is_some() { format!("-{}", file_safe(&self.scope)) } else { String::new() }
+        if self.context_id.is_some() {
+            format!("-{}", file_safe(&self.scope))
+        } else {
+            String::new()
+        }
     }
 }
 
@@ -82,15 +86,22 @@ pub fn explored(store: &Store, context: Option<&Context>) -> Result<Explored, La
         .prepare("SELECT trial_id, success FROM trials WHERE ?1 IS NULL OR context_id = ?1 ORDER BY trial_id")
         .and_then(|mut s| s.query_map([context_id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect())
         .map_err(sql(store))?;
-    let mut values = conn.prepare("SELECT param_index, value FROM trial_params WHERE trial_id = ?1").map_err(sql(store))?;
-    let mut measured =
-        conn.prepare("SELECT feature, measured FROM trial_features WHERE trial_id = ?1").map_err(sql(store))?;
+    let mut values = conn
+        .prepare("SELECT param_index, value FROM trial_params WHERE trial_id = ?1")
+        .map_err(sql(store))?;
+    let mut measured = conn
+        .prepare("SELECT feature, measured FROM trial_features WHERE trial_id = ?1")
+        .map_err(sql(store))?;
     let mut trials = Vec::with_capacity(rows.len());
     for &(trial_id, success) in &rows {
-        let by_index: std::collections::HashMap<i64, f64> =
-            values.query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?))).and_then(|m| m.collect()).map_err(sql(store))?;
-        let features: std::collections::HashMap<String, Option<f64>> =
-            measured.query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?))).and_then(|m| m.collect()).map_err(sql(store))?;
+        let by_index: std::collections::HashMap<i64, f64> = values
+            .query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?)))
+            .and_then(|m| m.collect())
+            .map_err(sql(store))?;
+        let features: std::collections::HashMap<String, Option<f64>> = measured
+            .query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?)))
+            .and_then(|m| m.collect())
+            .map_err(sql(store))?;
         trials.push(Trial {
             success,
             params: tuned.iter().map(|t| by_index.get(&t.1).copied().unwrap_or(f64::NAN)).collect(),
@@ -120,7 +131,12 @@ pub struct ChoiceSettings {
 
 impl Default for ChoiceSettings {
     fn default() -> Self {
-        ChoiceSettings { weights: Weights::default(), rule: Rule::default(), redundancy: choice::REDUNDANCY, bins: 10 }
+        ChoiceSettings {
+            weights: Weights::default(),
+            rule: Rule::default(),
+            redundancy: choice::REDUNDANCY,
+            bins: 10,
+        }
     }
 }
 
@@ -141,7 +157,8 @@ pub fn analyse(explored: &Explored, settings: &ChoiceSettings) -> Analysis {
         .map(|p| {
             choices.iter().any(|c| c.param == p && c.kept).then(|| {
                 let (min, max) = explored.ranges[p];
-                let trials: Vec<(f64, bool)> = explored.data.trials.iter().map(|t| (t.params[p], t.success)).collect();
+                let trials: Vec<(f64, bool)> =
+                    explored.data.trials.iter().map(|t| (t.params[p], t.success)).collect();
                 prune(min, max, settings.bins, &trials)
             })
         })
@@ -152,7 +169,8 @@ pub fn analyse(explored: &Explored, settings: &ChoiceSettings) -> Analysis {
 impl Analysis {
     /// Kept parameters (dataset indices), in dataset (genome) order.
     pub fn kept(&self) -> Vec<usize> {
-        let mut kept: Vec<usize> = self.choices.iter().filter(|c| c.kept).map(|c| c.param).collect();
+        let mut kept: Vec<usize> =
+            self.choices.iter().filter(|c| c.kept).map(|c| c.param).collect();
         kept.sort();
         kept
     }
@@ -161,7 +179,10 @@ impl Analysis {
     pub fn choice_table(&self, explored: &Explored) -> Table {
         let mut header = vec!["parameter".to_owned(), "score".to_owned()];
         header.extend(Weights::NAMES.iter().map(|n| format!("{n}_term")));
-        header.extend(["kept", "reason", "range_min", "range_max", "pruned_min", "pruned_max"].map(String::from));
+        header.extend(
+            ["kept", "reason", "range_min", "range_max", "pruned_min", "pruned_max"]
+                .map(String::from),
+        );
         let mut table = Table::new(
             format!("correlation-choice{}", explored.suffix()),
             "Automatic choice: score = Σ weight × centred column (others: a penalty), best first; pruned ranges of the kept",
@@ -171,7 +192,8 @@ impl Analysis {
             let p = choice.param;
             let (min, max) = explored.ranges[p];
             let pruned = self.pruned[p];
-            let mut row = vec![Value::text(explored.data.params[p].clone()), Value::Real(choice.score, 3)];
+            let mut row =
+                vec![Value::text(explored.data.params[p].clone()), Value::Real(choice.score, 3)];
             row.extend(choice.terms.iter().map(|&t| Value::Real(t, 3)));
             row.push(Value::text(if choice.kept { "yes" } else { "no" }));
             row.push(Value::text(choice.reason.clone()));
@@ -186,11 +208,16 @@ impl Analysis {
     /// Stores Table 5.13 of this scope (replacing an earlier one).
     pub fn save(&self, store: &mut Store, explored: &Explored) -> Result<(), LabError> {
         let path = store.path().to_owned();
-        let fail = |source| LabError::Store(crate::store::StoreError::Sqlite { path: path.clone(), source });
+        let fail = |source| {
+            LabError::Store(crate::store::StoreError::Sqlite { path: path.clone(), source })
+        };
         let tx = store.transaction()?;
         tx.execute_batch(CREATE).map_err(fail)?;
-        tx.execute("INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.correlation', ?1)", [SCHEMA_VERSION])
-            .map_err(fail)?;
+        tx.execute(
+            "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.correlation', ?1)",
+            [SCHEMA_VERSION],
+        )
+        .map_err(fail)?;
         let scope = &explored.scope;
         tx.execute("DELETE FROM correlation_objectives WHERE scope = ?1", [scope]).map_err(fail)?;
         tx.execute("DELETE FROM correlations WHERE scope = ?1", [scope]).map_err(fail)?;

@@ -47,7 +47,11 @@ pub fn write(
     }
     let folder = out.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !folder.is_dir() {
-        return Err(LabError::usage(format!("--out {}: folder {} does not exist", out.display(), folder.display())));
+        return Err(LabError::usage(format!(
+            "--out {}: folder {} does not exist",
+            out.display(),
+            folder.display()
+        )));
     }
     let setup = TrialSetup::from_store(store, vocabulary)?;
     let first = explored.data.objectives.first().and_then(|o| Objective::from_feature(o));
@@ -88,7 +92,11 @@ pub fn write(
                 best_trial.params[p]
             }
             None => parameter.base_value.ok_or_else(|| {
-                LabError::Failed(format!("{}: untuned parameter `{}` has no base value", store.path().display(), parameter.id))
+                LabError::Failed(format!(
+                    "{}: untuned parameter `{}` has no base value",
+                    store.path().display(),
+                    parameter.id
+                ))
             })?,
         };
         lines.push(format!("{} = {value:?}", parameter.id));
@@ -114,8 +122,12 @@ pub fn write(
         .connection()
         .query_row("SELECT config_text FROM run WHERE id = 1", [], |r| r.get(0))
         .map_err(sql(store))?;
-    let mut config: toml::Table = toml::from_str(&config_text)
-        .map_err(|e| LabError::Failed(format!("{}: the stored config does not parse: {e}", store.path().display())))?;
+    let mut config: toml::Table = toml::from_str(&config_text).map_err(|e| {
+        LabError::Failed(format!(
+            "{}: the stored config does not parse: {e}",
+            store.path().display()
+        ))
+    })?;
     match &setup.robot {
         RobotChoice::Builtin(name) => {
             config.insert("robot".into(), name.clone().into());
@@ -133,21 +145,27 @@ pub fn write(
     }
     config.insert("base_params".into(), params_name.clone().into());
     let mut params = toml::Table::new();
-    let tune: Vec<toml::Value> = kept.iter().map(|&p| explored.data.params[p].clone().into()).collect();
+    let tune: Vec<toml::Value> =
+        kept.iter().map(|&p| explored.data.params[p].clone().into()).collect();
     params.insert("tune".into(), tune.into());
     let mut ranges = toml::Table::new();
     for &p in &kept {
         let pruned = analysis.pruned[p].expect("kept parameters are pruned");
-        ranges.insert(explored.data.params[p].clone(), vec![toml::Value::from(pruned.min), pruned.max.into()].into());
+        ranges.insert(
+            explored.data.params[p].clone(),
+            vec![toml::Value::from(pruned.min), pruned.max.into()].into(),
+        );
     }
     params.insert("ranges".into(), ranges.into());
     config.insert("params".into(), params.into());
 
     let describe = |p: usize| {
-        let choice = analysis.choices.iter().find(|c| c.param == p).expect("every parameter has a choice");
+        let choice =
+            analysis.choices.iter().find(|c| c.param == p).expect("every parameter has a choice");
         format!("{} ({:.3})", explored.data.params[p], choice.score)
     };
-    let dropped: Vec<usize> = (0..explored.data.params.len()).filter(|p| !kept.contains(p)).collect();
+    let dropped: Vec<usize> =
+        (0..explored.data.params.len()).filter(|p| !kept.contains(p)).collect();
     let header = format!(
         "# Written by `gaitlab correlate` from {store} ({scope}): the next exploration,\n\
          # tuning the parameters the correlation analysis kept, over pruned ranges.\n\
@@ -157,18 +175,32 @@ pub fn write(
         store = store.path().display(),
         scope = explored.scope,
         kept = kept.iter().map(|&p| describe(p)).collect::<Vec<_>>().join(", "),
-        dropped = if dropped.is_empty() { "none".to_owned() } else { dropped.iter().map(|&p| describe(p)).collect::<Vec<_>>().join(", ") },
+        dropped = if dropped.is_empty() {
+            "none".to_owned()
+        } else {
+            dropped.iter().map(|&p| describe(p)).collect::<Vec<_>>().join(", ")
+        },
         out = out.display(),
     );
-    let body = toml::to_string(&config).map_err(|e| LabError::Failed(format!("writing the new config: {e}")))?;
+    let body = toml::to_string(&config)
+        .map_err(|e| LabError::Failed(format!("writing the new config: {e}")))?;
     let text = format!("{header}{body}");
 
-    let io = |path: &Path, e: std::io::Error| LabError::Failed(format!("writing {}: {e}", path.display()));
+    let io = |path: &Path, e: std::io::Error| {
+        LabError::Failed(format!("writing {}: {e}", path.display()))
+    };
     write_atomic(&params_path, params_text.as_bytes()).map_err(|e| io(&params_path, e))?;
     if let Err(error) = crate::config::parse(out, text.clone(), vocabulary) {
         let _ = std::fs::remove_file(&params_path);
-        return Err(LabError::Failed(format!("the new config would not be valid, so it was not written: {error}")));
+        return Err(LabError::Failed(format!(
+            "the new config would not be valid, so it was not written: {error}"
+        )));
     }
     write_atomic(out, text.as_bytes()).map_err(|e| io(out, e))?;
-    Ok(Written { config: out.to_owned(), params: params_path, best_trial: explored.trial_ids[best_index], fixed })
+    Ok(Written {
+        config: out.to_owned(),
+        params: params_path,
+        best_trial: explored.trial_ids[best_index],
+        fixed,
+    })
 }

@@ -24,7 +24,11 @@ pub fn prune(min: f64, max: f64, bins: usize, trials: &[(f64, bool)]) -> Pruned 
     // Per bin: (trials, successes).
     let mut counts = vec![(0usize, 0usize); bins];
     for &(value, success) in trials {
-        let bin = if width > 0.0 { (((value - min) / width).floor().max(0.0) as usize).min(bins - 1) } else { 0 };
+        let bin = if width > 0.0 {
+            (((value - min) / width).floor().max(0.0) as usize).min(bins - 1)
+        } else {
+            0
+        };
         counts[bin].0 += 1;
         counts[bin].1 += usize::from(success);
     }
@@ -54,12 +58,19 @@ mod tests {
         // [0, 10] in 5 bins of 2: bin 0 always fails, bin 1 mixed, bin 2
         // always fails (inner: kept), bin 3 always fails, bin 4 is empty
         // (no evidence: it stops the walk from the high end).
-        let trials = [(0.5, false), (1.9, false), (2.5, true), (3.0, false), (4.5, false), (7.0, false)];
+        let trials =
+            [(0.5, false), (1.9, false), (2.5, true), (3.0, false), (4.5, false), (7.0, false)];
         let pruned = prune(0.0, 10.0, 5, &trials);
-        assert_eq!(pruned, Pruned { min: 2.0, max: 10.0, dropped_low: 1, dropped_high: 0, all_failed: false });
+        assert_eq!(
+            pruned,
+            Pruned { min: 2.0, max: 10.0, dropped_low: 1, dropped_high: 0, all_failed: false }
+        );
         // With trials in the last bin, failing ones, the high end goes too.
         let trials = [(0.5, false), (2.5, true), (4.5, false), (7.0, true), (9.0, false)];
-        assert_eq!(prune(0.0, 10.0, 5, &trials), Pruned { min: 2.0, max: 8.0, dropped_low: 1, dropped_high: 1, all_failed: false });
+        assert_eq!(
+            prune(0.0, 10.0, 5, &trials),
+            Pruned { min: 2.0, max: 8.0, dropped_low: 1, dropped_high: 1, all_failed: false }
+        );
         // Negative ranges, values on the upper edge fall in the last bin.
         assert_eq!(prune(-40.0, -20.0, 4, &[(-40.0, true), (-20.0, false)]).max, -25.0);
         let none = prune(0.0, 1.0, 4, &[(0.1, false), (0.9, false)]);

@@ -24,7 +24,8 @@ pub fn cv(values: &[f64]) -> Option<f64> {
     if values.len() < 2 {
         return None;
     }
-    let (low, high) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+    let (low, high) =
+        values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
     let mu = mean(values)?;
     if (low < 0.0 && high > 0.0) || mu == 0.0 {
         return None;
@@ -55,7 +56,8 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Option<f64> {
 
 /// Pearson's r over the pairs where `y` is defined.
 pub fn pearson_defined(x: &[f64], y: &[Option<f64>]) -> Option<f64> {
-    let (xs, ys): (Vec<f64>, Vec<f64>) = x.iter().zip(y).filter_map(|(a, b)| b.map(|b| (*a, b))).unzip();
+    let (xs, ys): (Vec<f64>, Vec<f64>) =
+        x.iter().zip(y).filter_map(|(a, b)| b.map(|b| (*a, b))).unzip();
     pearson(&xs, &ys)
 }
 
@@ -88,6 +90,9 @@ mod tests {
         assert_eq!(cv(&[0.0, 0.0]), None);
         close(cv(&[0.0, 2.0]), 100.0);
         assert_eq!(cv(&[3.0]), None);
-        close(pearson_defined(&x, &[Some(2.0), None, Some(5.0), Some(4.0), Some(5.0)]), pearson(&[1.0, 3.0, 4.0, 5.0], &[2.0, 5.0, 4.0, 5.0]).unwrap());
+        close(
+            pearson_defined(&x, &[Some(2.0), None, Some(5.0), Some(4.0), Some(5.0)]),
+            pearson(&[1.0, 3.0, 4.0, 5.0], &[2.0, 5.0, 4.0, 5.0]).unwrap(),
+        );
     }
 }

@@ -13,10 +13,12 @@ use std::path::{Path, PathBuf};
 use features::FeatureInfo;
 
 use super::spec::{
-    DEFAULT_CONTROLLER, DEFAULT_RETRIES, DEFAULT_ROBOT, DEFAULT_STARTUP_TIMEOUT, DeclaredFeature, DeclaredVariable,
-    ExternalBackend, default_timeout,
+    DEFAULT_CONTROLLER, DEFAULT_RETRIES, DEFAULT_ROBOT, DEFAULT_STARTUP_TIMEOUT, DeclaredFeature,
+    DeclaredVariable, ExternalBackend, default_timeout,
 };
-use crate::config::raw::{BackendKind, RawBackend, RawConfig, RawDeclaredContext, RawDeclaredParameter};
+use crate::config::raw::{
+    BackendKind, RawBackend, RawConfig, RawDeclaredContext, RawDeclaredParameter,
+};
 use crate::config::{Problem, Vocabulary};
 
 /// Retries beyond this are a typo, not a policy (each may wait a timeout).
@@ -44,7 +46,11 @@ impl Problems<'_> {
 /// The external backend of `raw`, or None when the trials run in MuJoCo
 /// (no `[backend]`, or `kind = "mujoco"`, where external-only fields are
 /// problems). Problems are added to `found`.
-pub(crate) fn declare(raw: &RawConfig, folder: &Path, found: &mut Vec<Problem>) -> Option<Declared> {
+pub(crate) fn declare(
+    raw: &RawConfig,
+    folder: &Path,
+    found: &mut Vec<Problem>,
+) -> Option<Declared> {
     let backend = raw.backend.as_ref()?;
     if backend.kind == BackendKind::Mujoco {
         found.extend(mujoco_problems(backend));
@@ -53,10 +59,16 @@ pub(crate) fn declare(raw: &RawConfig, folder: &Path, found: &mut Vec<Problem>) 
     let before = found.len();
     let mut problems = Problems(found);
     if raw.joint_map.is_some() {
-        problems.add("joint_map", "only for MuJoCo robots; an external worker owns its robot (remove joint_map)");
+        problems.add(
+            "joint_map",
+            "only for MuJoCo robots; an external worker owns its robot (remove joint_map)",
+        );
     }
     if raw.trial.control_period.is_some() {
-        problems.add("trial.control_period", "only for the MuJoCo backend; an external worker keeps its own control period");
+        problems.add(
+            "trial.control_period",
+            "only for the MuJoCo backend; an external worker keeps its own control period",
+        );
     }
     let cwd = cwd(backend, folder, &mut problems);
     let command = cwd.as_ref().and_then(|cwd| command(backend, cwd, &mut problems));
@@ -70,14 +82,32 @@ pub(crate) fn declare(raw: &RawConfig, folder: &Path, found: &mut Vec<Problem>) 
         }
         value
     };
-    let timeout = seconds("backend.timeout", backend.timeout, default_timeout(raw.trial.duration.max(0.0)), &mut problems);
-    let startup_timeout = seconds("backend.startup_timeout", backend.startup_timeout, DEFAULT_STARTUP_TIMEOUT, &mut problems);
+    let timeout = seconds(
+        "backend.timeout",
+        backend.timeout,
+        default_timeout(raw.trial.duration.max(0.0)),
+        &mut problems,
+    );
+    let startup_timeout = seconds(
+        "backend.startup_timeout",
+        backend.startup_timeout,
+        DEFAULT_STARTUP_TIMEOUT,
+        &mut problems,
+    );
     let retries = backend.retries.unwrap_or(DEFAULT_RETRIES);
     if retries > MAX_RETRIES {
         problems.add("backend.retries", format!("{retries} is more than {MAX_RETRIES}"));
     }
-    let parameters = variables("backend.parameters", &backend.parameters.iter().map(RawVariable::from).collect::<Vec<_>>(), &mut problems);
-    let contexts = variables("backend.contexts", &backend.contexts.iter().map(RawVariable::from).collect::<Vec<_>>(), &mut problems);
+    let parameters = variables(
+        "backend.parameters",
+        &backend.parameters.iter().map(RawVariable::from).collect::<Vec<_>>(),
+        &mut problems,
+    );
+    let contexts = variables(
+        "backend.contexts",
+        &backend.contexts.iter().map(RawVariable::from).collect::<Vec<_>>(),
+        &mut problems,
+    );
     let features = declared_features(backend, &mut problems);
 
     let controller = raw.controller.clone().unwrap_or_else(|| DEFAULT_CONTROLLER.to_owned());
@@ -100,7 +130,12 @@ pub(crate) fn declare(raw: &RawConfig, folder: &Path, found: &mut Vec<Problem>) 
         controllers: vec![valid.controller_kind()],
     };
     let catalog = valid.catalog();
-    Some(Declared { backend: (problems.0.len() == before).then_some(valid), vocabulary, catalog, controller })
+    Some(Declared {
+        backend: (problems.0.len() == before).then_some(valid),
+        vocabulary,
+        catalog,
+        controller,
+    })
 }
 
 /// Fields that mean nothing to the MuJoCo backend.
@@ -132,7 +167,13 @@ fn cwd(backend: &RawBackend, folder: &Path, problems: &mut Problems) -> Option<P
         // Absolute, so that resuming from another directory is the same experiment.
         Ok(absolute) if absolute.is_dir() => Some(absolute),
         _ => {
-            problems.add("backend.cwd", format!("{} is not a folder (relative paths start at the config's folder)", cwd.display()));
+            problems.add(
+                "backend.cwd",
+                format!(
+                    "{} is not a folder (relative paths start at the config's folder)",
+                    cwd.display()
+                ),
+            );
             None
         }
     }
@@ -142,7 +183,10 @@ fn cwd(backend: &RawBackend, folder: &Path, problems: &mut Problems) -> Option<P
 /// be an executable file; a bare name must be found on PATH.
 fn command(backend: &RawBackend, cwd: &Path, problems: &mut Problems) -> Option<Vec<String>> {
     let Some(command) = &backend.command else {
-        problems.add("backend.command", "required: the worker's program and arguments, e.g. [\"python3\", \"worker.py\"]");
+        problems.add(
+            "backend.command",
+            "required: the worker's program and arguments, e.g. [\"python3\", \"worker.py\"]",
+        );
         return None;
     };
     let Some(program) = command.first().filter(|p| !p.is_empty()) else {
@@ -153,12 +197,24 @@ fn command(backend: &RawBackend, cwd: &Path, problems: &mut Problems) -> Option<
     if program.contains('/') {
         let path = cwd.join(program);
         if !is_executable(&path) {
-            problems.add("backend.command", format!("{} is not an executable file (relative to backend.cwd {})", path.display(), cwd.display()));
+            problems.add(
+                "backend.command",
+                format!(
+                    "{} is not an executable file (relative to backend.cwd {})",
+                    path.display(),
+                    cwd.display()
+                ),
+            );
             return None;
         }
         command[0] = path.canonicalize().unwrap_or(path).display().to_string();
     } else {
-        let search = backend.env.get("PATH").cloned().or_else(|| std::env::var("PATH").ok()).unwrap_or_default();
+        let search = backend
+            .env
+            .get("PATH")
+            .cloned()
+            .or_else(|| std::env::var("PATH").ok())
+            .unwrap_or_default();
         if !std::env::split_paths(&search).any(|folder| is_executable(&folder.join(program))) {
             problems.add("backend.command", format!("program `{program}` is not on PATH; give its path (e.g. \"./{program}\") or install it"));
             return None;
@@ -182,10 +238,16 @@ fn is_executable(path: &Path) -> bool {
 /// Names become JSON keys, store values and CSV columns: keep them plain.
 fn is_name(name: &str) -> bool {
     let mut chars = name.chars();
-    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
-fn name_problem(field: &str, name: &str, seen: &mut BTreeSet<String>, problems: &mut Problems) -> bool {
+fn name_problem(
+    field: &str,
+    name: &str,
+    seen: &mut BTreeSet<String>,
+    problems: &mut Problems,
+) -> bool {
     if !is_name(name) {
         problems.add(field, format!("`{name}` is not a name: use letters, digits and _, starting with a letter (e.g. hip_gain)"));
     } else if !seen.insert(name.to_owned()) {
@@ -230,10 +292,21 @@ fn variables(field: &str, raw: &[RawVariable], problems: &mut Problems) -> Vec<D
         }
         let (min, max) = (variable.min, variable.max);
         if !(min.is_finite() && max.is_finite()) || min >= max {
-            problems.add(entry, format!("`{}`: min {min:?}, max {max:?} must be finite with min < max", variable.name));
+            problems.add(
+                entry,
+                format!(
+                    "`{}`: min {min:?}, max {max:?} must be finite with min < max",
+                    variable.name
+                ),
+            );
             continue;
         }
-        valid.push(DeclaredVariable { name: variable.name.to_owned(), unit: variable.unit.to_owned(), min, max });
+        valid.push(DeclaredVariable {
+            name: variable.name.to_owned(),
+            unit: variable.unit.to_owned(),
+            min,
+            max,
+        });
     }
     valid
 }
@@ -245,8 +318,13 @@ fn declared_features(backend: &RawBackend, problems: &mut Problems) -> Vec<Decla
     let mut seen = BTreeSet::new();
     let mut valid = Vec::new();
     for (index, feature) in backend.features.iter().enumerate() {
-        if !name_problem(&format!("backend.features[{index}]"), &feature.name, &mut seen, problems) {
-            valid.push(DeclaredFeature { name: feature.name.clone(), unit: feature.unit.clone(), direction: feature.direction });
+        if !name_problem(&format!("backend.features[{index}]"), &feature.name, &mut seen, problems)
+        {
+            valid.push(DeclaredFeature {
+                name: feature.name.clone(),
+                unit: feature.unit.clone(),
+                direction: feature.direction,
+            });
         }
     }
     valid

@@ -22,7 +22,12 @@ pub struct ExternalEvaluator {
 impl ExternalEvaluator {
     /// Starts `workers` worker processes of `backend` for trials of `trial`,
     /// logging their stderr in `logs` (`worker-<i>.log`).
-    pub fn start(backend: &ExternalBackend, trial: &TrialSpec, workers: usize, logs: &Path) -> Result<Self, StartError> {
+    pub fn start(
+        backend: &ExternalBackend,
+        trial: &TrialSpec,
+        workers: usize,
+        logs: &Path,
+    ) -> Result<Self, StartError> {
         Ok(ExternalEvaluator { pool: WorkerPool::start(backend, trial, workers, logs)? })
     }
 }
@@ -34,7 +39,12 @@ impl Evaluator for ExternalEvaluator {
     /// nothing of it is stored, and the same command resumes once the
     /// worker is fixed. A trial's own faults never panic: they are failed
     /// trials.
-    fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync)) -> Vec<TrialResult> {
+    fn evaluate(
+        &self,
+        batch: &[Vec<f64>],
+        context: &Context,
+        on_done: &(dyn Fn(&TrialResult) + Sync),
+    ) -> Vec<TrialResult> {
         let next = AtomicUsize::new(0);
         let stop = AtomicBool::new(false);
         let results: Mutex<Vec<Option<TrialResult>>> = Mutex::new(vec![None; batch.len()]);
@@ -65,7 +75,12 @@ impl Evaluator for ExternalEvaluator {
                 "{error}\nThe trials in flight are not stored; fix the worker and run the same command again to resume."
             ));
         }
-        results.into_inner().expect("results lock").into_iter().map(|r| r.expect("every trial ran")).collect()
+        results
+            .into_inner()
+            .expect("results lock")
+            .into_iter()
+            .map(|r| r.expect("every trial ran"))
+            .collect()
     }
 
     fn workers(&self) -> usize {

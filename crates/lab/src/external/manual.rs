@@ -28,7 +28,9 @@ pub struct Named {
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ManualError {
-    #[error("the operator's input ended before the trial's outcome was complete; nothing of it is stored")]
+    #[error(
+        "the operator's input ended before the trial's outcome was complete; nothing of it is stored"
+    )]
     Closed,
     #[error("cannot talk to the operator: {0}")]
     Io(String),
@@ -43,7 +45,13 @@ pub struct ManualTrial<R, W> {
 
 impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
     /// `parameters` in table order (full parameter vectors follow it).
-    pub fn new(parameters: Vec<Named>, features: Vec<Named>, trial: &TrialSpec, input: R, output: W) -> Self {
+    pub fn new(
+        parameters: Vec<Named>,
+        features: Vec<Named>,
+        trial: &TrialSpec,
+        input: R,
+        output: W,
+    ) -> Self {
         let contract = Contract {
             features: features.iter().map(|f| f.name.clone()).collect(),
             duration: trial.duration,
@@ -55,10 +63,17 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
     /// For the trials of `setup`: its controller's parameters, and the
     /// features its backend declares (the built-in catalog for MuJoCo).
     pub fn for_setup(setup: &TrialSetup, input: R, output: W) -> Self {
-        let parameters =
-            setup.controller.params().iter().map(|p| Named { name: p.id.to_owned(), unit: p.unit.to_owned() }).collect();
-        let features =
-            setup.catalog().iter().map(|f| Named { name: f.name.to_owned(), unit: f.unit.to_owned() }).collect();
+        let parameters = setup
+            .controller
+            .params()
+            .iter()
+            .map(|p| Named { name: p.id.to_owned(), unit: p.unit.to_owned() })
+            .collect();
+        let features = setup
+            .catalog()
+            .iter()
+            .map(|f| Named { name: f.name.to_owned(), unit: f.unit.to_owned() })
+            .collect();
         ManualTrial::new(parameters, features, &setup.trial, input, output)
     }
 
@@ -73,7 +88,9 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
         let mut dialog = Dialog { input, output };
         dialog.show_trial(&self.parameters, params, context, self.contract.duration)?;
         loop {
-            let body = match dialog.ask("walked the whole trial? [y/n, or the path of a JSON file]: ", parse_walked)? {
+            let body = match dialog
+                .ask("walked the whole trial? [y/n, or the path of a JSON file]: ", parse_walked)?
+            {
                 Walked::File(path) => match read_body(&path) {
                     Ok(body) => body,
                     Err(message) => {
@@ -92,18 +109,30 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
     }
 
     /// The answer body from typed values.
-    fn typed_body<I: BufRead, O: Write>(&self, dialog: &mut Dialog<I, O>, success: bool) -> Result<Map<String, Value>, ManualError> {
+    fn typed_body<I: BufRead, O: Write>(
+        &self,
+        dialog: &mut Dialog<I, O>,
+        success: bool,
+    ) -> Result<Map<String, Value>, ManualError> {
         let mut body = Map::new();
         body.insert("success".into(), Value::Bool(success));
         if !success {
-            let failure = dialog.ask("how did it end? [fall/explosion/error, blank = fall]: ", parse_failure)?;
+            let failure = dialog
+                .ask("how did it end? [fall/explosion/error, blank = fall]: ", parse_failure)?;
             body.insert("failure".into(), Value::String(failure));
             let duration = self.contract.duration;
-            let time = dialog.ask(&format!("when did it end, s from the start (0 to {duration}): "), |text| {
-                parse_number(text).and_then(|t| {
-                    if (0.0..=duration).contains(&t) { Ok(t) } else { Err(format!("{t} is outside 0 to {duration} s")) }
-                })
-            })?;
+            let time = dialog.ask(
+                &format!("when did it end, s from the start (0 to {duration}): "),
+                |text| {
+                    parse_number(text).and_then(|t| {
+                        if (0.0..=duration).contains(&t) {
+                            Ok(t)
+                        } else {
+                            Err(format!("{t} is outside 0 to {duration} s"))
+                        }
+                    })
+                },
+            )?;
             body.insert("fall_time".into(), Value::from(time));
             let reason = dialog.ask("what happened (optional): ", |text| Ok(text.to_owned()))?;
             if !reason.is_empty() {
@@ -112,9 +141,12 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
         }
         let mut features = Map::new();
         for feature in &self.features {
-            let unit = if feature.unit.is_empty() { String::new() } else { format!("{}, ", feature.unit) };
+            let unit =
+                if feature.unit.is_empty() { String::new() } else { format!("{}, ", feature.unit) };
             let prompt = format!("{} ({unit}blank = not measured): ", feature.name);
-            let value = dialog.ask(&prompt, |text| if text.is_empty() { Ok(None) } else { parse_number(text).map(Some) })?;
+            let value = dialog.ask(&prompt, |text| {
+                if text.is_empty() { Ok(None) } else { parse_number(text).map(Some) }
+            })?;
             features.insert(feature.name.clone(), value.map_or(Value::Null, Value::from));
         }
         body.insert("features".into(), Value::Object(features));
@@ -127,12 +159,19 @@ impl<R: BufRead + Send, W: Write + Send> Evaluator for ManualTrial<R, W> {
     /// With [`Stopped`] when the operator's input ends: the batch is not
     /// returned, so none of it is stored (as with Ctrl-C), and the command
     /// can be rerun.
-    fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync)) -> Vec<TrialResult> {
+    fn evaluate(
+        &self,
+        batch: &[Vec<f64>],
+        context: &Context,
+        on_done: &(dyn Fn(&TrialResult) + Sync),
+    ) -> Vec<TrialResult> {
         batch
             .iter()
             .map(|params| {
                 let started = std::time::Instant::now();
-                let outcome = self.ask(params, context).unwrap_or_else(|error| Stopped::raise(error.to_string()));
+                let outcome = self
+                    .ask(params, context)
+                    .unwrap_or_else(|error| Stopped::raise(error.to_string()));
                 let result = TrialResult { outcome, wall_time: started.elapsed().as_secs_f64() };
                 on_done(&result);
                 result
@@ -159,7 +198,9 @@ fn parse_walked(text: &str) -> Result<Walked, String> {
     match text.to_ascii_lowercase().as_str() {
         "y" | "yes" => Ok(Walked::Yes),
         "n" | "no" => Ok(Walked::No),
-        _ if text.ends_with(".json") || Path::new(text).is_file() => Ok(Walked::File(text.to_owned())),
+        _ if text.ends_with(".json") || Path::new(text).is_file() => {
+            Ok(Walked::File(text.to_owned()))
+        }
         _ => Err(format!("`{text}`: answer y, n, or the path of a JSON file")),
     }
 }
@@ -199,14 +240,25 @@ struct Dialog<'a, I, O> {
 
 impl<I: BufRead, O: Write> Dialog<'_, I, O> {
     fn say(&mut self, text: &str) -> Result<(), ManualError> {
-        writeln!(self.output, "{text}").and_then(|()| self.output.flush()).map_err(|e| ManualError::Io(e.to_string()))
+        writeln!(self.output, "{text}")
+            .and_then(|()| self.output.flush())
+            .map_err(|e| ManualError::Io(e.to_string()))
     }
 
-    fn show_trial(&mut self, parameters: &[Named], values: &[f64], context: &Context, duration: f64) -> Result<(), ManualError> {
+    fn show_trial(
+        &mut self,
+        parameters: &[Named],
+        values: &[f64],
+        context: &Context,
+        duration: f64,
+    ) -> Result<(), ManualError> {
         // The terrain the operator is told; `operator = 1` only files the trial.
         let mut terrain = context.clone();
         terrain.remove(crate::adaptation::OPERATOR);
-        self.say(&format!("\n== a trial to run on the robot: {duration} s, context {}", Contexts::label(&terrain)))?;
+        self.say(&format!(
+            "\n== a trial to run on the robot: {duration} s, context {}",
+            Contexts::label(&terrain)
+        ))?;
         let width = parameters.iter().map(|p| p.name.len()).max().unwrap_or(0);
         for (parameter, value) in parameters.iter().zip(values) {
             self.say(&format!("  {:width$}  {value}  {}", parameter.name, parameter.unit))?;
@@ -215,9 +267,15 @@ impl<I: BufRead, O: Write> Dialog<'_, I, O> {
     }
 
     /// Asks until `parse` accepts the (trimmed) line.
-    fn ask<T>(&mut self, prompt: &str, parse: impl Fn(&str) -> Result<T, String>) -> Result<T, ManualError> {
+    fn ask<T>(
+        &mut self,
+        prompt: &str,
+        parse: impl Fn(&str) -> Result<T, String>,
+    ) -> Result<T, ManualError> {
         loop {
-            write!(self.output, "{prompt}").and_then(|()| self.output.flush()).map_err(|e| ManualError::Io(e.to_string()))?;
+            write!(self.output, "{prompt}")
+                .and_then(|()| self.output.flush())
+                .map_err(|e| ManualError::Io(e.to_string()))?;
             let mut line = String::new();
             if self.input.read_line(&mut line).map_err(|e| ManualError::Io(e.to_string()))? == 0 {
                 // End the prompt's line: the error that follows gets its own.
@@ -239,7 +297,8 @@ mod tests {
 
     fn manual(input: &str) -> ManualTrial<&[u8], Vec<u8>> {
         let named = |name: &str, unit: &str| Named { name: name.into(), unit: unit.into() };
-        let trial = TrialSpec { duration: 10.0, control_period: 0.008, penalty: PenaltyMode::TimeScaled };
+        let trial =
+            TrialSpec { duration: 10.0, control_period: 0.008, penalty: PenaltyMode::TimeScaled };
         ManualTrial::new(
             vec![named("gain", "1"), named("lean", "deg")],
             vec![named("v_mean", "m/s"), named("effort", "")],
@@ -276,7 +335,12 @@ mod tests {
         // Time-scaled penalty: −(1 − 2.5/10) m/s.
         assert_eq!(outcome.penalized["v_mean"], Some(-0.75));
         let shown = String::from_utf8(trial.into_inner().1).unwrap();
-        for refusal in ["`maybe`: answer y, n", "`slip`: answer fall", "12 is outside 0 to 10 s", "`fast` is not a number"] {
+        for refusal in [
+            "`maybe`: answer y, n",
+            "`slip`: answer fall",
+            "12 is outside 0 to 10 s",
+            "`fast` is not a number",
+        ] {
             assert!(shown.contains(refusal), "{refusal}: {shown}");
         }
     }
@@ -287,7 +351,11 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let (bad, good) = (dir.join("bad.json"), dir.join("good.json"));
         std::fs::write(&bad, r#"{"success": true, "features": {"v_mean": 0.2}}"#).unwrap();
-        std::fs::write(&good, r#"{"id": 3, "success": true, "features": {"v_mean": 0.2, "effort": 1.0}}"#).unwrap();
+        std::fs::write(
+            &good,
+            r#"{"id": 3, "success": true, "features": {"v_mean": 0.2, "effort": 1.0}}"#,
+        )
+        .unwrap();
         let input = format!("{}\n{}\n", bad.display(), good.display());
         let trial = manual(&input);
         let outcome = trial.ask(&[1.0, 0.0], &slope()).unwrap();

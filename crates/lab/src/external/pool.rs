@@ -42,7 +42,12 @@ pub fn log_path(logs: &Path, index: usize) -> PathBuf {
 impl WorkerPool {
     /// Starts `workers` workers (at once: simulators can be slow to start),
     /// their stderr logged in `logs`.
-    pub fn start(backend: &ExternalBackend, trial: &TrialSpec, workers: usize, logs: &Path) -> Result<Self, StartError> {
+    pub fn start(
+        backend: &ExternalBackend,
+        trial: &TrialSpec,
+        workers: usize,
+        logs: &Path,
+    ) -> Result<Self, StartError> {
         let contract = Contract {
             features: backend.features.iter().map(|f| f.name.clone()).collect(),
             duration: trial.duration,
@@ -58,11 +63,18 @@ impl WorkerPool {
                     })
                 })
                 .collect();
-            handles.into_iter().map(|h| h.join().expect("starting a worker does not panic")).collect()
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("starting a worker does not panic"))
+                .collect()
         });
         // The first failure is the one reported; the started workers are dropped (killed).
         let slots = started.into_iter().collect::<Result<Vec<_>, _>>()?;
-        Ok(WorkerPool { backend: backend.clone(), contract, slots: slots.into_iter().map(Mutex::new).collect() })
+        Ok(WorkerPool {
+            backend: backend.clone(),
+            contract,
+            slots: slots.into_iter().map(Mutex::new).collect(),
+        })
     }
 
     pub fn workers(&self) -> usize {
@@ -75,7 +87,12 @@ impl WorkerPool {
 
     /// Runs one trial in `slot`, restarting its worker after a fault. Err
     /// only when a worker cannot be started at all.
-    pub(crate) fn run(&self, slot: &mut Slot, params: &[f64], context: &Context) -> Result<TrialResult, StartError> {
+    pub(crate) fn run(
+        &self,
+        slot: &mut Slot,
+        params: &[f64],
+        context: &Context,
+    ) -> Result<TrialResult, StartError> {
         let started = Instant::now();
         let names = self.backend.parameter_names();
         let attempts = self.backend.retries + 1;
@@ -84,7 +101,11 @@ impl WorkerPool {
             attempt += 1;
             let worker = match &mut slot.worker {
                 Some(worker) => worker,
-                None => slot.worker.insert(Worker::start(&self.backend, self.contract.duration, &slot.log)?),
+                None => slot.worker.insert(Worker::start(
+                    &self.backend,
+                    self.contract.duration,
+                    &slot.log,
+                )?),
             };
             match worker.trial(&names, params, context, &self.contract, self.backend.timeout) {
                 Ok(outcome) => break outcome,
@@ -92,8 +113,14 @@ impl WorkerPool {
                     let worker = slot.worker.take().expect("the worker just ran");
                     worker.kill(&format!("attempt {attempt} of {attempts}: {fault}"));
                     if attempt == attempts {
-                        let tries = if attempts == 1 { "1 attempt".to_owned() } else { format!("{attempts} attempts, each in a fresh worker") };
-                        break self.contract.error(format!("external worker: {fault} ({tries}; see the worker logs)"));
+                        let tries = if attempts == 1 {
+                            "1 attempt".to_owned()
+                        } else {
+                            format!("{attempts} attempts, each in a fresh worker")
+                        };
+                        break self.contract.error(format!(
+                            "external worker: {fault} ({tries}; see the worker logs)"
+                        ));
                     }
                 }
             }

@@ -81,8 +81,8 @@ pub enum HandshakeError {
 
 /// Checks the worker's handshake answer against `backend`'s declarations.
 pub fn check_hello_reply(line: &str, backend: &ExternalBackend) -> Result<(), HandshakeError> {
-    let reply: HelloReply =
-        serde_json::from_str(line).map_err(|e| HandshakeError::Garbage(format!("{e}: `{}`", excerpt(line))))?;
+    let reply: HelloReply = serde_json::from_str(line)
+        .map_err(|e| HandshakeError::Garbage(format!("{e}: `{}`", excerpt(line))))?;
     if reply.protocol != PROTOCOL_VERSION {
         return Err(HandshakeError::Version { found: reply.protocol });
     }
@@ -96,12 +96,16 @@ pub fn check_hello_reply(line: &str, backend: &ExternalBackend) -> Result<(), Ha
     ];
     for (what, confirmed, declared) in declared {
         let Some(confirmed) = confirmed else {
-            return Err(HandshakeError::Garbage(format!("it lacks `{what}`, the list of names it confirms")));
+            return Err(HandshakeError::Garbage(format!(
+                "it lacks `{what}`, the list of names it confirms"
+            )));
         };
         let confirmed: BTreeSet<&str> = confirmed.iter().map(String::as_str).collect();
         let declared: BTreeSet<&str> = declared.into_iter().collect();
         if confirmed != declared {
-            let show = |names: Vec<&&str>| names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+            let show = |names: Vec<&&str>| {
+                names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+            };
             let mut detail = Vec::new();
             let missing: Vec<_> = declared.difference(&confirmed).collect();
             let extra: Vec<_> = confirmed.difference(&declared).collect();
@@ -128,7 +132,13 @@ struct Request<'a> {
 
 /// The request line of trial `id`: the full parameter vector (table order)
 /// by name, the context, the duration in seconds.
-pub fn request(id: u64, names: &[&str], params: &[f64], context: &Context, duration: f64) -> String {
+pub fn request(
+    id: u64,
+    names: &[&str],
+    params: &[f64],
+    context: &Context,
+    duration: f64,
+) -> String {
     let params = names.iter().copied().zip(params.iter().copied()).collect();
     serde_json::to_string(&Request { id, params, context, duration }).expect("requests serialise")
 }
@@ -191,23 +201,42 @@ impl Contract {
             if body.len() > 1 {
                 return Err("an error answer holds only `id` and `error`".to_owned());
             }
-            let Value::String(error) = error else { return Err("`error` must be a string".to_owned()) };
+            let Value::String(error) = error else {
+                return Err("`error` must be a string".to_owned());
+            };
             return Ok(self.error(format!("the worker reported an error: {error}")));
         }
-        let raw: RawOutcome = serde_json::from_value(Value::Object(body)).map_err(|e| e.to_string())?;
+        let raw: RawOutcome =
+            serde_json::from_value(Value::Object(body)).map_err(|e| e.to_string())?;
         if raw.success && raw.reason.is_some() {
             return Err("a successful trial has no `reason`".to_owned());
         }
         let failure = match (raw.success, raw.failure, raw.fall_time) {
             (true, None, None) => None,
-            (true, _, _) => return Err("a successful trial has no `failure` and no `fall_time` (give null)".to_owned()),
-            (false, None, _) => return Err("an unsuccessful trial needs `failure`: \"fall\", \"explosion\" or \"error\"".to_owned()),
-            (false, Some(_), None) => return Err("an unsuccessful trial needs `fall_time`, in seconds".to_owned()),
+            (true, _, _) => {
+                return Err(
+                    "a successful trial has no `failure` and no `fall_time` (give null)".to_owned()
+                );
+            }
+            (false, None, _) => {
+                return Err(
+                    "an unsuccessful trial needs `failure`: \"fall\", \"explosion\" or \"error\""
+                        .to_owned(),
+                );
+            }
+            (false, Some(_), None) => {
+                return Err("an unsuccessful trial needs `fall_time`, in seconds".to_owned());
+            }
             (false, Some(kind), Some(time)) => {
                 if !(0.0..=self.duration).contains(&time) {
-                    return Err(format!("fall_time {time:?} is outside [0, {:?}] s, the trial's duration", self.duration));
+                    return Err(format!(
+                        "fall_time {time:?} is outside [0, {:?}] s, the trial's duration",
+                        self.duration
+                    ));
                 }
-                let reason = raw.reason.unwrap_or_else(|| format!("{} (the worker gave no reason)", failure_word(kind)));
+                let reason = raw.reason.unwrap_or_else(|| {
+                    format!("{} (the worker gave no reason)", failure_word(kind))
+                });
                 Some((kind, time, reason))
             }
         };
@@ -218,12 +247,22 @@ impl Contract {
     /// Exactly the declared features, each a number or null.
     fn features(&self, mut given: BTreeMap<String, Option<f64>>) -> Result<FeatureValues, String> {
         if let Some(unknown) = given.keys().find(|name| !self.features.contains(name)) {
-            return Err(format!("unknown feature `{unknown}`; declared: {}", self.features.join(", ")));
+            return Err(format!(
+                "unknown feature `{unknown}`; declared: {}",
+                self.features.join(", ")
+            ));
         }
-        let missing: Vec<&str> =
-            self.features.iter().filter(|name| !given.contains_key(*name)).map(String::as_str).collect();
+        let missing: Vec<&str> = self
+            .features
+            .iter()
+            .filter(|name| !given.contains_key(*name))
+            .map(String::as_str)
+            .collect();
         if !missing.is_empty() {
-            return Err(format!("it lacks feature(s) {} (give null for a feature it cannot measure)", missing.join(", ")));
+            return Err(format!(
+                "it lacks feature(s) {} (give null for a feature it cannot measure)",
+                missing.join(", ")
+            ));
         }
         // serde_json reads no NaN or infinity, so every number here is finite.
         Ok(self.features.iter().map(|name| (name.clone(), given.remove(name).flatten())).collect())
@@ -242,7 +281,8 @@ fn failure_word(failure: Failure) -> &'static str {
 /// trusted, else the outcome it describes (an invalid one becomes an error
 /// outcome with the reason).
 pub fn answer(line: &str, id: u64, contract: &Contract) -> Result<TrialOutcome, Fault> {
-    let value: Value = serde_json::from_str(line).map_err(|e| Fault::Garbage(format!("{e}: `{}`", excerpt(line))))?;
+    let value: Value = serde_json::from_str(line)
+        .map_err(|e| Fault::Garbage(format!("{e}: `{}`", excerpt(line))))?;
     let Value::Object(mut body) = value else {
         return Err(Fault::Garbage(format!("not an object: `{}`", excerpt(line))));
     };
@@ -253,13 +293,19 @@ pub fn answer(line: &str, id: u64, contract: &Contract) -> Result<TrialOutcome, 
     if found != id {
         return Err(Fault::WrongId { expected: id, found });
     }
-    Ok(contract.outcome(body).unwrap_or_else(|reason| contract.error(format!("invalid answer: {reason}"))))
+    Ok(contract
+        .outcome(body)
+        .unwrap_or_else(|reason| contract.error(format!("invalid answer: {reason}"))))
 }
 
 /// The start of `line`, for messages (worker output can be huge).
 pub fn excerpt(line: &str) -> String {
     const LIMIT: usize = 80;
-    if line.chars().count() <= LIMIT { line.to_owned() } else { format!("{}…", line.chars().take(LIMIT).collect::<String>()) }
+    if line.chars().count() <= LIMIT {
+        line.to_owned()
+    } else {
+        format!("{}…", line.chars().take(LIMIT).collect::<String>())
+    }
 }
 
 #[cfg(test)]
@@ -268,7 +314,11 @@ mod tests {
     use crate::external::spec::tests::backend;
 
     fn contract() -> Contract {
-        Contract { features: vec!["effort".into(), "v_mean".into()], duration: 4.0, penalty: PenaltyMode::TimeScaled }
+        Contract {
+            features: vec!["effort".into(), "v_mean".into()],
+            duration: 4.0,
+            penalty: PenaltyMode::TimeScaled,
+        }
     }
 
     fn outcome(line: &str) -> TrialOutcome {
@@ -290,7 +340,10 @@ mod tests {
             check_hello_reply(&missing, &backend).unwrap_err().to_string(),
             "it confirmed other features than the config declares (backend.features): not confirmed: `effort`; not declared: `speed`"
         );
-        assert_eq!(check_hello_reply(&ok.replace(":1,", ":2,"), &backend), Err(HandshakeError::Version { found: 2 }));
+        assert_eq!(
+            check_hello_reply(&ok.replace(":1,", ":2,"), &backend),
+            Err(HandshakeError::Version { found: 2 })
+        );
         assert_eq!(
             check_hello_reply(r#"{"protocol":1,"error":"no GPU"}"#, &backend),
             Err(HandshakeError::Refused("no GPU".into()))
@@ -302,16 +355,29 @@ mod tests {
     fn requests_name_every_parameter() {
         let context = Context::from([("slope".to_owned(), 4.0)]);
         let line = request(3, &["gain", "lean"], &[0.1, -2.5], &context, 2.0);
-        assert_eq!(line, r#"{"id":3,"params":{"gain":0.1,"lean":-2.5},"context":{"slope":4.0},"duration":2.0}"#);
+        assert_eq!(
+            line,
+            r#"{"id":3,"params":{"gain":0.1,"lean":-2.5},"context":{"slope":4.0},"duration":2.0}"#
+        );
     }
 
     #[test]
     fn a_valid_answer_becomes_a_penalized_outcome_with_declared_features_only() {
-        let walked = outcome(r#"{"id":7,"success":true,"failure":null,"fall_time":null,"features":{"v_mean":0.25,"effort":null}}"#);
+        let walked = outcome(
+            r#"{"id":7,"success":true,"failure":null,"fall_time":null,"features":{"v_mean":0.25,"effort":null}}"#,
+        );
         assert!(walked.success);
-        assert_eq!(walked.features, FeatureValues::from([("effort".into(), None), ("v_mean".into(), Some(0.25))]));
-        let fell = outcome(r#"{"id":7,"success":false,"failure":"fall","fall_time":1.0,"reason":"tipped","features":{"v_mean":0.2,"effort":3.0}}"#);
-        assert_eq!((fell.failure, fell.fall_time, fell.reason.as_deref()), (Some(Failure::Fall), Some(1.0), Some("tipped")));
+        assert_eq!(
+            walked.features,
+            FeatureValues::from([("effort".into(), None), ("v_mean".into(), Some(0.25))])
+        );
+        let fell = outcome(
+            r#"{"id":7,"success":false,"failure":"fall","fall_time":1.0,"reason":"tipped","features":{"v_mean":0.2,"effort":3.0}}"#,
+        );
+        assert_eq!(
+            (fell.failure, fell.fall_time, fell.reason.as_deref()),
+            (Some(Failure::Fall), Some(1.0), Some("tipped"))
+        );
         // Eq. 5.9: −(1 − 1/4)·1 m/s.
         assert_eq!(fell.penalized["v_mean"], Some(-0.75));
         let fixed = Contract { penalty: PenaltyMode::Fixed, ..contract() };
@@ -335,24 +401,57 @@ mod tests {
     #[test]
     fn invalid_answers_are_recorded_as_errors_with_the_reason() {
         let cases = [
-            (r#"{"id":7,"success":true,"features":{"v_mean":0.1}}"#, "invalid answer: it lacks feature(s) effort"),
-            (r#"{"id":7,"success":true,"features":{"v_mean":0.1,"effort":1,"speed":2}}"#, "invalid answer: unknown feature `speed`; declared: effort, v_mean"),
-            (r#"{"id":7,"success":false,"fall_time":1,"features":{}}"#, "invalid answer: an unsuccessful trial needs `failure`"),
-            (r#"{"id":7,"success":false,"failure":"fall","features":{}}"#, "invalid answer: an unsuccessful trial needs `fall_time`"),
-            (r#"{"id":7,"success":false,"failure":"fall","fall_time":9,"features":{}}"#, "invalid answer: fall_time 9.0 is outside [0, 4.0] s"),
-            (r#"{"id":7,"success":true,"fall_time":1,"features":{}}"#, "invalid answer: a successful trial has no `failure`"),
-            (r#"{"id":7,"success":"yes","features":{}}"#, "invalid answer: invalid type: string \"yes\", expected a boolean"),
-            (r#"{"id":7,"success":false,"failure":"slip","fall_time":1,"features":{}}"#, "invalid answer: unknown variant `slip`"),
-            (r#"{"id":7,"success":true,"features":{"v_mean":"fast","effort":1}}"#, "invalid answer: invalid type: string \"fast\""),
+            (
+                r#"{"id":7,"success":true,"features":{"v_mean":0.1}}"#,
+                "invalid answer: it lacks feature(s) effort",
+            ),
+            (
+                r#"{"id":7,"success":true,"features":{"v_mean":0.1,"effort":1,"speed":2}}"#,
+                "invalid answer: unknown feature `speed`; declared: effort, v_mean",
+            ),
+            (
+                r#"{"id":7,"success":false,"fall_time":1,"features":{}}"#,
+                "invalid answer: an unsuccessful trial needs `failure`",
+            ),
+            (
+                r#"{"id":7,"success":false,"failure":"fall","features":{}}"#,
+                "invalid answer: an unsuccessful trial needs `fall_time`",
+            ),
+            (
+                r#"{"id":7,"success":false,"failure":"fall","fall_time":9,"features":{}}"#,
+                "invalid answer: fall_time 9.0 is outside [0, 4.0] s",
+            ),
+            (
+                r#"{"id":7,"success":true,"fall_time":1,"features":{}}"#,
+                "invalid answer: a successful trial has no `failure`",
+            ),
+            (
+                r#"{"id":7,"success":"yes","features":{}}"#,
+                "invalid answer: invalid type: string \"yes\", expected a boolean",
+            ),
+            (
+                r#"{"id":7,"success":false,"failure":"slip","fall_time":1,"features":{}}"#,
+                "invalid answer: unknown variant `slip`",
+            ),
+            (
+                r#"{"id":7,"success":true,"features":{"v_mean":"fast","effort":1}}"#,
+                "invalid answer: invalid type: string \"fast\"",
+            ),
             (r#"{"id":7,"sucess":true,"features":{}}"#, "invalid answer: unknown field `sucess`"),
-            (r#"{"id":7,"error":"x","success":true}"#, "invalid answer: an error answer holds only `id` and `error`"),
+            (
+                r#"{"id":7,"error":"x","success":true}"#,
+                "invalid answer: an error answer holds only `id` and `error`",
+            ),
         ];
         for (line, reason) in cases {
             let outcome = outcome(line);
             assert_eq!(outcome.failure, Some(Failure::Error), "{line}");
             let stored = outcome.reason.unwrap();
             assert!(stored.starts_with(reason), "{line}: {stored}");
-            assert!(outcome.features.values().all(Option::is_none), "malformed values never reach the store");
+            assert!(
+                outcome.features.values().all(Option::is_none),
+                "malformed values never reach the store"
+            );
         }
     }
 
@@ -363,9 +462,15 @@ mod tests {
         assert!(matches!(answer("[1, 2]", 7, &contract), Err(Fault::Garbage(_))));
         assert!(matches!(answer(r#"{"success":true}"#, 7, &contract), Err(Fault::Garbage(_))));
         assert!(matches!(answer(r#"{"id":"7"}"#, 7, &contract), Err(Fault::Garbage(_))));
-        assert_eq!(answer(r#"{"id":6,"success":true}"#, 7, &contract), Err(Fault::WrongId { expected: 7, found: 6 }));
+        assert_eq!(
+            answer(r#"{"id":6,"success":true}"#, 7, &contract),
+            Err(Fault::WrongId { expected: 7, found: 6 })
+        );
         // NaN is not JSON (Python's json.dumps writes it unless allow_nan=False).
-        assert!(matches!(answer(r#"{"id":7,"success":true,"features":{"v_mean":NaN}}"#, 7, &contract), Err(Fault::Garbage(_))));
+        assert!(matches!(
+            answer(r#"{"id":7,"success":true,"features":{"v_mean":NaN}}"#, 7, &contract),
+            Err(Fault::Garbage(_))
+        ));
         assert_eq!(excerpt(&"x".repeat(100)).chars().count(), 81);
     }
 }

@@ -95,8 +95,11 @@ impl ExternalBackend {
     pub fn check_context(&self, context: &features::Context) -> Result<(), String> {
         for (name, &value) in context {
             let Some(variable) = self.contexts.iter().find(|c| &c.name == name) else {
-                let declared = self.contexts.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ");
-                return Err(format!("context variable `{name}` is not declared by the external backend; declared: {declared}"));
+                let declared =
+                    self.contexts.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ");
+                return Err(format!(
+                    "context variable `{name}` is not declared by the external backend; declared: {declared}"
+                ));
             };
             if !(variable.min..=variable.max).contains(&value) {
                 return Err(format!(
@@ -122,10 +125,21 @@ impl ExternalBackend {
             .enumerate()
             .map(|(index, p)| {
                 let name = leak(&p.name);
-                ParamSpec { id: name, thesis_index: index + 1, symbol: name, unit: leak(&p.unit), min: p.min, max: p.max, doc: "" }
+                ParamSpec {
+                    id: name,
+                    thesis_index: index + 1,
+                    symbol: name,
+                    unit: leak(&p.unit),
+                    min: p.min,
+                    max: p.max,
+                    doc: "",
+                }
             })
             .collect();
-        Box::leak(Box::new(DeclaredController { name: leak(&self.controller), params: Box::leak(params.into_boxed_slice()) }))
+        Box::leak(Box::new(DeclaredController {
+            name: leak(&self.controller),
+            params: Box::leak(params.into_boxed_slice()),
+        }))
     }
 
     /// The declared features as a feature catalog.
@@ -133,7 +147,12 @@ impl ExternalBackend {
         let infos: Vec<FeatureInfo> = self
             .features
             .iter()
-            .map(|f| FeatureInfo { name: leak(&f.name), unit: leak(&f.unit), direction: f.direction, doc: "declared by the external backend" })
+            .map(|f| FeatureInfo {
+                name: leak(&f.name),
+                unit: leak(&f.unit),
+                direction: f.direction,
+                doc: "declared by the external backend",
+            })
             .collect();
         Box::leak(infos.into_boxed_slice())
     }
@@ -142,7 +161,12 @@ impl ExternalBackend {
     pub fn context_variables(&self) -> Vec<ContextVariable> {
         self.contexts
             .iter()
-            .map(|c| ContextVariable { name: leak(&c.name), unit: leak(&c.unit), min: c.min, max: c.max })
+            .map(|c| ContextVariable {
+                name: leak(&c.name),
+                unit: leak(&c.unit),
+                min: c.min,
+                max: c.max,
+            })
             .collect()
     }
 }
@@ -175,7 +199,12 @@ pub(crate) mod tests {
 
     /// A small backend for unit tests.
     pub(crate) fn backend() -> ExternalBackend {
-        let variable = |name: &str, unit: &str, min, max| DeclaredVariable { name: name.into(), unit: unit.into(), min, max };
+        let variable = |name: &str, unit: &str, min, max| DeclaredVariable {
+            name: name.into(),
+            unit: unit.into(),
+            min,
+            max,
+        };
         ExternalBackend {
             robot: "bench".into(),
             controller: "cat".into(),
@@ -187,8 +216,16 @@ pub(crate) mod tests {
             retries: 1,
             parameters: vec![variable("gain", "1", 0.0, 2.0), variable("lean", "deg", -30.0, 30.0)],
             features: vec![
-                DeclaredFeature { name: "v_mean".into(), unit: "m/s".into(), direction: Direction::Maximize },
-                DeclaredFeature { name: "effort".into(), unit: "J".into(), direction: Direction::Minimize },
+                DeclaredFeature {
+                    name: "v_mean".into(),
+                    unit: "m/s".into(),
+                    direction: Direction::Maximize,
+                },
+                DeclaredFeature {
+                    name: "effort".into(),
+                    unit: "J".into(),
+                    direction: Direction::Minimize,
+                },
             ],
             contexts: vec![variable("slope", "deg", -10.0, 10.0)],
         }
@@ -207,8 +244,18 @@ pub(crate) mod tests {
         assert_eq!(backend.context_variables()[0].name, "slope");
         let context = |name: &str, value| features::Context::from([(name.to_owned(), value)]);
         assert_eq!(backend.check_context(&context("slope", 10.0)), Ok(()));
-        assert!(backend.check_context(&context("slope", 11.0)).unwrap_err().contains("outside its declared range [-10, 10] deg"));
-        assert!(backend.check_context(&context("friction", 1.0)).unwrap_err().contains("declared: slope"));
+        assert!(
+            backend
+                .check_context(&context("slope", 11.0))
+                .unwrap_err()
+                .contains("outside its declared range [-10, 10] deg")
+        );
+        assert!(
+            backend
+                .check_context(&context("friction", 1.0))
+                .unwrap_err()
+                .contains("declared: slope")
+        );
         // The canonical form reads back to the same backend.
         let json = serde_json::to_string(&backend).unwrap();
         assert_eq!(serde_json::from_str::<ExternalBackend>(&json).unwrap(), backend);

@@ -30,7 +30,9 @@ pub fn stored_setup(store: &Store) -> Result<Option<TrialSetup>, LabError> {
         .map_err(sql(store))?;
     let Some(text) = text else { return Ok(None) };
     let path = store.path().display();
-    let unreadable = |e: serde_json::Error| LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}"));
+    let unreadable = |e: serde_json::Error| {
+        LabError::Failed(format!("{path}: the stored experiment cannot be read: {e}"))
+    };
     let canonical: Canonical = serde_json::from_str(&text).map_err(unreadable)?;
     let Some(backend) = canonical.robot.get("external") else { return Ok(None) };
     let backend: ExternalBackend = serde_json::from_value(backend.clone()).map_err(unreadable)?;

@@ -79,16 +79,27 @@ pub struct Worker {
 
 impl Worker {
     /// Starts a worker and completes the handshake.
-    pub fn start(backend: &ExternalBackend, duration: f64, log_path: &Path) -> Result<Worker, StartError> {
+    pub fn start(
+        backend: &ExternalBackend,
+        duration: f64,
+        log_path: &Path,
+    ) -> Result<Worker, StartError> {
         let fail = |message: String, usage: bool| StartError {
             command: backend.command_line(),
             log: log_path.to_owned(),
             message,
             usage,
         };
-        let mut log = open_log(log_path).map_err(|e| fail(format!("cannot open its log file: {e}"), false))?;
-        let stderr = log.try_clone().map_err(|e| fail(format!("cannot share its log file: {e}"), false))?;
-        let _ = writeln!(log, "[gaitlab] starting `{}` in {}", backend.command_line(), backend.cwd.display());
+        let mut log = open_log(log_path)
+            .map_err(|e| fail(format!("cannot open its log file: {e}"), false))?;
+        let stderr =
+            log.try_clone().map_err(|e| fail(format!("cannot share its log file: {e}"), false))?;
+        let _ = writeln!(
+            log,
+            "[gaitlab] starting `{}` in {}",
+            backend.command_line(),
+            backend.cwd.display()
+        );
         let mut command = Command::new(&backend.command[0]);
         command
             .args(&backend.command[1..])
@@ -115,7 +126,9 @@ impl Worker {
             Ok(line) => line,
             Err(fault) => {
                 let fault = match fault {
-                    TrialFault::Timeout(s) => format!("no handshake answer within {s} s (backend.startup_timeout)"),
+                    TrialFault::Timeout(s) => {
+                        format!("no handshake answer within {s} s (backend.startup_timeout)")
+                    }
                     other => other.to_string(),
                 };
                 worker.kill("it failed the handshake");
@@ -154,7 +167,10 @@ impl Worker {
 
     fn send(&mut self, line: &str) -> Result<(), TrialFault> {
         let stdin = self.stdin.as_mut().expect("input is open until the end");
-        let sent = stdin.write_all(line.as_bytes()).and_then(|()| stdin.write_all(b"\n")).and_then(|()| stdin.flush());
+        let sent = stdin
+            .write_all(line.as_bytes())
+            .and_then(|()| stdin.write_all(b"\n"))
+            .and_then(|()| stdin.flush());
         // A failed write means the worker is gone: say how it ended.
         sent.map_err(|_| TrialFault::Exited(self.exit_status()))
     }
@@ -162,7 +178,9 @@ impl Worker {
     fn receive(&mut self, timeout: f64) -> Result<String, TrialFault> {
         match self.lines.recv_timeout(Duration::from_secs_f64(timeout)) {
             Ok(Line::Text(line)) => Ok(line),
-            Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => Err(TrialFault::Exited(self.exit_status())),
+            Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => {
+                Err(TrialFault::Exited(self.exit_status()))
+            }
             Ok(Line::TooLong) => Err(TrialFault::TooLong),
             Ok(Line::NotUtf8) => Err(TrialFault::NotUtf8),
             Ok(Line::Failed(error)) => Err(TrialFault::Read(error)),
@@ -239,7 +257,11 @@ fn log_tail(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap_or_default();
     let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with("[gaitlab]")).collect();
     let tail = &lines[lines.len().saturating_sub(LOG_TAIL_LINES)..];
-    if tail.is_empty() { String::new() } else { format!("; the end of its log:\n    {}", tail.join("\n    ")) }
+    if tail.is_empty() {
+        String::new()
+    } else {
+        format!("; the end of its log:\n    {}", tail.join("\n    "))
+    }
 }
 
 fn wait_until(child: &mut Child, deadline: Instant) -> Option<std::process::ExitStatus> {
@@ -261,17 +283,18 @@ fn read_lines(stdout: impl Read + Send + 'static) -> Receiver<Line> {
             let mut reader = BufReader::new(stdout);
             loop {
                 let mut buffer = Vec::new();
-                let line = match (&mut reader).take(MAX_LINE as u64 + 1).read_until(b'\n', &mut buffer) {
-                    Ok(0) => Line::Closed,
-                    Ok(_) if buffer.len() > MAX_LINE => Line::TooLong,
-                    Ok(_) => {
-                        while buffer.last().is_some_and(|b| matches!(b, b'\n' | b'\r')) {
-                            buffer.pop();
+                let line =
+                    match (&mut reader).take(MAX_LINE as u64 + 1).read_until(b'\n', &mut buffer) {
+                        Ok(0) => Line::Closed,
+                        Ok(_) if buffer.len() > MAX_LINE => Line::TooLong,
+                        Ok(_) => {
+                            while buffer.last().is_some_and(|b| matches!(b, b'\n' | b'\r')) {
+                                buffer.pop();
+                            }
+                            String::from_utf8(buffer).map_or(Line::NotUtf8, Line::Text)
                         }
-                        String::from_utf8(buffer).map_or(Line::NotUtf8, Line::Text)
-                    }
-                    Err(error) => Line::Failed(error.to_string()),
-                };
+                        Err(error) => Line::Failed(error.to_string()),
+                    };
                 let last = !matches!(line, Line::Text(_));
                 if sender.send(line).is_err() || last {
                     return;

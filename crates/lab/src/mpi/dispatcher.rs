@@ -34,22 +34,30 @@ pub fn dispatch(
     let mut next = 0..batch.len();
     // The trial each worker is running, by rank (rank 0 runs none).
     let mut running: Vec<Option<usize>> = vec![None; ranks];
-    let send_next = |rank: usize, running: &mut Vec<Option<usize>>, next: &mut std::ops::Range<usize>| {
-        running[rank] = next.next();
-        if let Some(index) = running[rank] {
-            let order = Order::Job { index: index as u64, params: batch[index].clone(), context: context.clone() };
-            link.send(rank, &order.encode());
-        }
-    };
+    let send_next =
+        |rank: usize, running: &mut Vec<Option<usize>>, next: &mut std::ops::Range<usize>| {
+            running[rank] = next.next();
+            if let Some(index) = running[rank] {
+                let order = Order::Job {
+                    index: index as u64,
+                    params: batch[index].clone(),
+                    context: context.clone(),
+                };
+                link.send(rank, &order.encode());
+            }
+        };
     for rank in 1..ranks {
         send_next(rank, &mut running, &mut next);
     }
     while running.iter().any(Option::is_some) {
         let (rank, bytes) = link.receive();
         let reply = Reply::decode(&bytes).unwrap_or_else(|error| panic!("rank {rank}: {error}"));
-        let index = usize::try_from(reply.index).ok().filter(|&i| running.get(rank) == Some(&Some(i)));
+        let index =
+            usize::try_from(reply.index).ok().filter(|&i| running.get(rank) == Some(&Some(i)));
         let index = index.unwrap_or_else(|| match running.get(rank).copied().flatten() {
-            Some(given) => panic!("rank {rank} answered trial {} but was running trial {given}", reply.index),
+            Some(given) => {
+                panic!("rank {rank} answered trial {} but was running trial {given}", reply.index)
+            }
             None => panic!("rank {rank} answered trial {} but was running none", reply.index),
         });
         on_done(&reply.result);
@@ -90,9 +98,11 @@ mod tests {
                 Order::Job { index, params, context } => {
                     thread::sleep(Duration::from_millis(params[1] as u64));
                     ran.lock().unwrap().push((rank, index));
-                    let features = [("v_mean".to_owned(), Some(params[0] + context["slope"]))].into();
+                    let features =
+                        [("v_mean".to_owned(), Some(params[0] + context["slope"]))].into();
                     let outcome = TrialOutcome::new(features, None, 1.0, PenaltyMode::TimeScaled);
-                    let reply = Reply { index, result: TrialResult { outcome, wall_time: params[1] } };
+                    let reply =
+                        Reply { index, result: TrialResult { outcome, wall_time: params[1] } };
                     link.send(0, &reply.encode());
                 }
             }
@@ -104,7 +114,8 @@ mod tests {
         let links = mesh(3);
         let ran = Mutex::new(Vec::new());
         // Trial 0 is long; the other worker should run everything else meanwhile.
-        let batch: Vec<Vec<f64>> = (0..8).map(|i| vec![i as f64, if i == 0 { 150.0 } else { 2.0 }]).collect();
+        let batch: Vec<Vec<f64>> =
+            (0..8).map(|i| vec![i as f64, if i == 0 { 150.0 } else { 2.0 }]).collect();
         let context = Context::from([("slope".to_owned(), 0.5)]);
         let done = Mutex::new(0);
         thread::scope(|scope| {
@@ -114,8 +125,10 @@ mod tests {
             }
             for _ in 0..2 {
                 // Two batches through the same workers, as generations are.
-                let results = dispatch(&links[0], 3, &batch, &context, &|_| *done.lock().unwrap() += 1);
-                let v: Vec<f64> = results.iter().map(|r| r.outcome.features["v_mean"].unwrap()).collect();
+                let results =
+                    dispatch(&links[0], 3, &batch, &context, &|_| *done.lock().unwrap() += 1);
+                let v: Vec<f64> =
+                    results.iter().map(|r| r.outcome.features["v_mean"].unwrap()).collect();
                 assert_eq!(v, (0..8).map(|i| i as f64 + 0.5).collect::<Vec<_>>());
             }
             stop_workers(&links[0], 3);
@@ -157,9 +170,14 @@ mod tests {
             let worker = &links[1];
             scope.spawn(move || {
                 let (_, bytes) = worker.receive();
-                let Order::Job { .. } = Order::decode(&bytes).unwrap() else { panic!("expected a job") };
+                let Order::Job { .. } = Order::decode(&bytes).unwrap() else {
+                    panic!("expected a job")
+                };
                 let outcome = TrialOutcome::new([].into(), None, 1.0, PenaltyMode::Fixed);
-                worker.send(0, &Reply { index: 5, result: TrialResult { outcome, wall_time: 0.0 } }.encode());
+                worker.send(
+                    0,
+                    &Reply { index: 5, result: TrialResult { outcome, wall_time: 0.0 } }.encode(),
+                );
             });
             dispatch(&links[0], 2, &[vec![1.0, 0.0]], &Context::new(), &|_| {});
         });

@@ -26,8 +26,12 @@ impl<'w> MpiEvaluator<'w> {
 }
 
 impl Evaluator for MpiEvaluator<'_> {
-    fn evaluate(&self, batch: &[Vec<f64>], context: &Context, on_done: &(dyn Fn(&TrialResult) + Sync))
-        -> Vec<TrialResult> {
+    fn evaluate(
+        &self,
+        batch: &[Vec<f64>],
+        context: &Context,
+        on_done: &(dyn Fn(&TrialResult) + Sync),
+    ) -> Vec<TrialResult> {
         dispatch(&self.link, self.ranks, batch, context, on_done)
     }
 

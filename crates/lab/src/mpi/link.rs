@@ -57,7 +57,8 @@ impl Link for WorldLink<'_> {
         loop {
             if let Some(probed) = self.world.any_process().immediate_matched_probe() {
                 let (bytes, status) = probed.matched_receive_vec::<u8>();
-                let rank = usize::try_from(status.source_rank()).expect("a sender's rank is not negative");
+                let rank =
+                    usize::try_from(status.source_rank()).expect("a sender's rank is not negative");
                 return (rank, bytes);
             }
             if start.elapsed() > SPIN {
@@ -88,7 +89,11 @@ pub(crate) mod channels {
         receivers
             .into_iter()
             .enumerate()
-            .map(|(rank, inbox)| ChannelLink { rank, to: senders.clone(), inbox: Mutex::new(inbox) })
+            .map(|(rank, inbox)| ChannelLink {
+                rank,
+                to: senders.clone(),
+                inbox: Mutex::new(inbox),
+            })
             .collect()
     }
 

@@ -71,7 +71,9 @@ impl Order {
             JOB => {
                 let index = input.u64()?;
                 let params = (0..input.len()?).map(|_| input.f64()).collect::<Result<_, _>>()?;
-                let context = (0..input.len()?).map(|_| Ok((input.str()?, input.f64()?))).collect::<Result<_, _>>()?;
+                let context = (0..input.len()?)
+                    .map(|_| Ok((input.str()?, input.f64()?)))
+                    .collect::<Result<_, _>>()?;
                 Order::Job { index, params, context }
             }
             STOP => Order::Stop,
@@ -132,7 +134,8 @@ impl Reply {
         input.end()?;
         // Built field by field (not through TrialOutcome::new) so that the
         // outcome is the worker's exactly, not recomputed here.
-        let outcome = TrialOutcome { success, failure, reason, fall_time, duration, features, penalized };
+        let outcome =
+            TrialOutcome { success, failure, reason, fall_time, duration, features, penalized };
         Ok(Reply { index, result: TrialResult { outcome, wall_time } })
     }
 }
@@ -183,7 +186,9 @@ struct Reader<'a> {
 impl Reader<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], DecodeError> {
         let end = self.at.checked_add(n).filter(|&end| end <= self.bytes.len());
-        let end = end.ok_or_else(|| DecodeError(format!("truncated at byte {} of {}", self.at, self.bytes.len())))?;
+        let end = end.ok_or_else(|| {
+            DecodeError(format!("truncated at byte {} of {}", self.at, self.bytes.len()))
+        })?;
         let slice = &self.bytes[self.at..end];
         self.at = end;
         Ok(slice)
@@ -198,19 +203,22 @@ impl Reader<'_> {
         let len = self.u64()?;
         // A length longer than what is left is corruption; checking it here
         // keeps a bad length from allocating before `take` fails.
-        usize::try_from(len)
-            .ok()
-            .filter(|&len| len <= self.bytes.len() - self.at)
-            .ok_or_else(|| DecodeError(format!("length {len} at byte {} exceeds the message", self.at - 8)))
+        usize::try_from(len).ok().filter(|&len| len <= self.bytes.len() - self.at).ok_or_else(
+            || DecodeError(format!("length {len} at byte {} exceeds the message", self.at - 8)),
+        )
     }
     fn f64(&mut self) -> Result<f64, DecodeError> {
         Ok(f64::from_bits(self.u64()?))
     }
     fn str(&mut self) -> Result<String, DecodeError> {
         let len = self.len()?;
-        String::from_utf8(self.take(len)?.to_vec()).map_err(|e| DecodeError(format!("text is not UTF-8: {e}")))
+        String::from_utf8(self.take(len)?.to_vec())
+            .map_err(|e| DecodeError(format!("text is not UTF-8: {e}")))
     }
-    fn option<T>(&mut self, read: fn(&mut Self) -> Result<T, DecodeError>) -> Result<Option<T>, DecodeError> {
+    fn option<T>(
+        &mut self,
+        read: fn(&mut Self) -> Result<T, DecodeError>,
+    ) -> Result<Option<T>, DecodeError> {
         match self.u8()? {
             0 => Ok(None),
             1 => read(self).map(Some),
@@ -266,14 +274,20 @@ mod tests {
         assert_eq!(bits(&got.features), bits(&sent.features));
         assert_eq!(bits(&got.penalized), bits(&sent.penalized));
         assert!(got.features["tau_mean"].unwrap().is_nan());
-        let without_features = |o: &TrialOutcome| TrialOutcome { features: [].into(), penalized: [].into(), ..o.clone() };
+        let without_features = |o: &TrialOutcome| TrialOutcome {
+            features: [].into(),
+            penalized: [].into(),
+            ..o.clone()
+        };
         assert_eq!(without_features(got), without_features(sent));
         assert_eq!((back.index, back.result.wall_time), (u64::MAX, 0.75));
     }
 
     #[test]
     fn corrupt_messages_are_refused() {
-        let job = Order::Job { index: 1, params: vec![1.0], context: [("slope".to_owned(), 1.0)].into() }.encode();
+        let job =
+            Order::Job { index: 1, params: vec![1.0], context: [("slope".to_owned(), 1.0)].into() }
+                .encode();
         let mut long = job.clone();
         long.push(0);
         let mut huge_length = job.clone();

@@ -132,7 +132,11 @@ impl Mpi {
                 if let Some(Stopped(message)) = payload.downcast_ref::<Stopped>() {
                     eprintln!("gaitlab: {message}");
                 }
-                eprintln!("gaitlab: rank {} on {} panicked: aborting the MPI job", self.rank(), self.host());
+                eprintln!(
+                    "gaitlab: rank {} on {} panicked: aborting the MPI job",
+                    self.rank(),
+                    self.host()
+                );
                 self.world.abort(PANIC_EXIT_CODE)
             }
         }

@@ -55,7 +55,8 @@ mod tests {
     fn workers_run_trials_isolated_and_stop_on_order() {
         let links = mesh(3);
         let shape = ErrorShape::catalog(1.0, PenaltyMode::TimeScaled);
-        let batch: Vec<Vec<f64>> = (0..10).map(|i| vec![if i == 3 { -1.0 } else { i as f64 }]).collect();
+        let batch: Vec<Vec<f64>> =
+            (0..10).map(|i| vec![if i == 3 { -1.0 } else { i as f64 }]).collect();
         let context = Context::from([("slope".to_owned(), 2.0)]);
         let (results, served) = thread::scope(|scope| {
             let workers: Vec<_> =
@@ -69,7 +70,10 @@ mod tests {
             if i == 3 {
                 // As the thread pool reports a panicking trial.
                 assert_eq!(result.outcome.failure, Some(Failure::Error));
-                assert_eq!(result.outcome.reason.as_deref(), Some("trial panicked: negative gain -1"));
+                assert_eq!(
+                    result.outcome.reason.as_deref(),
+                    Some("trial panicked: negative gain -1")
+                );
             } else {
                 assert_eq!(result.outcome.features["v_mean"], Some(2.0 * i as f64));
             }

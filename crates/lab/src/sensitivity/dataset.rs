@@ -38,7 +38,8 @@ impl Dataset {
         let keys: Vec<ContextKey> = values.iter().map(|&v| ContextKey::new(v)).collect();
         for key in &keys {
             if !self.data.contexts().contains(key) {
-                let allowed: Vec<String> = self.data.contexts().iter().map(|c| c.to_string()).collect();
+                let allowed: Vec<String> =
+                    self.data.contexts().iter().map(|c| c.to_string()).collect();
                 return Err(LabError::usage(format!(
                     "--reduced: {}={key} is not a context of D_s; allowed: {}",
                     self.variable,
@@ -83,7 +84,8 @@ pub fn load(store: &Store) -> Result<Dataset, LabError> {
     };
     let value_of = |id: i64| contexts.iter().find(|(c, _)| *c == id).map(|(_, c)| c[&variable]);
     // The backend's features (an external one declares its own), in its order.
-    let catalog = crate::external::stored_setup(store)?.map_or(features::catalog(), |setup| setup.catalog());
+    let catalog =
+        crate::external::stored_setup(store)?.map_or(features::catalog(), |setup| setup.catalog());
     let features: Vec<(String, features::Direction)> = catalog
         .iter()
         .filter(|f| trials.iter().any(|t| t.penalized.contains_key(f.name)))
@@ -93,12 +95,19 @@ pub fn load(store: &Store) -> Result<Dataset, LabError> {
         .into_iter()
         .map(|t| Row {
             solution: t.solution_id as usize,
-            context: ContextKey::new(value_of(t.test_context_id).expect("every trial's context is stored")),
+            context: ContextKey::new(
+                value_of(t.test_context_id).expect("every trial's context is stored"),
+            ),
             success: t.success,
-            features: t.penalized.into_iter().filter(|(name, _)| features.iter().any(|(f, _)| f == name)).collect(),
+            features: t
+                .penalized
+                .into_iter()
+                .filter(|(name, _)| features.iter().any(|(f, _)| f == name))
+                .collect(),
         })
         .collect();
-    let data = SensitivityData::with_directions(features, rows).map_err(|e| LabError::Failed(format!("{path}: {e}")))?;
+    let data = SensitivityData::with_directions(features, rows)
+        .map_err(|e| LabError::Failed(format!("{path}: {e}")))?;
     let labels: std::collections::HashMap<i64, String> =
         store.contexts()?.into_iter().map(|c| (c.context_id, c.label)).collect();
     let solutions = solutions

@@ -76,8 +76,15 @@ pub fn run(
     let (mut summary, pending) = prepare(store, plan)?;
     let session = store.begin_session("sensitivity", evaluator.workers())?;
     let batch = batch_size(evaluator.workers());
-    summary.complete =
-        run_pending(store, TRIALS, pending, evaluator, batch, (summary.trials, summary.already), observer)?;
+    summary.complete = run_pending(
+        store,
+        TRIALS,
+        pending,
+        evaluator,
+        batch,
+        (summary.trials, summary.already),
+        observer,
+    )?;
     if summary.complete {
         tables::mark_finished(store.connection()).map_err(sql(store))?;
     }
@@ -120,10 +127,16 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
         None => {
             let members = store.front_members()?;
             let speeds = front_speeds(store)?;
-            let solutions = solutions::gather(&members, |trial| speeds.get(&trial).copied().flatten(), plan.min_speed);
+            let solutions = solutions::gather(
+                &members,
+                |trial| speeds.get(&trial).copied().flatten(),
+                plan.min_speed,
+            );
             if solutions.is_empty() {
                 let reason = match plan.min_speed {
-                    Some(min) => format!("no front solution walks at least {min} m/s in its own context"),
+                    Some(min) => {
+                        format!("no front solution walks at least {min} m/s in its own context")
+                    }
                     None => "every stored front is empty".to_owned(),
                 };
                 return Err(LabError::usage(format!("{path}: {reason}; there is nothing to test")));
@@ -133,13 +146,16 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
     };
 
     let tx = store.transaction()?;
-    let fail = |source| LabError::Store(crate::store::StoreError::Sqlite { path: path.clone().into(), source });
+    let fail = |source| {
+        LabError::Store(crate::store::StoreError::Sqlite { path: path.clone().into(), source })
+    };
     tx.execute_batch(&tables::create_sql()).map_err(fail)?;
     if let Some(solutions) = &solutions {
         tables::insert_run(&tx, plan.min_speed).map_err(fail)?;
         tables::insert_solutions(&tx, solutions).map_err(fail)?;
     }
-    let before: Vec<Context> = TRIALS.contexts(&tx).map_err(fail)?.into_iter().map(|(_, c)| c).collect();
+    let before: Vec<Context> =
+        TRIALS.contexts(&tx).map_err(fail)?.into_iter().map(|(_, c)| c).collect();
     let mut added: Vec<Context> =
         explored.iter().chain(&plan.contexts).filter(|c| !before.contains(c)).cloned().collect();
     added.sort_by(context_order);
@@ -156,7 +172,12 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
         let params = store.trial_params(trial_id)?;
         for (test_context_id, context) in &theta_s {
             if !done.contains(&(solution_id, *test_context_id)) {
-                pending.push(Pending { solution_id, test_context_id: *test_context_id, params: params.clone(), context: context.clone() });
+                pending.push(Pending {
+                    solution_id,
+                    test_context_id: *test_context_id,
+                    params: params.clone(),
+                    context: context.clone(),
+                });
             }
         }
     }
@@ -167,7 +188,11 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
         solutions: stored_solutions.len(),
         contexts,
         // Θ_t itself is not news on a first run.
-        added: if before.is_empty() { added.into_iter().filter(|c| !explored.contains(c)).collect() } else { added },
+        added: if before.is_empty() {
+            added.into_iter().filter(|c| !explored.contains(c)).collect()
+        } else {
+            added
+        },
         trials: total,
         already: total - pending.len(),
         complete: pending.is_empty(),
@@ -223,12 +248,21 @@ pub fn torque_objective(store: &Store) -> Result<Option<String>, LabError> {
 /// The tables' input from the store's D_s.
 pub fn report_input(store: &Store) -> Result<ReportInput, LabError> {
     let conn = store.connection();
-    let min_speed = tables::stored_min_speed(conn).map_err(sql(store))?.ok_or_else(|| no_sensitivity(store))?;
+    let min_speed =
+        tables::stored_min_speed(conn).map_err(sql(store))?.ok_or_else(|| no_sensitivity(store))?;
     let torque = torque_objective(store)?;
-    let fronts = store.contexts()?.into_iter().map(|c| Front { context_id: c.context_id, label: c.label }).collect();
+    let fronts = store
+        .contexts()?
+        .into_iter()
+        .map(|c| Front { context_id: c.context_id, label: c.label })
+        .collect();
     let mut tested = TRIALS.contexts(conn).map_err(sql(store))?;
     tested.sort_by(|a, b| context_order(&a.1, &b.1));
-    let solutions = tables::solutions(conn).map_err(sql(store))?.into_iter().map(|(s, c, _, _)| (s, c)).collect();
+    let solutions = tables::solutions(conn)
+        .map_err(sql(store))?
+        .into_iter()
+        .map(|(s, c, _, _)| (s, c))
+        .collect();
     let rows = TRIALS
         .trials(conn)
         .map_err(sql(store))?
@@ -243,7 +277,10 @@ pub fn report_input(store: &Store) -> Result<ReportInput, LabError> {
         .collect();
     Ok(ReportInput {
         fronts,
-        tested: tested.into_iter().map(|(id, c)| Tested { test_context_id: id, label: Contexts::label(&c) }).collect(),
+        tested: tested
+            .into_iter()
+            .map(|(id, c)| Tested { test_context_id: id, label: Contexts::label(&c) })
+            .collect(),
         solutions,
         rows,
         min_speed,
@@ -253,5 +290,7 @@ pub fn report_input(store: &Store) -> Result<ReportInput, LabError> {
 
 pub(crate) fn no_sensitivity(store: &Store) -> LabError {
     let path = store.path().display();
-    LabError::usage(format!("{path} has no sensitivity dataset D_s; run `gaitlab sensitivity {path}` first"))
+    LabError::usage(format!(
+        "{path} has no sensitivity dataset D_s; run `gaitlab sensitivity {path}` first"
+    ))
 }

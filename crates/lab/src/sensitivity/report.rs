@@ -76,7 +76,8 @@ impl ReportInput {
     /// The statistics of the solutions for which `member` holds, at `tested`.
     pub fn cell(&self, member: impl Fn(i64) -> bool, tested: i64) -> CellStats {
         let mut cell = CellStats::default();
-        for row in self.rows.iter().filter(|r| r.test_context_id == tested && member(r.solution_id)) {
+        for row in self.rows.iter().filter(|r| r.test_context_id == tested && member(r.solution_id))
+        {
             cell.trials += 1;
             if !self.success(row) {
                 continue;
@@ -95,7 +96,8 @@ impl ReportInput {
     /// Per row (each front, then "all"): its label, its number of
     /// solutions, and one cell per tested context.
     pub fn grid(&self) -> Vec<(String, usize, Vec<CellStats>)> {
-        let front_of = |solution: i64| self.solutions.iter().find(|(s, _)| *s == solution).map(|(_, f)| *f);
+        let front_of =
+            |solution: i64| self.solutions.iter().find(|(s, _)| *s == solution).map(|(_, f)| *f);
         let mut grid: Vec<(String, usize, Vec<CellStats>)> = self
             .fronts
             .iter()
@@ -104,12 +106,18 @@ impl ReportInput {
                 let cells = self
                     .tested
                     .iter()
-                    .map(|t| self.cell(|s| front_of(s) == Some(front.context_id), t.test_context_id))
+                    .map(|t| {
+                        self.cell(|s| front_of(s) == Some(front.context_id), t.test_context_id)
+                    })
                     .collect();
                 (front.label.clone(), size, cells)
             })
             .collect();
-        let all = self.tested.iter().map(|t| self.cell(|s| front_of(s).is_some(), t.test_context_id)).collect();
+        let all = self
+            .tested
+            .iter()
+            .map(|t| self.cell(|s| front_of(s).is_some(), t.test_context_id))
+            .collect();
         grid.push(("all".to_owned(), self.solutions.len(), all));
         grid
     }
@@ -120,13 +128,33 @@ impl ReportInput {
         let speed = self.min_speed.map_or(String::new(), |m| format!(" and v_mean ≥ {m} m/s"));
         type Pick = fn(&CellStats) -> Option<f64>;
         let mut specs: Vec<(String, String, Pick, usize)> = vec![
-            ("success-rate".into(), format!("success rate (%): no fall{speed}"), CellStats::success_rate, 1),
-            ("successes".into(), format!("successful solutions: no fall{speed}"), |c| (c.trials > 0).then_some(c.successes as f64), 1),
-            ("best-v_mean".into(), "best v_mean of the successful solutions (m/s)".into(), |c| c.best_v_mean, 4),
+            (
+                "success-rate".into(),
+                format!("success rate (%): no fall{speed}"),
+                CellStats::success_rate,
+                1,
+            ),
+            (
+                "successes".into(),
+                format!("successful solutions: no fall{speed}"),
+                |c| (c.trials > 0).then_some(c.successes as f64),
+                1,
+            ),
+            (
+                "best-v_mean".into(),
+                "best v_mean of the successful solutions (m/s)".into(),
+                |c| c.best_v_mean,
+                4,
+            ),
         ];
         if let Some(torque) = &self.torque {
             let unit = features::feature_info(torque).map_or("", |f| f.unit);
-            specs.push((format!("best-{torque}"), format!("best {torque} of the successful solutions ({unit})"), |c| c.best_torque, 3));
+            specs.push((
+                format!("best-{torque}"),
+                format!("best {torque} of the successful solutions ({unit})"),
+                |c| c.best_torque,
+                3,
+            ));
         }
         specs
             .into_iter()
@@ -168,8 +196,14 @@ mod tests {
     /// slopes 0 and 4.
     fn input(min_speed: Option<f64>) -> ReportInput {
         ReportInput {
-            fronts: vec![Front { context_id: 0, label: "slope=0".into() }, Front { context_id: 1, label: "slope=4".into() }],
-            tested: vec![Tested { test_context_id: 0, label: "slope=0".into() }, Tested { test_context_id: 1, label: "slope=4".into() }],
+            fronts: vec![
+                Front { context_id: 0, label: "slope=0".into() },
+                Front { context_id: 1, label: "slope=4".into() },
+            ],
+            tested: vec![
+                Tested { test_context_id: 0, label: "slope=0".into() },
+                Tested { test_context_id: 1, label: "slope=4".into() },
+            ],
             solutions: vec![(0, 0), (1, 0), (2, 1)],
             rows: vec![
                 row(0, 0, true, 0.10, 5.0),
@@ -192,25 +226,42 @@ mod tests {
     fn the_tables_of_a_hand_built_dataset() {
         let tables = input(None).tables();
         let names: Vec<&str> = tables.iter().map(|t| t.name.as_str()).collect();
-        assert_eq!(names, ["sensitivity-success-rate", "sensitivity-successes", "sensitivity-best-v_mean", "sensitivity-best-tau_mean"]);
+        assert_eq!(
+            names,
+            [
+                "sensitivity-success-rate",
+                "sensitivity-successes",
+                "sensitivity-best-v_mean",
+                "sensitivity-best-tau_mean"
+            ]
+        );
         let rate = &tables[0];
         assert_eq!(rate.header, ["front", "solutions", "slope=0", "slope=4", "average"]);
         assert_eq!(column(rate, 1), [Value::Int(2), Value::Int(1), Value::Int(3)]);
         // Front slope=0: 2/2 on slope 0, 1/2 on slope 4; average 75.
-        assert_eq!(rate.rows[0][2..], [Value::Real(100.0, 1), Value::Real(50.0, 1), Value::Real(75.0, 1)]);
+        assert_eq!(
+            rate.rows[0][2..],
+            [Value::Real(100.0, 1), Value::Real(50.0, 1), Value::Real(75.0, 1)]
+        );
         assert_eq!(rate.rows[2][3], Value::Real(200.0 / 3.0, 1));
         assert_eq!(tables[1].rows[2][2..], [Value::Int(3), Value::Int(2), Value::Real(2.5, 1)]);
         // The fall of solution 0 on slope 4 is no candidate for the best.
         assert_eq!(tables[2].rows[0][2..4], [Value::Real(0.10, 4), Value::Real(0.02, 4)]);
         assert_eq!(tables[3].rows[0][2..4], [Value::Real(3.0, 3), Value::Real(4.0, 3)]);
-        assert_eq!(tables[3].rows[2][2..], [Value::Real(2.0, 3), Value::Real(4.0, 3), Value::Real(3.0, 3)]);
+        assert_eq!(
+            tables[3].rows[2][2..],
+            [Value::Real(2.0, 3), Value::Real(4.0, 3), Value::Real(3.0, 3)]
+        );
     }
 
     #[test]
     fn a_minimum_speed_turns_slow_walks_into_failures_and_empties_cells() {
         let tables = input(Some(0.0075)).tables();
         // Solution 2 walks 0.004 m/s on slope 0: no longer a success.
-        assert_eq!(tables[0].rows[1][2..], [Value::Real(0.0, 1), Value::Real(100.0, 1), Value::Real(50.0, 1)]);
+        assert_eq!(
+            tables[0].rows[1][2..],
+            [Value::Real(0.0, 1), Value::Real(100.0, 1), Value::Real(50.0, 1)]
+        );
         assert_eq!(tables[2].rows[1][2], Value::Empty);
         assert_eq!(tables[3].rows[1][3..], [Value::Real(6.0, 3), Value::Real(6.0, 3)]);
         assert!(tables[0].title.contains("v_mean ≥ 0.0075 m/s"));

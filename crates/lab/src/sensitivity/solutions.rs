@@ -21,7 +21,11 @@ pub struct Solution {
 /// members whose v_mean in their own exploration trial is below
 /// `min_speed` (or undefined) are left out, and bit-identical parameter
 /// vectors are one solution, credited to the first front that has it.
-pub fn gather(members: &[FrontMember], v_mean: impl Fn(i64) -> Option<f64>, min_speed: Option<f64>) -> Vec<Solution> {
+pub fn gather(
+    members: &[FrontMember],
+    v_mean: impl Fn(i64) -> Option<f64>,
+    min_speed: Option<f64>,
+) -> Vec<Solution> {
     let mut solutions: Vec<Solution> = Vec::new();
     for member in members {
         if let Some(min) = min_speed
@@ -67,8 +71,14 @@ mod tests {
             _ => Some(0.1),
         };
         let all = gather(&members, speed, None);
-        assert_eq!(all.iter().map(|s| (s.solution_id, s.trial_id)).collect::<Vec<_>>(), [(0, 10), (1, 11), (2, 21), (3, 30)]);
+        assert_eq!(
+            all.iter().map(|s| (s.solution_id, s.trial_id)).collect::<Vec<_>>(),
+            [(0, 10), (1, 11), (2, 21), (3, 30)]
+        );
         let fast = gather(&members, speed, Some(0.0075));
-        assert_eq!(fast.iter().map(|s| (s.solution_id, s.context_id, s.trial_id)).collect::<Vec<_>>(), [(0, 0, 10), (1, 1, 21)]);
+        assert_eq!(
+            fast.iter().map(|s| (s.solution_id, s.context_id, s.trial_id)).collect::<Vec<_>>(),
+            [(0, 0, 10), (1, 1, 21)]
+        );
     }
 }

@@ -49,15 +49,24 @@ pub fn stored_min_speed(conn: &Connection) -> rusqlite::Result<Option<Option<f64
 
 pub fn insert_run(conn: &Connection, min_speed: Option<f64>) -> rusqlite::Result<()> {
     conn.execute(
-        &format!("INSERT INTO sensitivity (id, min_speed, started_at) VALUES (1, ?1, {})", crate::store::NOW),
+        &format!(
+            "INSERT INTO sensitivity (id, min_speed, started_at) VALUES (1, ?1, {})",
+            crate::store::NOW
+        ),
         params![min_speed],
     )?;
-    conn.execute("INSERT INTO meta (key, value) VALUES ('schema.sensitivity', ?1)", [SCHEMA_VERSION])?;
+    conn.execute(
+        "INSERT INTO meta (key, value) VALUES ('schema.sensitivity', ?1)",
+        [SCHEMA_VERSION],
+    )?;
     Ok(())
 }
 
 pub fn mark_finished(conn: &Connection) -> rusqlite::Result<()> {
-    conn.execute(&format!("UPDATE sensitivity SET finished_at = {} WHERE id = 1", crate::store::NOW), [])?;
+    conn.execute(
+        &format!("UPDATE sensitivity SET finished_at = {} WHERE id = 1", crate::store::NOW),
+        [],
+    )?;
     Ok(())
 }
 

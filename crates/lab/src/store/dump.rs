@@ -10,7 +10,8 @@
 use rusqlite::Connection;
 use rusqlite::types::ValueRef;
 
-pub const NON_DETERMINISTIC_COLUMNS: [&str; 5] = ["wall_time", "started_at", "ended_at", "finished_at", "config_path"];
+pub const NON_DETERMINISTIC_COLUMNS: [&str; 5] =
+    ["wall_time", "started_at", "ended_at", "finished_at", "config_path"];
 pub const NON_DETERMINISTIC_TABLES: [&str; 1] = ["sessions"];
 
 /// Every table (by name) with its deterministic columns, rows sorted; floats
@@ -32,7 +33,8 @@ pub fn deterministic_dump(conn: &Connection) -> rusqlite::Result<String> {
         let list = columns.iter().map(|c| format!("\"{c}\"")).collect::<Vec<_>>().join(", ");
         let order = (1..=columns.len()).map(|i| i.to_string()).collect::<Vec<_>>().join(", ");
         dump.push_str(&format!("## {table} ({list})\n"));
-        let mut statement = conn.prepare(&format!("SELECT {list} FROM \"{table}\" ORDER BY {order}"))?;
+        let mut statement =
+            conn.prepare(&format!("SELECT {list} FROM \"{table}\" ORDER BY {order}"))?;
         let mut rows = statement.query([])?;
         while let Some(row) = rows.next()? {
             let cells: Vec<String> = (0..columns.len())

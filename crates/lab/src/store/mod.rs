@@ -20,13 +20,19 @@ use crate::config::Experiment;
 
 pub use dump::{NON_DETERMINISTIC_COLUMNS, NON_DETERMINISTIC_TABLES, deterministic_dump};
 pub use read::{ContextRow, ContextTotals, FrontMember, ParameterRow};
-pub use report_read::{FrontValues, GenerationRow, GenerationStat, ObjectiveRow, RunRecord, RunTotals};
+pub use report_read::{
+    FrontValues, GenerationRow, GenerationStat, ObjectiveRow, RunRecord, RunTotals,
+};
 pub use write::{FrontRequest, GenerationRecord};
 
 /// Whether the store has a table of that name (the tables of a phase exist
 /// once its command ran).
 pub fn table_exists(conn: &Connection, name: &str) -> rusqlite::Result<bool> {
-    conn.query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1", [name], |r| r.get(0))
+    conn.query_row(
+        "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1",
+        [name],
+        |r| r.get(0),
+    )
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -39,7 +45,9 @@ pub enum StoreError {
     NotAStore { path: PathBuf },
     #[error("{path} does not exist")]
     Missing { path: PathBuf },
-    #[error("{path} has exploration schema version {found}, this program writes version {expected}")]
+    #[error(
+        "{path} has exploration schema version {found}, this program writes version {expected}"
+    )]
     SchemaVersion { path: PathBuf, found: String, expected: &'static str },
     #[error(
         "{path} was made with a different experiment config, so it is not resumed and not overwritten; \
@@ -54,7 +62,12 @@ pub enum StoreError {
 impl StoreError {
     /// Whether the user's input is at fault (wrong file), not the work.
     pub fn is_usage(&self) -> bool {
-        matches!(self, StoreError::NotAStore { .. } | StoreError::Missing { .. } | StoreError::DifferentConfig { .. })
+        matches!(
+            self,
+            StoreError::NotAStore { .. }
+                | StoreError::Missing { .. }
+                | StoreError::DifferentConfig { .. }
+        )
     }
 }
 
@@ -80,14 +93,18 @@ impl Store {
     /// same experiment (same canonical config); it is then resumed.
     pub fn open_exploration(path: &Path, experiment: &Experiment) -> Result<Store, StoreError> {
         if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.exists()) {
-            std::fs::create_dir_all(folder).map_err(|source| StoreError::Folder { path: path.to_owned(), source })?;
+            std::fs::create_dir_all(folder)
+                .map_err(|source| StoreError::Folder { path: path.to_owned(), source })?;
         }
         let mut store = Store::connect(path)?;
         let canonical = experiment.canonical().to_string();
         match store.stored_experiment()? {
             Some(stored) if stored == canonical => {}
             Some(stored) => {
-                return Err(StoreError::DifferentConfig { path: path.to_owned(), differences: differences(&stored, &canonical) });
+                return Err(StoreError::DifferentConfig {
+                    path: path.to_owned(),
+                    differences: differences(&stored, &canonical),
+                });
             }
             None => store.create(experiment, &canonical)?,
         }
@@ -111,13 +128,16 @@ impl Store {
     }
 
     fn connect(path: &Path) -> Result<Store, StoreError> {
-        let conn = Connection::open(path).map_err(|source| StoreError::Sqlite { path: path.to_owned(), source })?;
+        let conn = Connection::open(path)
+            .map_err(|source| StoreError::Sqlite { path: path.to_owned(), source })?;
         let store = Store { conn, path: path.to_owned(), genome_params: Vec::new() };
         // Rollback journal + full sync: each committed generation survives a
         // kill; concurrent readers (e.g. a test watching progress) wait.
         store
             .conn
-            .execute_batch("PRAGMA foreign_keys = ON; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000;")
+            .execute_batch(
+                "PRAGMA foreign_keys = ON; PRAGMA synchronous = FULL; PRAGMA busy_timeout = 10000;",
+            )
             .map_err(|e| store.error(e))?;
         Ok(store)
     }
@@ -141,7 +161,9 @@ impl Store {
     pub(crate) fn error(&self, source: rusqlite::Error) -> StoreError {
         match source.sqlite_error_code() {
             // Some other file (a CSV, a log): refuse it, never touch it.
-            Some(rusqlite::ErrorCode::NotADatabase) => StoreError::NotAStore { path: self.path.clone() },
+            Some(rusqlite::ErrorCode::NotADatabase) => {
+                StoreError::NotAStore { path: self.path.clone() }
+            }
             _ => StoreError::Sqlite { path: self.path.clone(), source },
         }
     }
@@ -151,7 +173,9 @@ impl Store {
     fn stored_experiment(&self) -> Result<Option<String>, StoreError> {
         let tables: i64 = self
             .conn
-            .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table'", [], |row| row.get(0))
+            .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table'", [], |row| {
+                row.get(0)
+            })
             .map_err(|e| self.error(e))?;
         if tables == 0 {
             return Ok(None);
@@ -172,11 +196,13 @@ impl Store {
             .optional()
             .map_err(|e| self.error(e))?;
         match found {
-            Some(found) if found != schema::EXPLORE_SCHEMA_VERSION => Err(StoreError::SchemaVersion {
-                path: self.path.clone(),
-                found,
-                expected: schema::EXPLORE_SCHEMA_VERSION,
-            }),
+            Some(found) if found != schema::EXPLORE_SCHEMA_VERSION => {
+                Err(StoreError::SchemaVersion {
+                    path: self.path.clone(),
+                    found,
+                    expected: schema::EXPLORE_SCHEMA_VERSION,
+                })
+            }
             _ => Ok(()),
         }
     }
@@ -187,8 +213,11 @@ impl Store {
         let fail = |source| StoreError::Sqlite { path: path.clone(), source };
         let tx = self.conn.transaction().map_err(fail)?;
         tx.execute_batch(schema::CREATE).map_err(fail)?;
-        tx.execute("INSERT INTO meta (key, value) VALUES ('schema.explore', ?1)", [schema::EXPLORE_SCHEMA_VERSION])
-            .map_err(fail)?;
+        tx.execute(
+            "INSERT INTO meta (key, value) VALUES ('schema.explore', ?1)",
+            [schema::EXPLORE_SCHEMA_VERSION],
+        )
+        .map_err(fail)?;
         tx.execute(
             &format!(
                 "INSERT INTO run (id, config_path, config_text, experiment, seed, program_version, started_at)
@@ -221,7 +250,8 @@ impl Store {
         let space = &experiment.space;
         for (index, (spec, base)) in space.specs.iter().zip(&space.base).enumerate() {
             let gene = space.tuned.iter().position(|p| p.spec_index == index);
-            let (min, max) = gene.map_or((spec.min, spec.max), |g| (space.tuned[g].min, space.tuned[g].max));
+            let (min, max) =
+                gene.map_or((spec.min, spec.max), |g| (space.tuned[g].min, space.tuned[g].max));
             tx.execute(
                 "INSERT INTO parameters (param_index, id, unit, tuned, genome_index, min, max, base_value)
                  VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -261,7 +291,10 @@ impl Store {
 
     pub fn end_session(&self, session_id: i64) -> Result<(), StoreError> {
         self.conn
-            .execute(&format!("UPDATE sessions SET ended_at = {NOW} WHERE session_id = ?1"), [session_id])
+            .execute(
+                &format!("UPDATE sessions SET ended_at = {NOW} WHERE session_id = ?1"),
+                [session_id],
+            )
             .map_err(|e| self.error(e))?;
         Ok(())
     }
@@ -269,7 +302,10 @@ impl Store {
     /// Marks the exploration complete (first completion only).
     pub fn mark_finished(&self) -> Result<(), StoreError> {
         self.conn
-            .execute(&format!("UPDATE run SET finished_at = {NOW} WHERE id = 1 AND finished_at IS NULL"), [])
+            .execute(
+                &format!("UPDATE run SET finished_at = {NOW} WHERE id = 1 AND finished_at IS NULL"),
+                [],
+            )
             .map_err(|e| self.error(e))?;
         Ok(())
     }
@@ -280,7 +316,12 @@ impl Store {
             .query_row(
                 "SELECT generations_done, optimizer FROM checkpoints WHERE context_id = ?1",
                 [context_id as i64],
-                |row| Ok(Checkpoint { generations_done: row.get::<_, i64>(0)? as usize, optimizer: row.get(1)? }),
+                |row| {
+                    Ok(Checkpoint {
+                        generations_done: row.get::<_, i64>(0)? as usize,
+                        optimizer: row.get(1)?,
+                    })
+                },
             )
             .optional()
             .map_err(|e| self.error(e))
@@ -290,13 +331,20 @@ impl Store {
 /// Human-readable differences between two canonical experiments: each leaf
 /// (dotted path) that differs, with both values (shortened).
 fn differences(stored: &str, now: &str) -> Vec<String> {
-    let parse = |text: &str| serde_json::from_str::<serde_json::Value>(text).unwrap_or(serde_json::Value::Null);
+    let parse = |text: &str| {
+        serde_json::from_str::<serde_json::Value>(text).unwrap_or(serde_json::Value::Null)
+    };
     let mut found = Vec::new();
     diff("", Some(&parse(stored)), Some(&parse(now)), &mut found);
     if found.is_empty() { vec!["(formatting of the stored experiment)".to_owned()] } else { found }
 }
 
-fn diff(path: &str, a: Option<&serde_json::Value>, b: Option<&serde_json::Value>, found: &mut Vec<String>) {
+fn diff(
+    path: &str,
+    a: Option<&serde_json::Value>,
+    b: Option<&serde_json::Value>,
+    found: &mut Vec<String>,
+) {
     use serde_json::Value;
     if a == b {
         return;
@@ -311,7 +359,11 @@ fn diff(path: &str, a: Option<&serde_json::Value>, b: Option<&serde_json::Value>
     }
     let show = |value: Option<&Value>| {
         let text = value.map_or("(absent)".to_owned(), Value::to_string);
-        if text.chars().count() > 80 { format!("{}…", text.chars().take(80).collect::<String>()) } else { text }
+        if text.chars().count() > 80 {
+            format!("{}…", text.chars().take(80).collect::<String>())
+        } else {
+            text
+        }
     };
     found.push(format!("{path}: {} → {}", show(a), show(b)));
 }

@@ -50,11 +50,21 @@ impl Store {
             let mut rows: Vec<ContextRow> = self
                 .conn
                 .prepare("SELECT context_id, label FROM contexts ORDER BY context_id")?
-                .query_map([], |row| Ok(ContextRow { context_id: row.get(0)?, label: row.get(1)?, values: Context::new() }))?
+                .query_map([], |row| {
+                    Ok(ContextRow {
+                        context_id: row.get(0)?,
+                        label: row.get(1)?,
+                        values: Context::new(),
+                    })
+                })?
                 .collect::<Result<_, _>>()?;
-            let mut values = self.conn.prepare("SELECT name, value FROM context_values WHERE context_id = ?1")?;
+            let mut values = self
+                .conn
+                .prepare("SELECT name, value FROM context_values WHERE context_id = ?1")?;
             for row in &mut rows {
-                row.values = values.query_map([row.context_id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect::<Result<_, _>>()?;
+                row.values = values
+                    .query_map([row.context_id], |r| Ok((r.get(0)?, r.get(1)?)))?
+                    .collect::<Result<_, _>>()?;
             }
             Ok(rows)
         };
@@ -92,8 +102,11 @@ impl Store {
                 [context],
                 |row| Ok((row.get(0)?, row.get(1)?, row.get(2)?)),
             )?;
-            let front_size: i64 =
-                self.conn.query_row("SELECT count(*) FROM fronts WHERE context_id = ?1", [context], |row| row.get(0))?;
+            let front_size: i64 = self.conn.query_row(
+                "SELECT count(*) FROM fronts WHERE context_id = ?1",
+                [context],
+                |row| row.get(0),
+            )?;
             Ok(ContextTotals {
                 trials: trials as usize,
                 failures: failures as usize,
@@ -106,7 +119,11 @@ impl Store {
 
     /// The best value the optimizer saw for `objective` in a context (over
     /// penalized values; undefined values count as the objective's worst).
-    pub fn best_objective(&self, context_id: usize, objective: &Objective) -> Result<Option<f64>, StoreError> {
+    pub fn best_objective(
+        &self,
+        context_id: usize,
+        objective: &Objective,
+    ) -> Result<Option<f64>, StoreError> {
         let aggregate = match objective.direction {
             moo::Direction::Minimize => "min",
             moo::Direction::Maximize => "max",
@@ -116,7 +133,11 @@ impl Store {
               WHERE t.context_id = ?1 AND f.feature = ?2"
         );
         self.conn
-            .query_row(&sql, params![context_id as i64, objective.feature, objective.worst()], |row| row.get(0))
+            .query_row(
+                &sql,
+                params![context_id as i64, objective.feature, objective.worst()],
+                |row| row.get(0),
+            )
             .optional()
             .map(Option::flatten)
             .map_err(|e| self.error(e))
@@ -141,12 +162,19 @@ impl Store {
     pub fn front_members(&self) -> Result<Vec<FrontMember>, StoreError> {
         let rows: Vec<(i64, i64, i64)> = self
             .conn
-            .prepare("SELECT context_id, position, trial_id FROM fronts ORDER BY context_id, position")
+            .prepare(
+                "SELECT context_id, position, trial_id FROM fronts ORDER BY context_id, position",
+            )
             .and_then(|mut s| s.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)))?.collect())
             .map_err(|e| self.error(e))?;
         rows.into_iter()
             .map(|(context_id, position, trial_id)| {
-                Ok(FrontMember { context_id, position, trial_id, params: self.trial_params(trial_id)? })
+                Ok(FrontMember {
+                    context_id,
+                    position,
+                    trial_id,
+                    params: self.trial_params(trial_id)?,
+                })
             })
             .collect()
     }

@@ -98,7 +98,8 @@ impl Store {
         self.conn
             .prepare("SELECT feature, direction FROM objectives ORDER BY objective_index")
             .and_then(|mut s| {
-                s.query_map([], |r| Ok(ObjectiveRow { feature: r.get(0)?, direction: r.get(1)? }))?.collect()
+                s.query_map([], |r| Ok(ObjectiveRow { feature: r.get(0)?, direction: r.get(1)? }))?
+                    .collect()
             })
             .map_err(|e| self.error(e))
     }
@@ -159,7 +160,9 @@ impl Store {
     pub fn front_values(&self, features: &[String]) -> Result<Vec<FrontValues>, StoreError> {
         let members: Vec<(i64, i64, i64)> = self
             .conn
-            .prepare("SELECT context_id, position, trial_id FROM fronts ORDER BY context_id, position")
+            .prepare(
+                "SELECT context_id, position, trial_id FROM fronts ORDER BY context_id, position",
+            )
             .and_then(|mut s| s.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)))?.collect())
             .map_err(|e| self.error(e))?;
         let mut value = self
@@ -172,7 +175,10 @@ impl Store {
                 let values = features
                     .iter()
                     .map(|f| {
-                        value.query_row(rusqlite::params![trial_id, f], |r| r.get(0)).optional().map(Option::flatten)
+                        value
+                            .query_row(rusqlite::params![trial_id, f], |r| r.get(0))
+                            .optional()
+                            .map(Option::flatten)
                     })
                     .collect::<Result<_, _>>()
                     .map_err(|e| self.error(e))?;

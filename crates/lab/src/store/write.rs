@@ -35,7 +35,11 @@ pub struct FrontRequest<'a> {
 impl Store {
     /// Commits a generation's trials, statistics and checkpoint, and the front
     /// when given, in one transaction; returns the stored front's size.
-    pub fn commit_generation(&mut self, record: &GenerationRecord, front: Option<FrontRequest>) -> Result<usize, StoreError> {
+    pub fn commit_generation(
+        &mut self,
+        record: &GenerationRecord,
+        front: Option<FrontRequest>,
+    ) -> Result<usize, StoreError> {
         let path = self.path.clone();
         let genome_params = self.genome_params.clone();
         let fail = |source| StoreError::Sqlite { path: path.clone(), source };
@@ -46,18 +50,24 @@ impl Store {
             "INSERT INTO checkpoints (context_id, generations_done, optimizer) VALUES (?1, ?2, ?3)
              ON CONFLICT (context_id) DO UPDATE SET generations_done = excluded.generations_done,
                                                     optimizer = excluded.optimizer",
-            params![record.context_id as i64, record.checkpoint.generations_done as i64, record.checkpoint.optimizer],
+            params![
+                record.context_id as i64,
+                record.checkpoint.generations_done as i64,
+                record.checkpoint.optimizer
+            ],
         )
         .map_err(fail)?;
         let front_size = match front {
-            Some(front) => insert_front(&tx, record.context_id, &front).map_err(|error| match error {
-                FrontError::Sqlite(source) => fail(source),
-                FrontError::Unmatched(position) => StoreError::Checkpoint {
-                    path: path.clone(),
-                    context_id: record.context_id,
-                    message: format!("front member {position} matches no stored trial genome"),
-                },
-            })?,
+            Some(front) => {
+                insert_front(&tx, record.context_id, &front).map_err(|error| match error {
+                    FrontError::Sqlite(source) => fail(source),
+                    FrontError::Unmatched(position) => StoreError::Checkpoint {
+                        path: path.clone(),
+                        context_id: record.context_id,
+                        message: format!("front member {position} matches no stored trial genome"),
+                    },
+                })?
+            }
             None => 0,
         };
         tx.commit().map_err(fail)?;
@@ -65,13 +75,18 @@ impl Store {
     }
 }
 
-fn insert_trials(tx: &Transaction, record: &GenerationRecord, genome_params: &[i64]) -> rusqlite::Result<()> {
+fn insert_trials(
+    tx: &Transaction,
+    record: &GenerationRecord,
+    genome_params: &[i64],
+) -> rusqlite::Result<()> {
     let mut trial = tx.prepare_cached(
         "INSERT INTO trials (context_id, generation, individual, success, failure, reason, fall_time, duration, wall_time)
          VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
     )?;
-    let mut param =
-        tx.prepare_cached("INSERT INTO trial_params (trial_id, param_index, genome, value) VALUES (?1, ?2, ?3, ?4)")?;
+    let mut param = tx.prepare_cached(
+        "INSERT INTO trial_params (trial_id, param_index, genome, value) VALUES (?1, ?2, ?3, ?4)",
+    )?;
     let mut feature = tx.prepare_cached(
         "INSERT INTO trial_features (trial_id, feature, measured, penalized) VALUES (?1, ?2, ?3, ?4)",
     )?;
@@ -123,15 +138,28 @@ fn insert_stats(tx: &Transaction, record: &GenerationRecord) -> rusqlite::Result
         "INSERT INTO generation_stats (context_id, generation, feature, n, min, mean, max) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
     )?;
     for (name, feature) in &stats.features {
-        insert.execute(params![context, generation, name, feature.n as i64, feature.min, feature.mean, feature.max])?;
+        insert.execute(params![
+            context,
+            generation,
+            name,
+            feature.n as i64,
+            feature.min,
+            feature.mean,
+            feature.max
+        ])?;
     }
     Ok(())
 }
 
 /// One (feature, measured, penalized) row per feature the outcome measured
 /// or penalized: the shape of every `*_features` table.
-pub(crate) fn feature_rows(outcome: &features::TrialOutcome) -> impl Iterator<Item = (&str, Option<f64>, Option<f64>)> {
-    let names = outcome.features.keys().chain(outcome.penalized.keys().filter(|k| !outcome.features.contains_key(*k)));
+pub(crate) fn feature_rows(
+    outcome: &features::TrialOutcome,
+) -> impl Iterator<Item = (&str, Option<f64>, Option<f64>)> {
+    let names = outcome
+        .features
+        .keys()
+        .chain(outcome.penalized.keys().filter(|k| !outcome.features.contains_key(*k)));
     names.map(|name| {
         let measured = outcome.features.get(name).copied().flatten();
         let penalized = outcome.penalized.get(name).copied().flatten();
@@ -161,7 +189,11 @@ impl From<rusqlite::Error> for FrontError {
 
 /// Finds the trial of each front genome (the earliest with a bit-identical
 /// genome: survivors are copies of evaluated individuals), filters, inserts.
-fn insert_front(tx: &Transaction, context_id: usize, front: &FrontRequest) -> Result<usize, FrontError> {
+fn insert_front(
+    tx: &Transaction,
+    context_id: usize,
+    front: &FrontRequest,
+) -> Result<usize, FrontError> {
     let context = context_id as i64;
     let mut by_genome: HashMap<Vec<u64>, i64> = HashMap::new();
     {
@@ -188,19 +220,24 @@ fn insert_front(tx: &Transaction, context_id: usize, front: &FrontRequest) -> Re
         finish(current);
     }
     let mut success = tx.prepare_cached("SELECT success FROM trials WHERE trial_id = ?1")?;
-    let mut penalized = tx.prepare_cached("SELECT feature, penalized FROM trial_features WHERE trial_id = ?1")?;
+    let mut penalized =
+        tx.prepare_cached("SELECT feature, penalized FROM trial_features WHERE trial_id = ?1")?;
     let mut candidates = Vec::with_capacity(front.genomes.len());
     for (position, genome) in front.genomes.iter().enumerate() {
         let key: Vec<u64> = genome.iter().map(|gene| gene.to_bits()).collect();
         let trial_id = *by_genome.get(&key).ok_or(FrontError::Unmatched(position))?;
         let success: bool = success.query_row([trial_id], |row| row.get(0))?;
         let penalized = penalized
-            .query_map([trial_id], |row| Ok((row.get::<_, String>(0)?, row.get::<_, Option<f64>>(1)?)))?
+            .query_map([trial_id], |row| {
+                Ok((row.get::<_, String>(0)?, row.get::<_, Option<f64>>(1)?))
+            })?
             .collect::<Result<_, _>>()?;
         candidates.push(Candidate { trial_id, success, penalized });
     }
     let kept = front.filter.select(&candidates);
-    let mut insert = tx.prepare_cached("INSERT INTO fronts (context_id, position, trial_id) VALUES (?1, ?2, ?3)")?;
+    let mut insert = tx.prepare_cached(
+        "INSERT INTO fronts (context_id, position, trial_id) VALUES (?1, ?2, ?3)",
+    )?;
     for (position, trial_id) in kept.iter().enumerate() {
         insert.execute(params![context, position as i64, trial_id])?;
     }

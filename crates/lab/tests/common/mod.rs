@@ -17,10 +17,42 @@ use lab::store::Store;
 pub struct Toy;
 
 pub static TOY_PARAMS: [ParamSpec; 4] = [
-    ParamSpec { id: "gain", thesis_index: 1, symbol: "k", unit: "1", min: 0.0, max: 2.0, doc: "speed gain" },
-    ParamSpec { id: "stiffness", thesis_index: 2, symbol: "s", unit: "N·m/rad", min: 0.0, max: 10.0, doc: "" },
-    ParamSpec { id: "lean", thesis_index: 3, symbol: "l", unit: "deg", min: -30.0, max: 30.0, doc: "" },
-    ParamSpec { id: "period", thesis_index: 4, symbol: "T", unit: "s", min: 0.2, max: 1.5, doc: "" },
+    ParamSpec {
+        id: "gain",
+        thesis_index: 1,
+        symbol: "k",
+        unit: "1",
+        min: 0.0,
+        max: 2.0,
+        doc: "speed gain",
+    },
+    ParamSpec {
+        id: "stiffness",
+        thesis_index: 2,
+        symbol: "s",
+        unit: "N·m/rad",
+        min: 0.0,
+        max: 10.0,
+        doc: "",
+    },
+    ParamSpec {
+        id: "lean",
+        thesis_index: 3,
+        symbol: "l",
+        unit: "deg",
+        min: -30.0,
+        max: 30.0,
+        doc: "",
+    },
+    ParamSpec {
+        id: "period",
+        thesis_index: 4,
+        symbol: "T",
+        unit: "s",
+        min: 0.2,
+        max: 1.5,
+        doc: "",
+    },
 ];
 
 impl ControllerKind for Toy {
@@ -70,19 +102,23 @@ pub fn toy_trial(params: &[f64], context: &Context) -> TrialOutcome {
     .collect();
     features.insert("traj_mse".into(), Some(lean.abs() * 1e-4));
     let fall = (lean - slope).abs() > 18.0;
-    let failure = fall.then(|| (Failure::Fall, duration * (1.0 - (lean - slope).abs() / 60.0), "torso low".to_owned()));
+    let failure = fall.then(|| {
+        (Failure::Fall, duration * (1.0 - (lean - slope).abs() / 60.0), "torso low".to_owned())
+    });
     TrialOutcome::new(features, failure, duration, PenaltyMode::TimeScaled)
 }
 
 /// A fresh folder for one test.
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("lab-{name}-{}", std::process::id()));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("lab-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-pub const BASE_PARAMS: &str = "controller = \"toy\"\n[params]\ngain = 1.0\nstiffness = 5\nlean = 0\nperiod = 1.0\n";
+pub const BASE_PARAMS: &str =
+    "controller = \"toy\"\n[params]\ngain = 1.0\nstiffness = 5\nlean = 0\nperiod = 1.0\n";
 
 /// A small valid config (3 contexts × 6 generations × 8 individuals).
 pub const CONFIG: &str = r#"
@@ -135,7 +171,13 @@ where
 }
 
 /// Runs a whole exploration into a new store at `store_path`.
-pub fn run<F>(experiment: &Experiment, store_path: &Path, workers: usize, trial: F, observer: &mut dyn Observer) -> ExploreEnd
+pub fn run<F>(
+    experiment: &Experiment,
+    store_path: &Path,
+    workers: usize,
+    trial: F,
+    observer: &mut dyn Observer,
+) -> ExploreEnd
 where
     F: Fn(&[f64], &Context) -> TrialOutcome + Sync,
 {

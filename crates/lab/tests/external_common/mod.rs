@@ -68,11 +68,21 @@ pub fn experiment(dir: &Path, config: &str) -> Experiment {
 
 /// The evaluator `lab::backend` gives the experiment (logs in `dir/logs`).
 pub fn evaluator(experiment: &Experiment, workers: usize, dir: &Path) -> Box<dyn Evaluator> {
-    lab::backend::evaluator(&TrialSetup::of(experiment), &experiment.contexts.points, workers, &dir.join("logs"))
-        .unwrap_or_else(|e| panic!("{e}"))
+    lab::backend::evaluator(
+        &TrialSetup::of(experiment),
+        &experiment.contexts.points,
+        workers,
+        &dir.join("logs"),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
-pub fn run(experiment: &Experiment, store_path: &Path, workers: usize, observer: &mut dyn Observer) -> ExploreEnd {
+pub fn run(
+    experiment: &Experiment,
+    store_path: &Path,
+    workers: usize,
+    observer: &mut dyn Observer,
+) -> ExploreEnd {
     let mut store = Store::open_exploration(store_path, experiment).unwrap();
     let dir = store_path.parent().unwrap();
     explore(experiment, &mut store, evaluator(experiment, workers, dir).as_ref(), observer).unwrap()

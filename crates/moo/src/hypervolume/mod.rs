@@ -28,8 +28,11 @@ pub fn hypervolume(points: &[Vec<f64>], reference: &[f64]) -> f64 {
             reference.len()
         );
     }
-    let inside: Vec<&[f64]> =
-        points.iter().map(Vec::as_slice).filter(|p| p.iter().zip(reference).all(|(v, r)| v < r)).collect();
+    let inside: Vec<&[f64]> = points
+        .iter()
+        .map(Vec::as_slice)
+        .filter(|p| p.iter().zip(reference).all(|(v, r)| v < r))
+        .collect();
     volume(&inside, reference)
 }
 
@@ -56,7 +59,8 @@ mod tests {
         let d = reference.len();
         let axes: Vec<Vec<f64>> = (0..d)
             .map(|j| {
-                let mut axis: Vec<f64> = points.iter().map(|p| p[j]).filter(|&v| v < reference[j]).collect();
+                let mut axis: Vec<f64> =
+                    points.iter().map(|p| p[j]).filter(|&v| v < reference[j]).collect();
                 axis.push(reference[j]);
                 axis.sort_by(f64::total_cmp);
                 axis.dedup();
@@ -87,7 +91,13 @@ mod tests {
         (0..n)
             .map(|_| {
                 (0..d)
-                    .map(|_| if coarse { rng.gen_range(0..4) as f64 * 0.3 } else { rng.r#gen::<f64>() * 1.2 })
+                    .map(|_| {
+                        if coarse {
+                            rng.gen_range(0..4) as f64 * 0.3
+                        } else {
+                            rng.r#gen::<f64>() * 1.2
+                        }
+                    })
                     .collect()
             })
             .collect()
@@ -100,7 +110,8 @@ mod tests {
             let n = rng.gen_range(0..=max_points);
             // Half the cases on a coarse grid: ties, duplicates, points on the reference.
             let points = random_set(&mut rng, n, d, case % 2 == 0);
-            let (fast, exact) = (hypervolume(&points, &reference), grid_volume(&points, &reference));
+            let (fast, exact) =
+                (hypervolume(&points, &reference), grid_volume(&points, &reference));
             assert!(
                 (fast - exact).abs() <= 1e-12 * exact.max(1.0),
                 "d={d} case {case}: {fast} vs {exact} for {points:?}"

@@ -19,8 +19,10 @@ pub(super) fn volume(points: &[&[f64]], reference: &[f64]) -> f64 {
     for (i, p) in sorted.iter().enumerate() {
         let head = &p[..d - 1];
         let own: f64 = head.iter().zip(head_reference).map(|(v, r)| r - v).product();
-        let limited: Vec<Vec<f64>> =
-            sorted[i + 1..].iter().map(|q| q[..d - 1].iter().zip(head).map(|(a, b)| a.max(*b)).collect()).collect();
+        let limited: Vec<Vec<f64>> = sorted[i + 1..]
+            .iter()
+            .map(|q| q[..d - 1].iter().zip(head).map(|(a, b)| a.max(*b)).collect())
+            .collect();
         let limited: Vec<&[f64]> = limited.iter().map(Vec::as_slice).collect();
         total += (last - p[d - 1]) * (own - hypervolume(&limited, head_reference));
     }

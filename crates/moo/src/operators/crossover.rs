@@ -48,7 +48,11 @@ pub(crate) fn spread(y1: f64, y2: f64, u: f64, eta: f64) -> (f64, f64) {
     // stays in bounds, so alpha / 2 is the untruncated CDF there.
     let beta_q = |beta_max: f64| {
         let alpha = 2.0 - beta_max.powf(-power);
-        if u <= 1.0 / alpha { (u * alpha).powf(1.0 / power) } else { (1.0 / (2.0 - u * alpha)).powf(1.0 / power) }
+        if u <= 1.0 / alpha {
+            (u * alpha).powf(1.0 / power)
+        } else {
+            (1.0 / (2.0 - u * alpha)).powf(1.0 / power)
+        }
     };
     let low = 0.5 * ((y1 + y2) - beta_q(1.0 + 2.0 * y1 / gap) * gap);
     let high = 0.5 * ((y1 + y2) + beta_q(1.0 + 2.0 * (1.0 - y2) / gap) * gap);
@@ -136,8 +140,11 @@ mod tests {
         let never = Sbx { rate: 0.0, ..ALWAYS };
         assert_eq!(never.cross(&a, &b, rng), [a.clone(), b.clone()]);
         let half_genes = Sbx { gene_rate: 0.5, ..ALWAYS };
-        let changed: usize =
-            (0..100).map(|_| half_genes.cross(&a, &b, rng)[0].iter().filter(|&&x| x != 0.2 && x != 0.8).count()).sum();
+        let changed: usize = (0..100)
+            .map(|_| {
+                half_genes.cross(&a, &b, rng)[0].iter().filter(|&&x| x != 0.2 && x != 0.8).count()
+            })
+            .sum();
         assert!((4_700..5_300).contains(&changed), "{changed} of 10000 genes crossed");
         let half_pairs = Sbx { rate: 0.5, ..ALWAYS };
         let crossed = (0..2_000).filter(|_| half_pairs.cross(&a, &b, rng)[0] != a).count();

@@ -67,7 +67,8 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    const ALWAYS: PolynomialMutation = PolynomialMutation { genome_rate: 1.0, gene_rate: 1.0, eta: 15.0 };
+    const ALWAYS: PolynomialMutation =
+        PolynomialMutation { genome_rate: 1.0, gene_rate: 1.0, eta: 15.0 };
 
     /// CDF of the mutated value of `x`, inverted from `perturb`'s formula.
     fn mutated_cdf(x: f64, y: f64, eta: f64) -> f64 {

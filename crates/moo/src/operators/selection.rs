@@ -36,8 +36,12 @@ impl Tournament {
         // Greater means `a` is better.
         let first = match self {
             Tournament::Rank => y.rank.cmp(&x.rank),
-            Tournament::Dominance if dominates(&x.objectives, &y.objectives, directions) => Ordering::Greater,
-            Tournament::Dominance if dominates(&y.objectives, &x.objectives, directions) => Ordering::Less,
+            Tournament::Dominance if dominates(&x.objectives, &y.objectives, directions) => {
+                Ordering::Greater
+            }
+            Tournament::Dominance if dominates(&y.objectives, &x.objectives, directions) => {
+                Ordering::Less
+            }
             Tournament::Dominance => Ordering::Equal,
         };
         match first.then(x.crowding.total_cmp(&y.crowding)) {
@@ -87,7 +91,8 @@ mod tests {
 
     #[test]
     fn lower_rank_wins_whatever_the_crowding() {
-        let population = vec![individual(vec![1.0, 1.0], 0, 0.1), individual(vec![2.0, 2.0], 1, f64::INFINITY)];
+        let population =
+            vec![individual(vec![1.0, 1.0], 0, 0.1), individual(vec![2.0, 2.0], 1, f64::INFINITY)];
         let rng = &mut ChaCha8Rng::seed_from_u64(0);
         assert_eq!(Tournament::Rank.winner(&population, 0, 1, &BOTH, rng), 0);
         assert_eq!(Tournament::Rank.winner(&population, 1, 0, &BOTH, rng), 0);
@@ -95,7 +100,8 @@ mod tests {
 
     #[test]
     fn equal_rank_goes_to_the_larger_crowding() {
-        let population = vec![individual(vec![1.0, 2.0], 0, 0.5), individual(vec![2.0, 1.0], 0, 0.7)];
+        let population =
+            vec![individual(vec![1.0, 2.0], 0, 0.5), individual(vec![2.0, 1.0], 0, 0.7)];
         let rng = &mut ChaCha8Rng::seed_from_u64(0);
         for kind in [Tournament::Rank, Tournament::Dominance] {
             assert_eq!(kind.winner(&population, 0, 1, &BOTH, rng), 1);
@@ -106,11 +112,13 @@ mod tests {
     #[test]
     fn dominance_ignores_rank_of_incomparable_individuals() {
         // Different ranks, but neither dominates the other: crowding decides.
-        let population = vec![individual(vec![1.0, 5.0], 0, 0.2), individual(vec![5.0, 0.5], 2, 0.9)];
+        let population =
+            vec![individual(vec![1.0, 5.0], 0, 0.2), individual(vec![5.0, 0.5], 2, 0.9)];
         let rng = &mut ChaCha8Rng::seed_from_u64(0);
         assert_eq!(Tournament::Dominance.winner(&population, 0, 1, &BOTH, rng), 1);
         assert_eq!(Tournament::Rank.winner(&population, 0, 1, &BOTH, rng), 0);
-        let dominated = vec![individual(vec![1.0, 1.0], 0, 0.0), individual(vec![2.0, 2.0], 1, 9.0)];
+        let dominated =
+            vec![individual(vec![1.0, 1.0], 0, 0.0), individual(vec![2.0, 2.0], 1, 9.0)];
         assert_eq!(Tournament::Dominance.winner(&dominated, 1, 0, &BOTH, rng), 0);
     }
 
@@ -118,7 +126,9 @@ mod tests {
     fn full_ties_are_a_fair_coin() {
         let population = vec![individual(vec![1.0, 1.0], 0, f64::INFINITY); 2];
         let rng = &mut ChaCha8Rng::seed_from_u64(5);
-        let wins = (0..10_000).filter(|_| Tournament::Rank.winner(&population, 0, 1, &BOTH, rng) == 0).count();
+        let wins = (0..10_000)
+            .filter(|_| Tournament::Rank.winner(&population, 0, 1, &BOTH, rng) == 0)
+            .count();
         assert!((4_800..5_200).contains(&wins), "{wins} wins of 10000");
     }
 
@@ -126,7 +136,8 @@ mod tests {
     fn everyone_competes_equally_often_and_the_best_wins_its_share() {
         // Ranks 0..10: the best individual wins every tournament it enters,
         // and in 10 winners from 20 competitors it enters exactly twice.
-        let population: Vec<Individual> = (0..10).map(|r| individual(vec![r as f64, r as f64], r, 0.0)).collect();
+        let population: Vec<Individual> =
+            (0..10).map(|r| individual(vec![r as f64, r as f64], r, 0.0)).collect();
         let rng = &mut ChaCha8Rng::seed_from_u64(9);
         for _ in 0..50 {
             let winners = Tournament::Rank.select(&population, &BOTH, 10, rng);

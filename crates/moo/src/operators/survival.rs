@@ -26,7 +26,8 @@ pub fn rank_and_crowding<R: Rng + ?Sized>(
         if room == 0 {
             break;
         }
-        let mut members: Vec<(usize, f64)> = front.iter().copied().zip(crowding_distance(&objectives, front)).collect();
+        let mut members: Vec<(usize, f64)> =
+            front.iter().copied().zip(crowding_distance(&objectives, front)).collect();
         if members.len() > room {
             members.shuffle(rng);
             // Stable, so equally crowded members stay in shuffled order.
@@ -56,7 +57,12 @@ mod tests {
         objectives
             .iter()
             .enumerate()
-            .map(|(i, o)| Individual { genome: vec![i as f64], objectives: o.to_vec(), rank: 99, crowding: -1.0 })
+            .map(|(i, o)| Individual {
+                genome: vec![i as f64],
+                objectives: o.to_vec(),
+                rank: 99,
+                crowding: -1.0,
+            })
             .collect()
     }
 
@@ -68,7 +74,8 @@ mod tests {
     fn keeps_whole_fronts_then_the_least_crowded() {
         // Front 0: four points, point 1 crowded against point 2 (crowding
         // 0.55 against 1.5); front 1: two points.
-        let pool = candidates(&[[0.0, 4.0], [1.0, 3.0], [1.1, 2.9], [4.0, 0.0], [3.0, 5.0], [5.0, 3.0]]);
+        let pool =
+            candidates(&[[0.0, 4.0], [1.0, 3.0], [1.1, 2.9], [4.0, 0.0], [3.0, 5.0], [5.0, 3.0]]);
         let rng = &mut ChaCha8Rng::seed_from_u64(1);
         let survivors = rank_and_crowding(pool.clone(), &[Minimize, Minimize], 5, rng);
         let kept = ids(&survivors);

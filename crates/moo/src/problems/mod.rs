@@ -26,7 +26,8 @@ pub enum TestProblem {
 }
 
 impl TestProblem {
-    pub const ALL: [TestProblem; 4] = [TestProblem::Zdt1, TestProblem::Zdt2, TestProblem::Zdt3, TestProblem::Dtlz2];
+    pub const ALL: [TestProblem; 4] =
+        [TestProblem::Zdt1, TestProblem::Zdt2, TestProblem::Zdt3, TestProblem::Dtlz2];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -69,7 +70,9 @@ impl TestProblem {
             TestProblem::Zdt2 => zdt::sampled(n, zdt::zdt2_front),
             TestProblem::Zdt3 => zdt::zdt3_sampled(n.div_ceil(zdt::ZDT3_PIECES.len())),
             TestProblem::Dtlz2 => {
-                let divisions = (1..).find(|p| (p + 1) * (p + 2) / 2 >= n).expect("some lattice is large enough");
+                let divisions = (1..)
+                    .find(|p| (p + 1) * (p + 2) / 2 >= n)
+                    .expect("some lattice is large enough");
                 dtlz::sphere_lattice(3, divisions)
             }
         }
@@ -99,7 +102,8 @@ impl TestProblem {
 
     /// Runs NSGA-II on this problem for `settings.generations` generations.
     pub fn solve(self, settings: Settings, seed: u64) -> Nsga2 {
-        let mut nsga2 = Nsga2::new(self.n_var(), vec![Direction::Minimize; self.n_obj()], settings, seed);
+        let mut nsga2 =
+            Nsga2::new(self.n_var(), vec![Direction::Minimize; self.n_obj()], settings, seed);
         while !nsga2.finished() {
             let objectives = nsga2.ask().iter().map(|x| self.evaluate(x)).collect();
             nsga2.tell(objectives);
@@ -145,7 +149,8 @@ mod tests {
             let reference = vec![1.1; problem.n_obj()];
             let front = problem.true_front(n);
             assert!(front.len() >= n);
-            let (sampled, optimum) = (hypervolume(&front, &reference), problem.optimum_hypervolume(&reference));
+            let (sampled, optimum) =
+                (hypervolume(&front, &reference), problem.optimum_hypervolume(&reference));
             assert!(
                 sampled <= optimum + 1e-12 && optimum - sampled < tolerance,
                 "{}: {sampled} vs {optimum}",

@@ -61,7 +61,11 @@ pub(super) fn sampled(n: usize, front: fn(f64) -> f64) -> Vec<Vec<f64>> {
 
 /// ZDT3's front with `per_piece` points on each piece.
 pub(super) fn zdt3_sampled(per_piece: usize) -> Vec<Vec<f64>> {
-    ZDT3_PIECES.iter().flat_map(|&(a, b)| linspace(a, b, per_piece)).map(|f1| vec![f1, zdt3_curve(f1)]).collect()
+    ZDT3_PIECES
+        .iter()
+        .flat_map(|&(a, b)| linspace(a, b, per_piece))
+        .map(|f1| vec![f1, zdt3_curve(f1)])
+        .collect()
 }
 
 fn linspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
@@ -73,7 +77,10 @@ fn linspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
 /// `integral`, ending at (1, 0), against `reference`.
 pub(super) fn front_hypervolume(integral: fn(f64) -> f64, reference: &[f64]) -> f64 {
     let [r1, r2] = [reference[0], reference[1]];
-    assert!(r1 >= 1.0 && r2 >= 1.0, "the reference {reference:?} must bound the front's nadir (1, 1)");
+    assert!(
+        r1 >= 1.0 && r2 >= 1.0,
+        "the reference {reference:?} must bound the front's nadir (1, 1)"
+    );
     r2 - (integral(1.0) - integral(0.0)) + (r1 - 1.0) * r2
 }
 
@@ -83,9 +90,13 @@ pub(super) fn front_hypervolume(integral: fn(f64) -> f64, reference: &[f64]) -> 
 pub(super) fn zdt3_hypervolume(reference: &[f64]) -> f64 {
     let [r1, r2] = [reference[0], reference[1]];
     let last = ZDT3_PIECES[4].1;
-    assert!(r1 >= last && r2 >= 1.0, "the reference {reference:?} must bound the front's nadir ({last}, 1)");
+    assert!(
+        r1 >= last && r2 >= 1.0,
+        "the reference {reference:?} must bound the front's nadir ({last}, 1)"
+    );
     let a = 10.0 * PI;
-    let integral = |x: f64| x - 2.0 / 3.0 * x.powf(1.5) - (a * x).sin() / (a * a) + x * (a * x).cos() / a;
+    let integral =
+        |x: f64| x - 2.0 / 3.0 * x.powf(1.5) - (a * x).sin() / (a * a) + x * (a * x).cos() / a;
     let mut total = 0.0;
     for (i, &(start, end)) in ZDT3_PIECES.iter().enumerate() {
         total += r2 * (end - start) - (integral(end) - integral(start));

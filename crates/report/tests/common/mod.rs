@@ -8,22 +8,31 @@ use std::path::{Path, PathBuf};
 use report::*;
 
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("report-{name}-{}", std::process::id()));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("report-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-const FEATURES: [(&str, &str, bool); 4] =
-    [("v_mean", "m/s", true), ("tau_mean", "N²·m²", false), ("cop_distance", "m", false), ("fr_global", "1", false)];
+const FEATURES: [(&str, &str, bool); 4] = [
+    ("v_mean", "m/s", true),
+    ("tau_mean", "N²·m²", false),
+    ("cop_distance", "m", false),
+    ("fr_global", "1", false),
+];
 
 pub fn objectives(n: usize) -> Vec<Objective> {
-    FEATURES[..n].iter().map(|&(f, u, m)| Objective { feature: f.into(), unit: u.into(), maximize: m }).collect()
+    FEATURES[..n]
+        .iter()
+        .map(|&(f, u, m)| Objective { feature: f.into(), unit: u.into(), maximize: m })
+        .collect()
 }
 
 /// A deterministic pseudo-random number in [0, 1) from integers.
 pub fn noise(a: usize, b: usize) -> f64 {
-    let mut x = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+    let mut x = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
     x ^= x >> 29;
     x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
     x ^= x >> 32;
@@ -42,15 +51,19 @@ pub fn study(n_objectives: usize, contexts: usize, generations: usize, all_faile
             label: label.clone(),
             generations: (0..generations)
                 .map(|g| {
-                    let failures = if all_failed { 16 } else { 12usize.saturating_sub(2 * g).max(1) + c };
+                    let failures =
+                        if all_failed { 16 } else { 12usize.saturating_sub(2 * g).max(1) + c };
                     let objectives = objectives
                         .iter()
                         .enumerate()
                         .map(|(k, o)| {
                             (!all_failed).then(|| {
                                 let progress = g as f64 / generations.max(1) as f64;
-                                let centre =
-                                    if o.maximize { 0.05 + 0.1 * progress } else { 5.0 - 2.0 * progress + k as f64 };
+                                let centre = if o.maximize {
+                                    0.05 + 0.1 * progress
+                                } else {
+                                    5.0 - 2.0 * progress + k as f64
+                                };
                                 let spread = 0.3 * centre.abs() * (1.0 - 0.5 * progress);
                                 Spread {
                                     min: centre - spread,
@@ -93,7 +106,8 @@ pub fn study(n_objectives: usize, contexts: usize, generations: usize, all_faile
         })
         .collect();
     let trials = contexts * generations * 16;
-    let failures: usize = convergence.iter().flat_map(|c| c.generations.iter().map(|g| g.failures)).sum();
+    let failures: usize =
+        convergence.iter().flat_map(|c| c.generations.iter().map(|g| g.failures)).sum();
     Report {
         run: RunInfo {
             title: "hand-made.sqlite".into(),
@@ -133,18 +147,25 @@ pub fn sensitivity(contexts: usize) -> Sensitivity {
         successes: matrix(&|r, c| Some((8.0 * rate(r, c)).round())),
         best_speed: matrix(&|r, c| (rate(r, c) > 0.0).then_some(0.15 - 0.02 * c as f64)),
         speed: objectives(1)[0].clone(),
-        best_torque: matrix(&|r, c| (rate(r, c) > 0.0).then_some(3.0 + c as f64 * 0.5 + r as f64 * 0.1)),
+        best_torque: matrix(&|r, c| {
+            (rate(r, c) > 0.0).then_some(3.0 + c as f64 * 0.5 + r as f64 * 0.1)
+        }),
         torque: objectives(2)[1].clone(),
     }
 }
 
 pub fn correlation() -> Correlation {
     let parameters: Vec<String> =
-        ["period", "a_flexion_ankle_k", "a_yield_knee", "o_hip_pitch", "k_coupling"].map(String::from).into();
-    let columns: Vec<String> = ["v_mean", "tau_mean", "cop_distance", "success"].map(String::from).into();
+        ["period", "a_flexion_ankle_k", "a_yield_knee", "o_hip_pitch", "k_coupling"]
+            .map(String::from)
+            .into();
+    let columns: Vec<String> =
+        ["v_mean", "tau_mean", "cop_distance", "success"].map(String::from).into();
     let values = (0..parameters.len())
         .map(|p| {
-            (0..columns.len()).map(|c| if p == 4 && c == 2 { None } else { Some(2.0 * noise(p, c) - 1.0) }).collect()
+            (0..columns.len())
+                .map(|c| if p == 4 && c == 2 { None } else { Some(2.0 * noise(p, c) - 1.0) })
+                .collect()
         })
         .collect();
     Correlation {
@@ -162,8 +183,10 @@ pub fn adaptation() -> Adaptation {
     let points = (0..20)
         .map(|i| {
             let real = 0.15 + 1.4 * noise(i, 1);
-            let nearest =
-                *sampled.iter().min_by(|a: &&f64, b: &&f64| (*a - real).abs().total_cmp(&(*b - real).abs())).unwrap();
+            let nearest = *sampled
+                .iter()
+                .min_by(|a: &&f64, b: &&f64| (*a - real).abs().total_cmp(&(*b - real).abs()))
+                .unwrap();
             (real, if i % 7 == 3 { 1.5 } else { nearest })
         })
         .collect();
@@ -227,8 +250,20 @@ pub fn replay(title: &str) -> Replay {
         geom(None, Shape::Plane, [0.0, 0.0, 0.05], [0.0; 3], [0.35, 0.45, 0.5, 1.0]),
         geom(Some(0), Shape::Box, [0.045, 0.06, 0.058], [0.0, 0.0, -0.03], [0.85, 0.85, 0.88, 1.0]),
         geom(Some(0), Shape::Sphere, [0.04, 0.0, 0.0], [0.0, 0.0, 0.07], [0.15, 0.15, 0.15, 1.0]),
-        geom(Some(1), Shape::Capsule, [0.019, 0.09, 0.0], [0.0, 0.0, -0.09], [0.85, 0.85, 0.88, 1.0]),
-        geom(Some(2), Shape::Capsule, [0.019, 0.09, 0.0], [0.0, 0.0, -0.09], [0.85, 0.85, 0.88, 1.0]),
+        geom(
+            Some(1),
+            Shape::Capsule,
+            [0.019, 0.09, 0.0],
+            [0.0, 0.0, -0.09],
+            [0.85, 0.85, 0.88, 1.0],
+        ),
+        geom(
+            Some(2),
+            Shape::Capsule,
+            [0.019, 0.09, 0.0],
+            [0.0, 0.0, -0.09],
+            [0.85, 0.85, 0.88, 1.0],
+        ),
         geom(Some(1), Shape::Box, [0.05, 0.033, 0.004], [0.0, 0.0, -0.2], [0.25, 0.25, 0.3, 1.0]),
         geom(Some(2), Shape::Cylinder, [0.03, 0.01, 0.0], [0.0, 0.0, -0.2], [0.25, 0.25, 0.3, 1.0]),
         geom(Some(0), Shape::Ellipsoid, [0.02, 0.03, 0.01], [0.05, 0.0, 0.0], [0.1, 0.3, 0.9, 1.0]),
@@ -263,8 +298,10 @@ pub fn full() -> Report {
     report.sensitivity = Some(sensitivity(3));
     report.correlation = Some(correlation());
     report.adaptation = Some(adaptation());
-    report.replays =
-        vec![replay("slope=0: fastest solution of the front"), replay("slope=2: fastest solution of the front")];
+    report.replays = vec![
+        replay("slope=0: fastest solution of the front"),
+        replay("slope=2: fastest solution of the front"),
+    ];
     report.notes = vec!["a note for the reader".into()];
     report
 }

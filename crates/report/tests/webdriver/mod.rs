@@ -48,7 +48,9 @@ pub fn installed() -> Option<(PathBuf, PathBuf)> {
     }
     let browser = match chosen {
         Some(path) => Some(PathBuf::from(path)).filter(|p| p.is_file())?,
-        None => find(&["/usr/lib/chromium/chromium", "chromium", "chromium-browser", "google-chrome"])?,
+        None => {
+            find(&["/usr/lib/chromium/chromium", "chromium", "chromium-browser", "google-chrome"])?
+        }
     };
     let driver = find(&["chromedriver", "/usr/lib/chromium/chromedriver"])?;
     Some((browser, driver))
@@ -63,7 +65,12 @@ pub struct Browser {
 impl Browser {
     /// Starts chromedriver and a headless Chromium with a fresh profile in
     /// `profile` and a `width` × `height` window.
-    pub fn start(browser: &Path, driver: &Path, profile: &Path, (width, height): (u32, u32)) -> Browser {
+    pub fn start(
+        browser: &Path,
+        driver: &Path,
+        profile: &Path,
+        (width, height): (u32, u32),
+    ) -> Browser {
         let port = TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
         let driver = Command::new(driver)
             .arg(format!("--port={port}"))
@@ -121,7 +128,12 @@ impl Browser {
             .as_array()
             .into_iter()
             .flatten()
-            .map(|e| (e["level"].as_str().unwrap_or("").to_string(), e["message"].as_str().unwrap_or("").to_string()))
+            .map(|e| {
+                (
+                    e["level"].as_str().unwrap_or("").to_string(),
+                    e["message"].as_str().unwrap_or("").to_string(),
+                )
+            })
             .collect()
     }
 
@@ -131,7 +143,8 @@ impl Browser {
 
     /// A command's `value`; panics with WebDriver's message on an error.
     fn call(&self, method: &str, path: &str, body: Option<Value>) -> Value {
-        let answer = self.request(method, path, body).unwrap_or_else(|e| panic!("{method} {path}: {e}"));
+        let answer =
+            self.request(method, path, body).unwrap_or_else(|e| panic!("{method} {path}: {e}"));
         let value = answer.get("value").cloned().unwrap_or(Value::Null);
         if let Some(error) = value.get("error") {
             panic!("{method} {path}: {error}: {}", value["message"]);
@@ -171,7 +184,8 @@ impl Browser {
                 break answer[split + 4..split + 4 + length].to_vec();
             }
         };
-        serde_json::from_slice(&content).map_err(|e| format!("{e}: {}", String::from_utf8_lossy(&content)))
+        serde_json::from_slice(&content)
+            .map_err(|e| format!("{e}: {}", String::from_utf8_lossy(&content)))
     }
 }
 
@@ -194,11 +208,13 @@ pub fn decode_base64(text: &str) -> Vec<u8> {
         b'/' => 63,
         _ => panic!("not base64: {c}"),
     };
-    let digits: Vec<u8> = text.bytes().filter(|c| !c.is_ascii_whitespace() && *c != b'=').map(value).collect();
+    let digits: Vec<u8> =
+        text.bytes().filter(|c| !c.is_ascii_whitespace() && *c != b'=').map(value).collect();
     digits
         .chunks(4)
         .flat_map(|chunk| {
-            let n = chunk.iter().enumerate().fold(0u32, |n, (i, &d)| n | (d as u32) << (18 - 6 * i));
+            let n =
+                chunk.iter().enumerate().fold(0u32, |n, (i, &d)| n | (d as u32) << (18 - 6 * i));
             (0..chunk.len().saturating_sub(1)).map(move |i| (n >> (16 - 8 * i)) as u8)
         })
         .collect()
