@@ -67,8 +67,8 @@ impl Recorder {
             .chain(hinges.iter().map(|&j| data.qpos()[model.jnt_qposadr()[j] as usize]))
             .map(number)
             .collect();
-        for side in 0..2 {
-            let sum = |f: fn(&ContactPoint) -> f64| feet[side].iter().map(f).sum::<f64>();
+        for (side, points) in feet.iter().enumerate() {
+            let sum = |f: fn(&ContactPoint) -> f64| points.iter().map(f).sum::<f64>();
             values.push(number(sum(|p| p.normal)));
             values.push(number(sum(|p| p.tangential)));
             values.extend(
