@@ -115,4 +115,6 @@ pub use normalize::Normalization;
 pub use requirements::{Requirement, Requirements, RequirementsFile};
 pub use select::{Selection, Stage, select_at_context, select_solution};
 pub use summary::{Summary, mean, success_rate, summarize};
-pub use wilcoxon::{WilcoxonError, WilcoxonMethod, WilcoxonResult, wilcoxon, wilcoxon_differences};
+pub use wilcoxon::{
+    WilcoxonError, WilcoxonMethod, WilcoxonResult, ZeroMethod, wilcoxon, wilcoxon_differences,
+};

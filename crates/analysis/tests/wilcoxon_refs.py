@@ -1,9 +1,11 @@
 """Reference values for crates/analysis/tests/wilcoxon_scipy.rs.
 
 Run with scipy installed: python wilcoxon_refs.py
-Prints one Rust `Case` literal per case: scipy.stats.wilcoxon(x, y) at its
-defaults, plus W+ and W- (rank sums of positive/negative differences after
-dropping zeros) from scipy.stats.rankdata.
+Prints one Rust `Case` literal per case and zero method (pratt, wilcox,
+zsplit): scipy.stats.wilcoxon(x, y, zero_method=...) otherwise at its
+defaults, plus W+ and W- from scipy.stats.rankdata (zeros dropped before
+ranking for wilcox; ranked, then dropped for pratt; ranked and split
+evenly for zsplit).
 """
 import numpy as np
 import scipy
@@ -57,27 +59,42 @@ CASES = [
      [9.75, 11.0, 17.5, 10.75, -3.5, 9.0, 3.75, 17.25, 10.0, 16.0, 6.5, 5.75, 12.25, 17.75, 18.0, -5.0, 0.75, 1.5, 13.5, -1.25, 5.0, 13.75, 16.75, 7.25, 4.0, -4.5, 3.25, -2.0, 13.0, -3.25, 6.75, 18.5, 12.0, 12.75, 18.25, 14.5, 18.75, 7.5, -3.0, 11.75, 0.5, 7.75, -2.25, 9.25, 14.75, -0.5, 10.25, 9.5, -4.25, 15.75, 8.5],
      [6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0]),
 ]
+# A thesis-sized case: 25 pairs, two zeros (W+ + W- = 325 - 3 under pratt).
+CASES.append(('thesis_n25_two_zeros',
+     [0.12, 0.0, 0.05, 0.31, -0.02, 0.0, 0.44, 0.09, 0.17, -0.06, 0.23, 0.38, 0.01, 0.27, -0.11, 0.14, 0.35, 0.08, 0.2, -0.15, 0.29, 0.41, 0.03, 0.19, 0.33],
+     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
+METHOD_NAMES = {"pratt": "Pratt", "wilcox": "Wilcox", "zsplit": "Zsplit"}
 print(f"// scipy {scipy.__version__}, numpy {np.__version__}")
-for name, x, y in [c for c in CASES if not c[0].startswith("all_zero")]:
-    d = np.array(x) - np.array(y)
-    nz = d[d != 0]
-    r = rankdata(np.abs(nz))
-    w_plus, w_minus = float(r[nz > 0].sum()), float(r[nz < 0].sum())
-    res = wilcoxon(x, y)
-    # The method scipy's method="auto" takes (scipy/stats/_wilcoxon.py),
-    # confirmed by recomputing the p-value with that method forced.
-    ties = len(set(np.abs(nz))) < len(nz)
-    if len(d) > 50:
-        method, forced = "Normal", wilcoxon(x, y, method="asymptotic").pvalue
-    elif not ties and len(nz) == len(d):
-        method, forced = "Exact", wilcoxon(x, y, method="exact").pvalue
-    elif len(d) <= 13:
-        method, forced = "Permutation", wilcoxon(x, y, method=scipy.stats.PermutationMethod()).pvalue
-    else:
-        method, forced = "Normal", wilcoxon(x, y, method="asymptotic").pvalue
-    assert forced == res.pvalue, (name, forced, res.pvalue)
-    fmt = lambda v: "[" + ", ".join(repr(float(a)) for a in v) + "]"
-    print(f"Case {{ name: {name!r}, x: &{fmt(x)}, y: &{fmt(y)}, w_plus: {w_plus!r}, w_minus: {w_minus!r}, "
-          f"statistic: {float(res.statistic)!r}, p: {float(res.pvalue)!r}, method: {method} }},".replace("'", '"'))
+for zero_method, rust_name in METHOD_NAMES.items():
+    for name, x, y in [c for c in CASES if not c[0].startswith("all_zero")]:
+        d = np.array(x) - np.array(y)
+        nz = d[d != 0]
+        if zero_method == "wilcox":
+            r = rankdata(np.abs(nz))
+            w_plus, w_minus = float(r[nz > 0].sum()), float(r[nz < 0].sum())
+        else:
+            r = rankdata(np.abs(d))
+            w_plus, w_minus = float(r[d > 0].sum()), float(r[d < 0].sum())
+            if zero_method == "zsplit":
+                half = float(r[d == 0].sum()) / 2
+                w_plus, w_minus = w_plus + half, w_minus + half
+        res = wilcoxon(x, y, zero_method=zero_method)
+        # The method scipy's method="auto" takes (scipy/stats/_wilcoxon.py),
+        # confirmed by recomputing the p-value with that method forced.
+        ties = len(set(np.abs(nz))) < len(nz)
+        kw = dict(zero_method=zero_method)
+        if len(d) > 50:
+            method, forced = "Normal", wilcoxon(x, y, method="asymptotic", **kw).pvalue
+        elif not ties and len(nz) == len(d):
+            method, forced = "Exact", wilcoxon(x, y, method="exact", **kw).pvalue
+        elif len(d) <= 13:
+            method, forced = "Permutation", wilcoxon(x, y, method=scipy.stats.PermutationMethod(), **kw).pvalue
+        else:
+            method, forced = "Normal", wilcoxon(x, y, method="asymptotic", **kw).pvalue
+        assert forced == res.pvalue, (name, zero_method, forced, res.pvalue)
+        fmt = lambda v: "[" + ", ".join(repr(float(a)) for a in v) + "]"
+        print(f"Case {{ name: {name!r}, zero_method: {rust_name}, x: &{fmt(x)}, y: &{fmt(y)}, "
+              f"w_plus: {w_plus!r}, w_minus: {w_minus!r}, statistic: {float(res.statistic)!r}, "
+              f"p: {float(res.pvalue)!r}, method: {method} }},".replace("'", '"'))
 for name, x, y in [c for c in CASES if c[0].startswith("all_zero")]:
     print(f"// {name}: n = {len(x)}, scipy p = {wilcoxon(x, y).pvalue!r}")
