@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use lab::Store;
 use lab::adaptation::{self, online};
 use lab::evaluate::Evaluator;
 use lab::external::ManualTrial;
@@ -11,7 +12,6 @@ use lab::progress::TrialsProgress;
 use lab::sensitivity::dataset::{self, Dataset};
 use lab::solution_trials::StoredTrial;
 use lab::table::{Table, Value, rounded};
-use lab::{Store, config::Contexts};
 use serde_json::json;
 
 use crate::CliError;
@@ -124,13 +124,13 @@ pub(crate) fn walk(trial: &StoredTrial, duration: f64) -> String {
     match (&trial.failure, trial.fall_time) {
         (None, _) => format!("walked the whole {duration} s"),
         (Some(kind), Some(time)) => format!("{kind} at {time:.2} s of {duration} s"),
-        (Some(kind), None) => kind.clone(),
+        (Some(kind), None) => kind.to_string(),
     }
 }
 
 impl Report<'_> {
     fn label(&self, value: f64) -> String {
-        Contexts::label(&features::Context::from([(self.dataset.variable.clone(), value)]))
+        features::context_label(&features::Context::from([(self.dataset.variable.clone(), value)]))
     }
 
     fn params(&self, solution: usize) -> Result<Vec<(String, f64)>, CliError> {

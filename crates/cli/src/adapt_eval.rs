@@ -112,7 +112,7 @@ fn finish(
         "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
         plan.unknown.len(),
         plan.requirements.len(),
-        evaluation::approaches(plan.oracle).len(),
+        lab::analysis::Approach::in_order(plan.oracle).len(),
         evaluator.workers(),
         dataset.solutions.len(),
         dataset.data.contexts().len()

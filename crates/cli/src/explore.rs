@@ -68,7 +68,8 @@ fn explore_with(
     evaluator: &dyn Evaluator,
 ) -> Result<(), CliError> {
     let store_path = store_path(args);
-    let mut store = Store::open_exploration(&store_path, experiment).map_err(store_error)?;
+    let mut store =
+        Store::open_exploration(&store_path, &experiment.description()).map_err(store_error)?;
     eprintln!(
         "exploring {} context(s) × {} generations × {} individuals on {} worker(s) → {}",
         experiment.contexts.points.len(),

@@ -3,10 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
+use features::context_label;
+use lab::Store;
 use lab::progress::TrialsProgress;
 use lab::sensitivity::report::ReportInput;
 use lab::sensitivity::{self, Plan, Summary};
-use lab::{Store, config::Contexts};
 
 use crate::CliError;
 use crate::common::store_error;
@@ -72,7 +73,7 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Plan)>, CliError> {
 }
 
 pub(crate) fn print_summary(summary: &Summary, store: &Path) {
-    let labels: Vec<String> = summary.contexts.iter().map(Contexts::label).collect();
+    let labels: Vec<String> = summary.contexts.iter().map(context_label).collect();
     println!(
         "D_s: {} solutions × {} contexts = {} trials ({} stored before this run) → {}",
         summary.solutions,
@@ -85,7 +86,7 @@ pub(crate) fn print_summary(summary: &Summary, store: &Path) {
     if !summary.added.is_empty() {
         println!(
             "added to Θ_s now: {}",
-            summary.added.iter().map(Contexts::label).collect::<Vec<_>>().join(", ")
+            summary.added.iter().map(context_label).collect::<Vec<_>>().join(", ")
         );
     }
     println!();

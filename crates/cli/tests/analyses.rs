@@ -37,9 +37,7 @@ fn copy_store(name: &str) -> (PathBuf, PathBuf) {
 
 /// Number of tables whose name starts with `prefix`.
 fn tables(store: &Path, prefix: &str) -> i64 {
-    let store = lab::Store::open_existing(store).unwrap();
-    store
-        .connection()
+    store::inspect::open(store)
         .query_row(
             "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name LIKE ?1 || '%'",
             [prefix],

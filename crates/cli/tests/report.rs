@@ -23,9 +23,8 @@ fn succeeds(dir: &Path, args: &[&str]) -> String {
 
 /// Labels of the contexts whose front is not empty: one replay each.
 fn fronts(store: &Path) -> Vec<String> {
-    let store = lab::Store::open_existing(store).unwrap();
-    let mut statement = store
-        .connection()
+    let conn = store::inspect::open(store);
+    let mut statement = conn
         .prepare("SELECT DISTINCT c.label FROM fronts f JOIN contexts c ON c.context_id = f.context_id ORDER BY c.context_id")
         .unwrap();
     statement.query_map([], |r| r.get(0)).unwrap().collect::<Result<_, _>>().unwrap()

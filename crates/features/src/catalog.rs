@@ -10,6 +10,28 @@ pub enum Direction {
     Minimize,
 }
 
+impl Direction {
+    /// `maximize` or `minimize`, as configs and stores write it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Direction::Maximize => "maximize",
+            Direction::Minimize => "minimize",
+        }
+    }
+}
+
+impl std::str::FromStr for Direction {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "maximize" => Ok(Direction::Maximize),
+            "minimize" => Ok(Direction::Minimize),
+            _ => Err(format!("`{text}` is not a direction; allowed: maximize, minimize")),
+        }
+    }
+}
+
 /// A feature's name, unit, direction and meaning.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FeatureInfo {

@@ -4,7 +4,8 @@
 //!
 //! - [`catalog`]: the built-in features with unit and direction;
 //! - [`FeatureAccumulator`]: streams [`Sample`]s of a walk into features;
-//! - [`TrialOutcome`]: what a trial returns, with the failure penalties.
+//! - [`TrialOutcome`]: what a trial returns, with the failure penalties;
+//!   [`TrialResult`]: an outcome with the computer time it took.
 
 mod accumulator;
 mod catalog;
@@ -15,11 +16,19 @@ use std::collections::BTreeMap;
 
 pub use accumulator::{ContactPoint, FeatureAccumulator, Sample, centre_of_pressure};
 pub use catalog::{Direction, FeatureInfo, catalog, feature_info};
-pub use outcome::{FIXED_TORQUE_PENALTY, Failure, PenaltyMode, TrialOutcome, V_PENALTY};
+pub use outcome::{
+    FIXED_TORQUE_PENALTY, Failure, PenaltyMode, TrialOutcome, TrialResult, V_PENALTY,
+};
 
 /// A terrain/robot context θ: named scalars such as `slope` (degrees) or
 /// `friction`. Ordered, so its serialisation is deterministic.
 pub type Context = BTreeMap<String, f64>;
+
+/// A context's label, as stores, tables and messages show it: `slope=4`, or
+/// `height=1.6,mass=51.2` for several variables.
+pub fn context_label(context: &Context) -> String {
+    context.iter().map(|(name, value)| format!("{name}={value}")).collect::<Vec<_>>().join(",")
+}
 
 /// Feature name → value; `None` where the feature cannot be computed.
 pub type FeatureValues = BTreeMap<String, Option<f64>>;

@@ -16,6 +16,36 @@ pub enum Failure {
     Error,
 }
 
+impl Failure {
+    pub const ALL: [Failure; 3] = [Failure::Fall, Failure::Explosion, Failure::Error];
+
+    /// The word stored, exported and spoken by workers: `fall`, `explosion`, `error`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Failure::Fall => "fall",
+            Failure::Explosion => "explosion",
+            Failure::Error => "error",
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::str::FromStr for Failure {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        Failure::ALL
+            .into_iter()
+            .find(|failure| failure.as_str() == text)
+            .ok_or_else(|| format!("`{text}` is not a failure; allowed: fall, explosion, error"))
+    }
+}
+
 /// How failed trials are penalized before they reach the optimizer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -51,6 +81,14 @@ pub struct TrialOutcome {
     pub features: FeatureValues,
     /// Features after the failure penalty (equal to `features` on success).
     pub penalized: FeatureValues,
+}
+
+/// One evaluated trial: its outcome and the computer time it took.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialResult {
+    pub outcome: TrialOutcome,
+    /// Seconds the trial took (not deterministic; stored, never compared).
+    pub wall_time: f64,
 }
 
 impl TrialOutcome {

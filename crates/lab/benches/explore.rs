@@ -38,7 +38,7 @@ fn main() {
     for &count in &workers {
         let path = dir.join(format!("quick-{count}.sqlite"));
         let _ = std::fs::remove_file(&path);
-        let mut store = Store::open_exploration(&path, &experiment).unwrap();
+        let mut store = Store::open_exploration(&path, &experiment.description()).unwrap();
         let shape = ErrorShape::catalog(experiment.trial.duration, experiment.trial.penalty);
         let evaluator =
             ThreadPoolEvaluator::new(count, lab::backend::sim_trial(&robot, &experiment), shape)
@@ -54,7 +54,7 @@ fn main() {
             "{count:>8} {seconds:>10.2} {rate:>10.2} {:>10.0}%",
             100.0 * rate / (count as f64 * base)
         );
-        let dump = lab::store::deterministic_dump(store.connection()).unwrap();
+        let dump = store.dump().unwrap();
         match &first_dump {
             None => first_dump = Some(dump),
             Some(first) => assert_eq!(first, &dump, "stores differ with {count} workers"),

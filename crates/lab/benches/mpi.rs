@@ -42,7 +42,7 @@ fn empty_trial(_params: &[f64], _context: &Context) -> TrialOutcome {
 /// Explores quick.toml into a new store at `path`; seconds and trials.
 fn timed_explore(experiment: &Experiment, path: &Path, evaluator: &dyn Evaluator) -> (f64, usize) {
     let _ = std::fs::remove_file(path);
-    let mut store = Store::open_exploration(path, experiment).unwrap();
+    let mut store = Store::open_exploration(path, &experiment.description()).unwrap();
     let start = Instant::now();
     let ExploreEnd::Complete(summaries) =
         explore(experiment, &mut store, evaluator, &mut Silent).unwrap()
@@ -175,7 +175,7 @@ fn main() {
     }
     let dump = |name: &str| {
         let store = Store::open_existing(&dir.join(name)).unwrap();
-        lab::store::deterministic_dump(store.connection()).unwrap()
+        store.dump().unwrap()
     };
     assert_eq!(
         dump("quick-local.sqlite"),

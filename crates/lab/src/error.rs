@@ -2,7 +2,7 @@
 //! correlation, adaptation): the store failed, or the user's input (or the
 //! store's state) does not allow the command.
 
-use crate::store::StoreError;
+use store::StoreError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum LabError {
@@ -30,9 +30,4 @@ impl LabError {
     pub fn usage(message: impl Into<String>) -> Self {
         LabError::Usage(message.into())
     }
-}
-
-/// A SQLite error of the store at `store`'s path.
-pub(crate) fn sql(store: &crate::Store) -> impl Fn(rusqlite::Error) -> LabError + '_ {
-    move |source| LabError::Store(StoreError::Sqlite { path: store.path().to_owned(), source })
 }

@@ -11,15 +11,9 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
 use features::{Context, PenaltyMode, TrialOutcome};
-use rayon::prelude::*;
 
-/// One evaluated trial.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TrialResult {
-    pub outcome: TrialOutcome,
-    /// Seconds the trial took (not deterministic; stored, never compared).
-    pub wall_time: f64,
-}
+pub use features::TrialResult;
+use rayon::prelude::*;
 
 /// Runs batches of trials. Results come back in batch order, and must not
 /// depend on how the work is spread (so results never depend on workers).

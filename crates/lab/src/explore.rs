@@ -15,14 +15,14 @@ use std::time::Instant;
 
 use moo::Nsga2;
 
-use crate::config::{Contexts, Experiment};
+use crate::config::Experiment;
 use crate::evaluate::{Evaluator, TrialResult};
 use crate::objectives::{Objective, objective_vector};
 use crate::seeds::{EXPLORE, derive_seed};
-use crate::stats::GenerationStats;
-use crate::store::{Checkpoint, FrontRequest, GenerationRecord, Store, StoreError};
+use analysis::GenerationStats;
+use store::{Candidate, Checkpoint, FrontRequest, GenerationRecord, Store, StoreError};
 
-pub use crate::store::ContextTotals;
+pub use store::ContextTotals;
 
 /// A context about to be explored (or found complete).
 #[derive(Debug, Clone)]
@@ -149,7 +149,7 @@ fn explore_context(
     observer: &mut dyn Observer,
 ) -> Result<Option<ContextSummary>, StoreError> {
     let context = &experiment.contexts.points[context_id];
-    let label = Contexts::label(context);
+    let label = features::context_label(context);
     let generations = experiment.nsga2.generations;
     let first = &experiment.objectives[0];
     let (mut optimizer, done) = optimizer(experiment, context_id, store)?;
@@ -160,7 +160,7 @@ fn explore_context(
         generations,
         population: experiment.nsga2.population,
     });
-    let mut best = store.best_objective(context_id, first)?;
+    let mut best = store.best_objective(context_id, &first.row())?;
     let session_start = Instant::now();
     let mut session_trials = 0;
     for generation in done..generations {
@@ -190,13 +190,14 @@ fn explore_context(
             generations_done: generation + 1,
             optimizer: serde_json::to_string(&optimizer).expect("moo::Nsga2 serialises"),
         };
+        let select = |candidates: &[Candidate]| experiment.front.select(candidates);
         let front = (generation + 1 == generations).then(|| FrontRequest {
             genomes: optimizer
                 .front()
                 .into_iter()
                 .map(|individual| individual.genome.as_slice())
                 .collect(),
-            filter: &experiment.front,
+            select: &select,
         });
         let record = GenerationRecord {
             context_id,

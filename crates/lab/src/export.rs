@@ -7,10 +7,10 @@
 use std::collections::HashMap;
 use std::io::{self, Write};
 
-use rusqlite::Connection;
+use features::{Context, context_label};
+use store::{ContextRow, Store, StoreError, StoredTrial, TrialSet, Trials};
 
 use crate::csv::{Cell, write_header, write_row};
-use crate::store::{ContextRow, Store, StoreError};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Table {
@@ -41,52 +41,32 @@ pub enum ExportError {
 
 pub fn export(store: &Store, table: Table, out: &mut dyn Write) -> Result<(), ExportError> {
     let layout = Layout::read(store)?;
-    let sql_error =
-        |source| ExportError::Store(StoreError::Sqlite { path: store.path().to_owned(), source });
     match table {
-        Table::Trials => trials(store.connection(), &layout, out, false),
-        Table::Fronts => trials(store.connection(), &layout, out, true),
-        Table::Generations => generations(store.connection(), &layout, out),
+        Table::Trials => trials(store, &layout, out, Trials::All)?,
+        Table::Fronts => trials(store, &layout, out, Trials::Fronts)?,
+        Table::Generations => generations(store, &layout, out)?,
         Table::Sensitivity => {
-            if !crate::sensitivity::tables::exists(store.connection()).map_err(sql_error)? {
-                return Err(ExportError::Missing(crate::sensitivity::no_sensitivity(store).to_string()));
+            if !store.has_sensitivity()? {
+                let missing = crate::sensitivity::no_sensitivity(store).to_string();
+                return Err(ExportError::Missing(missing));
             }
-            solution_trials(store.connection(), &layout, out, crate::sensitivity::tables::TRIALS)
+            solution_trials(store, &layout, out, TrialSet::Sensitivity)?
         }
         Table::Adaptation | Table::AdaptationTrials => {
-            if !crate::store::table_exists(store.connection(), "adaptation_results").map_err(sql_error)? {
+            if !store.has_adaptation()? {
                 let path = store.path().display();
                 return Err(ExportError::Missing(format!(
                     "{path} has no adaptation results; run `gaitlab adapt {path} …` or `gaitlab adapt-eval {path} …` first"
                 )));
             }
             match table {
-                Table::Adaptation => adaptation(store.connection(), &layout, out),
-                _ => solution_trials(store.connection(), &layout, out, crate::adaptation::TRIALS),
+                Table::Adaptation => adaptation(store, &layout, out)?,
+                _ => solution_trials(store, &layout, out, TrialSet::Adaptation)?,
             }
         }
     }
-    .map_err(|error| match error {
-        Failure::Sql(source) => sql_error(source),
-        Failure::Io(error) => ExportError::Io(error),
-    })?;
     out.flush()?;
     Ok(())
-}
-
-enum Failure {
-    Sql(rusqlite::Error),
-    Io(io::Error),
-}
-impl From<rusqlite::Error> for Failure {
-    fn from(error: rusqlite::Error) -> Self {
-        Failure::Sql(error)
-    }
-}
-impl From<io::Error> for Failure {
-    fn from(error: io::Error) -> Self {
-        Failure::Io(error)
-    }
 }
 
 /// The columns every table shares: contexts and their variables, the tuned
@@ -112,11 +92,7 @@ impl Layout {
             .filter_map(|p| p.genome_index.map(|gene| (gene, p.param_index, p.id)))
             .collect();
         tuned.sort();
-        let conn = store.connection();
-        let mut features: Vec<String> = conn
-            .prepare("SELECT DISTINCT feature FROM trial_features")
-            .and_then(|mut s| s.query_map([], |row| row.get(0))?.collect())
-            .map_err(|source| StoreError::Sqlite { path: store.path().to_owned(), source })?;
+        let mut features = store.feature_names()?;
         // Catalog order first (the order people know), then any others by name.
         let rank = |name: &str| {
             features::catalog().iter().position(|f| f.name == name).unwrap_or(usize::MAX)
@@ -148,6 +124,37 @@ impl Layout {
     }
 }
 
+/// The variables any of `contexts` sets, by name.
+fn variables(contexts: &[(i64, Context)]) -> Vec<String> {
+    let mut variables: Vec<String> = contexts.iter().flat_map(|(_, c)| c.keys().cloned()).collect();
+    variables.sort();
+    variables.dedup();
+    variables
+}
+
+/// X_Pf_all: solution id → (front context id, front trial id).
+fn solutions(store: &Store) -> Result<HashMap<i64, (i64, i64)>, StoreError> {
+    Ok(store
+        .sensitivity_solutions()?
+        .into_iter()
+        .map(|s| (s.solution_id, (s.context_id, s.trial_id)))
+        .collect())
+}
+
+/// The measured, then the penalized value of every feature (empty without a trial).
+fn feature_cells(layout: &Layout, trial: Option<&StoredTrial>) -> Vec<Cell> {
+    let value = |values: Option<&features::FeatureValues>, f: &String| {
+        Cell::real(values.and_then(|v| v.get(f).copied().flatten()))
+    };
+    let measured = layout.features.iter().map(|f| value(trial.map(|t| &t.measured), f));
+    let penalized = layout.features.iter().map(|f| value(trial.map(|t| &t.penalized), f));
+    measured.chain(penalized).collect()
+}
+
+fn failure_cell(failure: Option<features::Failure>) -> Cell {
+    Cell::text(failure.map(|f| f.as_str().to_owned()))
+}
+
 const TRIAL_COLUMNS: [&str; 9] = [
     "trial_id",
     "generation",
@@ -161,13 +168,13 @@ const TRIAL_COLUMNS: [&str; 9] = [
 ];
 
 fn trials(
-    conn: &Connection,
+    store: &Store,
     layout: &Layout,
     out: &mut dyn Write,
-    front_only: bool,
-) -> Result<(), Failure> {
+    which: Trials,
+) -> Result<(), ExportError> {
     let mut header = layout.context_header();
-    if front_only {
+    if which == Trials::Fronts {
         header.push("position".to_owned());
     }
     header.extend(TRIAL_COLUMNS.iter().map(|c| c.to_string()));
@@ -175,51 +182,32 @@ fn trials(
     header.extend(layout.features.iter().cloned());
     header.extend(layout.features.iter().map(|f| format!("{f}_penalized")));
     write_header(out, &header)?;
-
-    let select = "t.trial_id, t.context_id, t.generation, t.individual, t.success, t.failure, t.reason, \
-                  t.fall_time, t.duration, t.wall_time";
-    let sql = if front_only {
-        format!(
-            "SELECT {select}, f.position FROM fronts f JOIN trials t ON t.trial_id = f.trial_id ORDER BY f.context_id, f.position"
-        )
-    } else {
-        format!("SELECT {select}, NULL FROM trials t ORDER BY t.trial_id")
-    };
-    let mut rows_statement = conn.prepare(&sql)?;
-    let mut params =
-        conn.prepare("SELECT param_index, value FROM trial_params WHERE trial_id = ?1")?;
-    let mut features = conn
-        .prepare("SELECT feature, measured, penalized FROM trial_features WHERE trial_id = ?1")?;
-    let mut rows = rows_statement.query([])?;
-    while let Some(row) = rows.next()? {
-        let trial_id: i64 = row.get(0)?;
-        let mut cells = layout.context_cells(row.get(1)?);
-        if front_only {
-            cells.push(Cell::Int(row.get(10)?));
+    store.each_trial(which, |trial| {
+        let mut cells = layout.context_cells(trial.context_id);
+        if let Some(position) = trial.position {
+            cells.push(Cell::Int(position));
         }
         cells.extend([
-            Cell::Int(trial_id),
-            Cell::Int(row.get(2)?),
-            Cell::Int(row.get(3)?),
-            Cell::Bool(row.get(4)?),
-            Cell::text(row.get(5)?),
-            Cell::text(row.get(6)?),
-            Cell::real(row.get(7)?),
-            Cell::real(row.get(8)?),
-            Cell::real(row.get(9)?),
+            Cell::Int(trial.trial_id),
+            Cell::Int(trial.generation),
+            Cell::Int(trial.individual),
+            Cell::Bool(trial.success),
+            failure_cell(trial.failure),
+            Cell::text(trial.reason),
+            Cell::real(trial.fall_time),
+            Cell::Real(trial.duration),
+            Cell::Real(trial.wall_time),
         ]);
-        let values: HashMap<i64, f64> = params
-            .query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?)))?
-            .collect::<Result<_, _>>()?;
-        cells.extend(layout.tuned.iter().map(|(index, _)| Cell::real(values.get(index).copied())));
-        let measured: HashMap<String, (Option<f64>, Option<f64>)> = features
-            .query_map([trial_id], |r| Ok((r.get(0)?, (r.get(1)?, r.get(2)?))))?
-            .collect::<Result<_, _>>()?;
-        cells.extend(layout.features.iter().map(|f| Cell::real(measured.get(f).and_then(|m| m.0))));
-        cells.extend(layout.features.iter().map(|f| Cell::real(measured.get(f).and_then(|m| m.1))));
-        write_row(out, &cells)?;
-    }
-    Ok(())
+        cells.extend(
+            layout.tuned.iter().map(|(index, _)| Cell::real(trial.params.get(index).copied())),
+        );
+        let value = |values: &features::FeatureValues, f: &String| {
+            Cell::real(values.get(f).copied().flatten())
+        };
+        cells.extend(layout.features.iter().map(|f| value(&trial.measured, f)));
+        cells.extend(layout.features.iter().map(|f| value(&trial.penalized, f)));
+        write_row(out, &cells).map_err(ExportError::Io)
+    })
 }
 
 const SOLUTION_TRIAL_COLUMNS: [&str; 7] =
@@ -229,15 +217,13 @@ const SOLUTION_TRIAL_COLUMNS: [&str; 7] =
 /// `solution_trials`): the tested context and its variables, the solution
 /// and the front it came from, the outcome, its tuned parameters, features.
 fn solution_trials(
-    conn: &Connection,
+    store: &Store,
     layout: &Layout,
     out: &mut dyn Write,
-    tables: crate::solution_trials::TrialTables,
-) -> Result<(), Failure> {
-    let contexts = tables.contexts(conn)?;
-    let mut variables: Vec<String> = contexts.iter().flat_map(|(_, c)| c.keys().cloned()).collect();
-    variables.sort();
-    variables.dedup();
+    set: TrialSet,
+) -> Result<(), ExportError> {
+    let contexts = store.test_contexts(set)?;
+    let variables = variables(&contexts);
     let mut header = vec!["test_context_id".to_owned(), "test_context".to_owned()];
     header.extend(variables.iter().cloned());
     header.extend(["solution_id", "front_context_id", "front_context"].map(String::from));
@@ -246,56 +232,34 @@ fn solution_trials(
     header.extend(layout.features.iter().cloned());
     header.extend(layout.features.iter().map(|f| format!("{f}_penalized")));
     write_header(out, &header)?;
-    let solutions: HashMap<i64, (i64, i64)> = conn
-        .prepare("SELECT solution_id, context_id, trial_id FROM sensitivity_solutions")?
-        .query_map([], |r| Ok((r.get(0)?, (r.get(1)?, r.get(2)?))))?
-        .collect::<Result<_, _>>()?;
-    let mut details = conn.prepare(&format!(
-        "SELECT reason, duration, wall_time FROM {}_trials WHERE solution_id = ?1 AND test_context_id = ?2",
-        tables.prefix
-    ))?;
-    let mut params =
-        conn.prepare("SELECT param_index, value FROM trial_params WHERE trial_id = ?1")?;
-    let mut trials = tables.trials(conn)?;
+    let solutions = solutions(store)?;
+    let mut trials = store.solution_trials(set)?;
     trials.sort_by_key(|t| (t.test_context_id, t.solution_id));
-    for trial in trials {
+    for trial in &trials {
         let context = contexts.iter().find(|(id, _)| *id == trial.test_context_id).map(|(_, c)| c);
-        let mut cells = vec![
-            Cell::Int(trial.test_context_id),
-            Cell::text(context.map(crate::config::Contexts::label)),
-        ];
+        let mut cells =
+            vec![Cell::Int(trial.test_context_id), Cell::text(context.map(context_label))];
         cells.extend(variables.iter().map(|v| Cell::real(context.and_then(|c| c.get(v).copied()))));
         let (front, front_trial) = solutions.get(&trial.solution_id).copied().unzip();
         cells.push(Cell::Int(trial.solution_id));
         cells.push(front.map_or(Cell::Null, Cell::Int));
         cells
             .push(Cell::text(front.and_then(|f| layout.contexts.get(&f)).map(|c| c.label.clone())));
-        let (reason, duration, wall_time): (Option<String>, f64, f64) = details
-            .query_row([trial.solution_id, trial.test_context_id], |r| {
-                Ok((r.get(0)?, r.get(1)?, r.get(2)?))
-            })?;
         cells.extend([
             Cell::Bool(trial.success),
-            Cell::text(trial.failure.clone()),
-            Cell::text(reason),
+            failure_cell(trial.failure),
+            Cell::text(trial.reason.clone()),
             Cell::real(trial.fall_time),
-            Cell::Real(duration),
-            Cell::Real(wall_time),
+            Cell::Real(trial.duration),
+            Cell::Real(trial.wall_time),
             front_trial.map_or(Cell::Null, Cell::Int),
         ]);
-        let values: HashMap<i64, f64> = match front_trial {
-            Some(id) => {
-                params.query_map([id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect::<Result<_, _>>()?
-            }
+        let values = match front_trial {
+            Some(id) => store.tuned_values(id)?,
             None => HashMap::new(),
         };
         cells.extend(layout.tuned.iter().map(|(index, _)| Cell::real(values.get(index).copied())));
-        cells.extend(
-            layout.features.iter().map(|f| Cell::real(trial.measured.get(f).copied().flatten())),
-        );
-        cells.extend(
-            layout.features.iter().map(|f| Cell::real(trial.penalized.get(f).copied().flatten())),
-        );
+        cells.extend(feature_cells(layout, Some(trial)));
         write_row(out, &cells)?;
     }
     Ok(())
@@ -303,11 +267,9 @@ fn solution_trials(
 
 /// Every adaptation decision with the outcome and features of the chosen
 /// solution's trial at the unknown context.
-fn adaptation(conn: &Connection, layout: &Layout, out: &mut dyn Write) -> Result<(), Failure> {
-    let contexts = crate::adaptation::TRIALS.contexts(conn)?;
-    let mut variables: Vec<String> = contexts.iter().flat_map(|(_, c)| c.keys().cloned()).collect();
-    variables.sort();
-    variables.dedup();
+fn adaptation(store: &Store, layout: &Layout, out: &mut dyn Write) -> Result<(), ExportError> {
+    let contexts = store.test_contexts(TrialSet::Adaptation)?;
+    let variables = variables(&contexts);
     let mut header: Vec<String> =
         ["settings", "dataset", "test_context_id", "test_context"].map(String::from).to_vec();
     header.extend(variables.iter().cloned());
@@ -328,65 +290,52 @@ fn adaptation(conn: &Connection, layout: &Layout, out: &mut dyn Write) -> Result
     header.extend(layout.features.iter().cloned());
     header.extend(layout.features.iter().map(|f| format!("{f}_penalized")));
     write_header(out, &header)?;
-    let trials: HashMap<(i64, i64), crate::solution_trials::StoredTrial> =
-        crate::adaptation::TRIALS
-            .trials(conn)?
-            .into_iter()
-            .map(|t| ((t.solution_id, t.test_context_id), t))
-            .collect();
-    let solutions: HashMap<i64, (i64, i64)> = conn
-        .prepare("SELECT solution_id, context_id, trial_id FROM sensitivity_solutions")?
-        .query_map([], |r| Ok((r.get(0)?, (r.get(1)?, r.get(2)?))))?
-        .collect::<Result<_, _>>()?;
-    let mut params =
-        conn.prepare("SELECT param_index, value FROM trial_params WHERE trial_id = ?1")?;
-    let mut rows = conn.prepare(
-        "SELECT settings, dataset, test_context_id, requirements, approach, theta, solution_id FROM adaptation_results
-          ORDER BY settings, dataset, test_context_id, requirements, approach",
-    )?;
-    let mut rows = rows.query([])?;
-    while let Some(row) = rows.next()? {
-        let (context_id, solution): (i64, i64) = (row.get(2)?, row.get(6)?);
+    let trials: HashMap<(i64, i64), StoredTrial> = store
+        .solution_trials(TrialSet::Adaptation)?
+        .into_iter()
+        .map(|t| ((t.solution_id, t.test_context_id), t))
+        .collect();
+    let solutions = solutions(store)?;
+    let mut decisions = store.decisions()?;
+    // By the table's key, as stored text.
+    decisions.sort_by_cached_key(|d| {
+        (
+            d.settings.clone(),
+            d.dataset.to_string(),
+            d.test_context_id,
+            d.requirements.clone(),
+            d.approach.as_str(),
+        )
+    });
+    for decision in decisions {
+        let (context_id, solution) = (decision.test_context_id, decision.solution_id);
         let context = contexts.iter().find(|(id, _)| *id == context_id).map(|(_, c)| c);
         let mut cells = vec![
-            Cell::Text(row.get(0)?),
-            Cell::Text(row.get(1)?),
+            Cell::Text(decision.settings),
+            Cell::Text(decision.dataset.to_string()),
             Cell::Int(context_id),
-            Cell::text(context.map(crate::config::Contexts::label)),
+            Cell::text(context.map(context_label)),
         ];
         cells.extend(variables.iter().map(|v| Cell::real(context.and_then(|c| c.get(v).copied()))));
         let (front, front_trial) = solutions.get(&solution).copied().unzip();
         cells.extend([
-            Cell::Text(row.get(3)?),
-            Cell::Text(row.get(4)?),
-            Cell::real(row.get(5)?),
+            Cell::Text(decision.requirements),
+            Cell::Text(decision.approach.as_str().to_owned()),
+            Cell::real(decision.theta),
             Cell::Int(solution),
         ]);
         cells
             .push(Cell::text(front.and_then(|f| layout.contexts.get(&f)).map(|c| c.label.clone())));
         let trial = trials.get(&(solution, context_id));
         cells.push(trial.map_or(Cell::Null, |t| Cell::Bool(t.success)));
-        cells.push(Cell::text(trial.and_then(|t| t.failure.clone())));
+        cells.push(failure_cell(trial.and_then(|t| t.failure)));
         cells.push(Cell::real(trial.and_then(|t| t.fall_time)));
-        let values: HashMap<i64, f64> = match front_trial {
-            Some(id) => {
-                params.query_map([id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect::<Result<_, _>>()?
-            }
+        let values = match front_trial {
+            Some(id) => store.tuned_values(id)?,
             None => HashMap::new(),
         };
         cells.extend(layout.tuned.iter().map(|(index, _)| Cell::real(values.get(index).copied())));
-        cells.extend(
-            layout
-                .features
-                .iter()
-                .map(|f| Cell::real(trial.and_then(|t| t.measured.get(f).copied().flatten()))),
-        );
-        cells.extend(
-            layout
-                .features
-                .iter()
-                .map(|f| Cell::real(trial.and_then(|t| t.penalized.get(f).copied().flatten()))),
-        );
+        cells.extend(feature_cells(layout, trial));
         write_row(out, &cells)?;
     }
     Ok(())
@@ -396,37 +345,28 @@ const GENERATION_COLUMNS: [&str; 8] =
     ["generation", "trials", "successes", "failures", "falls", "explosions", "errors", "wall_time"];
 const STATISTICS: [&str; 4] = ["n", "min", "mean", "max"];
 
-fn generations(conn: &Connection, layout: &Layout, out: &mut dyn Write) -> Result<(), Failure> {
+fn generations(store: &Store, layout: &Layout, out: &mut dyn Write) -> Result<(), ExportError> {
     let mut header = layout.context_header();
     header.extend(GENERATION_COLUMNS.iter().map(|c| c.to_string()));
     for feature in &layout.features {
         header.extend(STATISTICS.iter().map(|s| format!("{feature}_{s}")));
     }
     write_header(out, &header)?;
-    let mut rows_statement = conn.prepare(
-        "SELECT context_id, generation, trials, successes, failures, falls, explosions, errors, wall_time
-           FROM generations ORDER BY context_id, generation",
-    )?;
-    let mut stats = conn.prepare(
-        "SELECT feature, n, min, mean, max FROM generation_stats WHERE context_id = ?1 AND generation = ?2",
-    )?;
-    let mut rows = rows_statement.query([])?;
-    while let Some(row) = rows.next()? {
-        let (context_id, generation): (i64, i64) = (row.get(0)?, row.get(1)?);
-        let mut cells = layout.context_cells(context_id);
-        cells.push(Cell::Int(generation));
-        for column in 2..8 {
-            cells.push(Cell::Int(row.get(column)?));
-        }
-        cells.push(Cell::Real(row.get(8)?));
-        type Stat = (i64, Option<f64>, Option<f64>, Option<f64>);
-        let by_feature: HashMap<String, Stat> = stats
-            .query_map([context_id, generation], |r| {
-                Ok((r.get(0)?, (r.get(1)?, r.get(2)?, r.get(3)?, r.get(4)?)))
-            })?
-            .collect::<Result<_, _>>()?;
+    type Stat = (i64, Option<f64>, Option<f64>, Option<f64>);
+    let stats: HashMap<(i64, i64, String), Stat> = store
+        .generation_stats(&layout.features)?
+        .into_iter()
+        .map(|s| ((s.context_id, s.generation, s.feature), (s.n, s.min, s.mean, s.max)))
+        .collect();
+    for row in store.generation_rows()? {
+        let mut cells = layout.context_cells(row.context_id);
+        cells.push(Cell::Int(row.generation));
+        let counts =
+            [row.trials, row.successes, row.failures, row.falls, row.explosions, row.errors];
+        cells.extend(counts.map(Cell::Int));
+        cells.push(Cell::Real(row.wall_time));
         for feature in &layout.features {
-            match by_feature.get(feature) {
+            match stats.get(&(row.context_id, row.generation, feature.clone())) {
                 Some(&(n, min, mean, max)) => {
                     cells.extend([Cell::Int(n), Cell::real(min), Cell::real(mean), Cell::real(max)])
                 }

@@ -7,17 +7,9 @@
 //! default) whose penalized features reach the given minima (thesis 5.2.4:
 //! v_mean ≥ 0.0075 m/s on slopes).
 
-use features::FeatureValues;
+use store::Candidate;
 
 use crate::config::FrontFilter;
-
-/// A trial of the final non-dominated set, as the filter sees it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Candidate {
-    pub trial_id: i64,
-    pub success: bool,
-    pub penalized: FeatureValues,
-}
 
 impl FrontFilter {
     /// Whether `candidate` belongs to the stored front.

@@ -11,8 +11,7 @@
 //! - [`objectives`]: features → the optimizer's objective vector;
 //! - [`evaluate`]: how a batch of trials runs (threads), failure isolation;
 //! - [`explore`]: the exploration loop, resumable;
-//! - [`store`]: the SQLite run store;
-//! - [`stats`], [`front`]: per-generation statistics, the stored front;
+//! - [`front`]: which final non-dominated individuals are stored as the front;
 //! - [`progress`]: bars and summaries; [`export`]: CSV.
 //! - [`sensitivity`]: X_Pf_all × Θ_s → D_s and its tables;
 //! - [`solution_trials`]: stored solutions re-tested in given contexts,
@@ -44,12 +43,7 @@ pub mod sensitivity;
 pub mod setup;
 pub mod solution_trials;
 pub mod space;
-pub mod stats;
-pub mod store;
 pub mod table;
-
-/// The program version stored with runs and sessions (the workspace's).
-pub const PROGRAM_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The adaptation algorithms lab runs trials for (re-exported for the CLI).
 pub use analysis;

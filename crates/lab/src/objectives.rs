@@ -60,11 +60,13 @@ impl Objective {
         }
     }
 
-    pub fn direction_name(&self) -> &'static str {
-        match self.direction {
-            Direction::Minimize => "minimize",
-            Direction::Maximize => "maximize",
-        }
+    /// The objective as the store records it.
+    pub fn row(&self) -> store::ObjectiveRow {
+        let direction = match self.direction {
+            Direction::Minimize => features::Direction::Minimize,
+            Direction::Maximize => features::Direction::Maximize,
+        };
+        store::ObjectiveRow { feature: self.feature.to_owned(), direction, worst: self.worst() }
     }
 }
 

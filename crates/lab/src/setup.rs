@@ -7,13 +7,12 @@ use std::path::PathBuf;
 
 use control::ControllerKind;
 use features::FeatureInfo;
-use rusqlite::OptionalExtension;
 use serde::Deserialize;
+use store::Store;
 
 use crate::config::{Experiment, RobotChoice, TrialSpec, Vocabulary};
-use crate::error::{LabError, sql};
+use crate::error::LabError;
 use crate::evaluate::ErrorShape;
-use crate::store::Store;
 
 #[derive(Clone)]
 pub struct TrialSetup {
@@ -81,11 +80,7 @@ impl TrialSetup {
         if let Some(setup) = crate::external::stored_setup(store)? {
             return Ok(setup);
         }
-        let text: Option<String> = store
-            .connection()
-            .query_row("SELECT experiment FROM run WHERE id = 1", [], |row| row.get(0))
-            .optional()
-            .map_err(sql(store))?;
+        let text = store.experiment()?;
         let path = store.path().display();
         let text = text.ok_or_else(|| {
             LabError::usage(format!("{path} holds no experiment; run `gaitlab explore` first"))

@@ -17,8 +17,8 @@ use lab::adaptation::evaluation::{
 use lab::adaptation::{NamedRequirements, online, requirements};
 use lab::sensitivity::{self, Plan, dataset};
 use lab::solution_trials::{Quiet, TrialsObserver};
-use lab::store::Store;
 use lab::table::Value;
+use store::Store;
 
 /// A toy exploration with D_s over slopes 0..8 (every degree).
 fn with_sensitivity(name: &str) -> (PathBuf, Experiment, PathBuf) {
@@ -148,7 +148,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
         panic!("stopped")
     };
     assert_eq!(result.results.len(), 2, "full and reduced");
-    assert_eq!(result.results[1].dataset, "reduced:0,4,8");
+    assert_eq!(result.results[1].dataset.to_string(), "reduced:0,4,8");
     let full = &result.results[0];
     assert_eq!(full.identifications.len(), 9);
     assert_eq!(full.runs.len(), 9 * 2 * 4, "unknowns × requirements × approaches");
@@ -162,7 +162,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
     for u in full.identifications.iter().map(|i| i.unknown) {
         let runs: Vec<&Run> =
             full.runs.iter().filter(|r| r.unknown == u && r.requirements == 0).collect();
-        let oracle = runs.iter().find(|r| r.approach == "oracle").unwrap();
+        let oracle = runs.iter().find(|r| r.approach.as_str() == "oracle").unwrap();
         for run in runs.iter().filter(|r| r.success) {
             assert!(oracle.success && run.v_mean <= oracle.v_mean, "{run:?} beats {oracle:?}");
         }
@@ -197,7 +197,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
     // Without the oracle, only the trials the choices need run.
     let lean = dir.join("lean.sqlite");
     std::fs::copy(dir.join("other.sqlite"), &lean).unwrap();
-    let conn = rusqlite::Connection::open(&lean).unwrap();
+    let conn = store::inspect::Connection::open(&lean).unwrap();
     conn.execute_batch("DELETE FROM adaptation_features; DELETE FROM adaptation_trials;").unwrap();
     drop(conn);
     let EvalEnd::Complete(lean_result) = evaluate(&lean, &experiment, 2, false, &mut Quiet) else {
@@ -211,7 +211,7 @@ fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) ->
     Run {
         unknown,
         requirements: 0,
-        approach,
+        approach: approach.parse().unwrap(),
         theta: None,
         solution: 0,
         success,
@@ -249,7 +249,7 @@ fn the_tables_of_hand_made_runs() {
         torque: Some("tau_mean".into()),
         min_speed: 0.1,
         oracle: false,
-        results: vec![DatasetResults { dataset: "full".into(), identifications, runs }],
+        results: vec![DatasetResults { dataset: "full".parse().unwrap(), identifications, runs }],
     };
     let tables = evaluation.tables();
     let [wilcoxon_table, summary, identification] = &tables[..] else { panic!("three tables") };

@@ -44,8 +44,7 @@ fn a_valid_config_is_resolved() {
         vec![("gain", 0, 0.0, 2.0), ("lean", 2, -25.0, 25.0), ("stiffness", 1, 0.0, 10.0)]
     );
     assert_eq!(experiment.space.base, vec![Some(1.0), Some(5.0), Some(0.0), Some(1.0)]);
-    let labels: Vec<_> =
-        experiment.contexts.points.iter().map(lab::config::Contexts::label).collect();
+    let labels: Vec<_> = experiment.contexts.points.iter().map(features::context_label).collect();
     assert_eq!(labels, ["slope=0", "slope=4", "slope=8"]);
     assert_eq!((experiment.nsga2.population, experiment.nsga2.generations), (8, 6));
     assert_eq!(experiment.trial.control_period, 0.008, "the simulator's default");
@@ -151,8 +150,7 @@ fn contexts_can_be_multi_variable_points() {
     let config = CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", points);
     let experiment = experiment(&dir, &config);
     assert_eq!(experiment.contexts.variables, ["friction", "slope"]);
-    let labels: Vec<_> =
-        experiment.contexts.points.iter().map(lab::config::Contexts::label).collect();
+    let labels: Vec<_> = experiment.contexts.points.iter().map(features::context_label).collect();
     assert_eq!(labels, ["friction=0.5,slope=2", "friction=1,slope=-3.5"]);
 
     let bad =

@@ -7,9 +7,9 @@ use common::*;
 use lab::correlation::choice::{Rule, Weights};
 use lab::correlation::matrix::{Dataset, Trial};
 use lab::correlation::{self, ChoiceSettings, Explored};
-use lab::store::Store;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use store::Store;
 
 /// Five parameters sampled uniformly: `speed` drives v_mean linearly,
 /// `copy` is an exact copy of it, `torque` drives tau_mean, `noise` drives
@@ -122,8 +122,7 @@ fn the_next_config_tunes_the_kept_parameters_over_pruned_ranges_and_explores() {
     let settings = ChoiceSettings { rule: Rule::Top(2), ..ChoiceSettings::default() };
     let analysis = correlation::analyse(&explored, &settings);
     analysis.save(&mut store, &explored).unwrap();
-    let rows: i64 = store
-        .connection()
+    let rows: i64 = store::inspect::open(store.path())
         .query_row("SELECT count(*) FROM correlation_objectives", [], |r| r.get(0))
         .unwrap();
     assert_eq!(rows, 3 * 3, "three parameters × three objectives");

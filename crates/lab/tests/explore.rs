@@ -11,8 +11,8 @@ use features::{Context, TrialOutcome};
 use lab::evaluate::{Evaluator, TrialResult};
 use lab::explore::{ExploreEnd, GenerationReport, Observer, Silent, explore};
 use lab::progress::Progress;
-use lab::store::{Store, StoreError};
-use rusqlite::Connection;
+use store::inspect::Connection;
+use store::{Store, StoreError};
 
 #[test]
 fn a_fixed_seed_gives_identical_stores_with_1_and_2_workers() {
@@ -114,7 +114,7 @@ fn a_crash_in_the_middle_of_a_generation_loses_only_that_generation() {
         batches: 0.into(),
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let mut store = Store::open_exploration(&crashed, &experiment).unwrap();
+        let mut store = Store::open_exploration(&crashed, &experiment.description()).unwrap();
         explore(&experiment, &mut store, &evaluator, &mut Silent)
     }));
     assert!(result.is_err(), "the crash propagates");
@@ -192,7 +192,9 @@ fn a_store_of_another_config_is_refused_and_left_untouched() {
     let before = std::fs::read(&store_path).unwrap();
 
     let changed = common::experiment(&dir, &CONFIG.replace("population = 8", "population = 10"));
-    let Err(error) = Store::open_exploration(&store_path, &changed) else { panic!("accepted") };
+    let Err(error) = Store::open_exploration(&store_path, &changed.description()) else {
+        panic!("accepted")
+    };
     assert!(matches!(error, StoreError::DifferentConfig { .. }) && error.is_usage());
     let message = error.to_string();
     assert!(
@@ -204,17 +206,21 @@ fn a_store_of_another_config_is_refused_and_left_untouched() {
 
     // Comments, formatting and `workers` are not part of the experiment.
     let same = common::experiment(&dir, &format!("# a comment\nworkers = 3\n{CONFIG}"));
-    assert!(Store::open_exploration(&store_path, &same).is_ok());
+    assert!(Store::open_exploration(&store_path, &same.description()).is_ok());
 
     // A SQLite file that is not a store is not touched either.
     let foreign = dir.join("foreign.sqlite");
     Connection::open(&foreign).unwrap().execute_batch("CREATE TABLE t (x);").unwrap();
-    let Err(error) = Store::open_exploration(&foreign, &experiment) else { panic!("accepted") };
+    let Err(error) = Store::open_exploration(&foreign, &experiment.description()) else {
+        panic!("accepted")
+    };
     assert!(matches!(error, StoreError::NotAStore { .. }), "{error}");
     let text_file = dir.join("notes.txt");
     std::fs::write(&text_file, "not a database, just text that is long enough to have a header")
         .unwrap();
-    let Err(error) = Store::open_exploration(&text_file, &experiment) else { panic!("accepted") };
+    let Err(error) = Store::open_exploration(&text_file, &experiment.description()) else {
+        panic!("accepted")
+    };
     assert!(matches!(error, StoreError::NotAStore { .. }) && error.is_usage(), "{error}");
     assert_eq!(
         std::fs::read_to_string(&text_file).unwrap(),
@@ -232,14 +238,14 @@ fn the_front_is_non_dominated_filtered_and_gives_full_parameter_vectors() {
     let store = Store::open_existing(&store_path).unwrap();
     let members = store.front_members().unwrap();
     assert!(!members.is_empty());
-    let conn = store.connection();
+    let conn = store::inspect::open(store.path());
     let objectives = |trial_id: i64| -> Vec<f64> {
         ["v_mean", "tau_mean", "cop_distance"]
             .iter()
             .map(|f| {
                 conn.query_row(
                     "SELECT penalized FROM trial_features WHERE trial_id = ?1 AND feature = ?2",
-                    rusqlite::params![trial_id, f],
+                    store::inspect::params![trial_id, f],
                     |r| r.get(0),
                 )
                 .unwrap()

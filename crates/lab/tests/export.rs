@@ -6,7 +6,7 @@ use common::*;
 use features::{Context, TrialOutcome};
 use lab::explore::Silent;
 use lab::export::{Table, export};
-use lab::store::Store;
+use store::Store;
 
 /// RFC 4180 records (quoted fields may hold commas, quotes, newlines).
 fn parse_csv(text: &str) -> Vec<Vec<String>> {
@@ -110,7 +110,7 @@ fn trials_export_one_row_per_trial_with_every_parameter_and_feature() {
     assert_eq!(rows.len(), 3 * 6 * 8);
 
     // Values read back exactly from the store.
-    let conn = store.connection();
+    let conn = store::inspect::open(store.path());
     let row = &rows[50];
     let trial_id: i64 = column(&header, row, "trial_id").parse().unwrap();
     let (context_id, v_mean, gain): (i64, Option<f64>, f64) = conn
@@ -180,8 +180,7 @@ fn fronts_and_generations_export_their_tables() {
         (column(&header, last, "context"), column(&header, last, "generation")),
         ("slope=8", "5")
     );
-    let (max, failures): (f64, i64) = store
-        .connection()
+    let (max, failures): (f64, i64) = store::inspect::open(store.path())
         .query_row(
             "SELECT s.max, g.failures FROM generation_stats s JOIN generations g USING (context_id, generation)
               WHERE context_id = 2 AND generation = 5 AND feature = 'v_mean'",

@@ -13,7 +13,7 @@ use features::Context;
 use lab::explore::{ExploreEnd, GenerationReport, Observer, Silent};
 use lab::sensitivity::{self, Plan};
 use lab::solution_trials::Quiet;
-use lab::store::Store;
+use store::Store;
 
 #[test]
 fn exploring_through_the_analytic_worker_gives_the_in_process_store_with_1_and_2_workers() {
@@ -80,7 +80,7 @@ fn a_store_explored_externally_refuses_another_worker_command() {
     let store = dir.join("store.sqlite");
     run(&experiment, &store, 2, &mut StopAfter(1));
     let other = external_common::experiment(&dir, &config("crash.py"));
-    let Err(error) = Store::open_exploration(&store, &other) else {
+    let Err(error) = Store::open_exploration(&store, &other.description()) else {
         panic!("accepted another worker")
     };
     assert!(
@@ -141,7 +141,7 @@ mod later_phases {
     use lab::external::ManualTrial;
     use lab::sensitivity::{self, Plan, dataset};
     use lab::solution_trials::Quiet;
-    use lab::store::Store;
+    use store::Store;
 
     use crate::common::{self, scratch, toy_trial};
     use crate::external_common::*;

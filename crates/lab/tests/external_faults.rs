@@ -15,7 +15,7 @@ use features::{Context, Failure};
 use lab::evaluate::TrialResult;
 use lab::explore::{ExploreEnd, Silent};
 use lab::setup::TrialSetup;
-use rusqlite::Connection;
+use store::inspect::Connection;
 
 /// Trial timeout of these tests, s: long enough for a healthy answer on a
 /// loaded machine, short enough for the hung trials.

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use common::*;
 use features::{Context, TrialOutcome};
 use lab::explore::Silent;
-use rusqlite::Connection;
+use store::inspect::Connection;
 
 const CHILD: &str = "LAB_KILL_TEST_CHILD_DIR";
 

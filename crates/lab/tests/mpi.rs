@@ -24,8 +24,8 @@ use lab::explore::{ExploreEnd, GenerationReport, Observer, Silent, explore};
 use lab::mpi::Mpi;
 use lab::sensitivity::{self, Plan};
 use lab::solution_trials::Quiet;
-use lab::store::Store;
-use rusqlite::Connection;
+use store::Store;
+use store::inspect::Connection;
 
 /// Set in child mode: the test's folder.
 const CHILD: &str = "LAB_MPI_TEST_DIR";
@@ -85,7 +85,7 @@ fn explore_into(
     evaluator: &dyn Evaluator,
     observer: &mut dyn Observer,
 ) {
-    let mut store = Store::open_exploration(store, experiment).unwrap();
+    let mut store = Store::open_exploration(store, &experiment.description()).unwrap();
     let end = explore(experiment, &mut store, evaluator, observer).unwrap();
     assert!(matches!(end, ExploreEnd::Complete(_)));
 }

@@ -13,9 +13,9 @@ use common::*;
 use features::{Context, TrialOutcome};
 use lab::sensitivity::{self, Plan, Summary};
 use lab::solution_trials::{Quiet, TrialsObserver};
-use lab::store::Store;
 use lab::{Experiment, LabError};
-use rusqlite::Connection;
+use store::Store;
+use store::inspect::Connection;
 
 fn explored(name: &str) -> (std::path::PathBuf, Experiment, std::path::PathBuf) {
     let dir = scratch(name);

@@ -6,7 +6,7 @@
 
 use lab::adaptation::evaluation::{DatasetResults, Run};
 use lab::adaptation::stored::{StoredAdaptation, StoredEvaluation};
-use lab::analysis::{summarize, wilcoxon};
+use lab::analysis::{Approach, DatasetVariant, summarize, wilcoxon};
 use report::{Adaptation, EvaluationCell, IdentifiedVariable, WilcoxonTest};
 
 pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> Option<Adaptation> {
@@ -30,15 +30,18 @@ pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> 
         adaptation.identification.push(IdentifiedVariable {
             name: variable.clone(),
             unit: unit.to_string(),
-            dataset: match results.dataset.strip_prefix("reduced:") {
-                Some(values) => format!("D_s reduced to {}", values.replace(',', ", ")),
-                None => "D_s".into(),
+            dataset: match &results.dataset {
+                DatasetVariant::Reduced(values) => format!(
+                    "D_s reduced to {}",
+                    values.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")
+                ),
+                DatasetVariant::Full => "D_s".into(),
             },
             sampled: sampled.clone(),
             points: results.identifications.iter().map(|i| (i.unknown, i.theta_id)).collect(),
         });
         for (r, requirements) in evaluation.requirements.iter().enumerate() {
-            let preset = if several && results.dataset != "full" {
+            let preset = if several && !results.dataset.is_full() {
                 format!("{requirements}, {}", results.dataset)
             } else {
                 requirements.clone()
@@ -51,8 +54,8 @@ pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> 
 }
 
 /// How the approaches are shown (the thesis's names).
-fn approach_name(approach: &str) -> &str {
-    if approach == "id" { "ID" } else { approach }
+fn approach_name(approach: Approach) -> &'static str {
+    if approach == Approach::Id { "ID" } else { approach.as_str() }
 }
 
 /// `… at 11 unknown slope values (0 to 5); identification c_s=3,c_d=0.7,mode=thesis.`
@@ -75,9 +78,9 @@ fn basis(stored: &StoredAdaptation, evaluation: &StoredEvaluation) -> String {
 }
 
 fn cells(results: &DatasetResults, requirements: usize, preset: &str) -> Vec<EvaluationCell> {
-    let approaches: Vec<&str> = lab::adaptation::evaluation::approaches(true)
+    let approaches: Vec<Approach> = Approach::in_order(true)
         .into_iter()
-        .filter(|a| results.runs_of(requirements, a).next().is_some())
+        .filter(|&a| results.runs_of(requirements, a).next().is_some())
         .collect();
     approaches
         .into_iter()
@@ -109,12 +112,12 @@ fn tests(
     let measures = std::iter::once(("v_mean", v_mean)).chain(torque.map(|t| (t, torque_of)));
     let mut tests = Vec::new();
     for (measure, value) in measures {
-        for other in ["random", "naive"] {
+        for other in [Approach::Random, Approach::Naive] {
             let (x, y) = results.pairs(requirements, other, value);
             tests.push(WilcoxonTest {
                 preset: preset.to_string(),
                 measure: measure.to_string(),
-                first: approach_name("id").to_string(),
+                first: approach_name(Approach::Id).to_string(),
                 second: other.to_string(),
                 pairs: x.len(),
                 p_value: wilcoxon(&x, &y).ok().map(|test| test.p_value),

@@ -5,11 +5,11 @@ use std::collections::BTreeMap;
 
 use lab::Store;
 use lab::adaptation::stored::StoredAdaptation;
-use lab::store::{FrontValues, GenerationRow, GenerationStat};
 use report::{
     ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity,
     Spread, Totals,
 };
+use store::{FrontValues, GenerationRow, GenerationStat};
 
 use crate::CliError;
 use crate::common::lab_error;
@@ -45,13 +45,13 @@ pub(crate) fn report(
 
 fn objectives(store: &Store) -> Result<Vec<Objective>, CliError> {
     Ok(store
-        .objective_rows()
+        .objectives()
         .map_err(store_error)?
         .into_iter()
         .map(|row| Objective {
             unit: features::feature_info(&row.feature)
                 .map_or(String::new(), |i| i.unit.to_string()),
-            maximize: row.direction == "maximize",
+            maximize: row.direction == features::Direction::Maximize,
             feature: row.feature,
         })
         .collect())
@@ -148,10 +148,7 @@ fn front(context_id: i64, label: &str, fronts: &[FrontValues]) -> Front {
 
 /// The sensitivity tables' cells as heat maps, when the store has D_s.
 fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensitivity>, CliError> {
-    let exists = lab::sensitivity::tables::exists(store.connection()).map_err(|e| {
-        store_error(lab::StoreError::Sqlite { path: store.path().into(), source: e })
-    })?;
-    if !exists {
+    if !store.has_sensitivity().map_err(store_error)? {
         return Ok(None);
     }
     let input = lab::sensitivity::report_input(store).map_err(lab_error)?;

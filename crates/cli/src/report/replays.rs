@@ -9,6 +9,7 @@ use std::collections::HashMap;
 use features::{Context, TrialOutcome};
 use lab::Store;
 use lab::adaptation::stored::{Choice, StoredAdaptation};
+use lab::analysis::Approach;
 use lab::setup::TrialSetup;
 use report::{Replay, ReplayGeom, Report, Shape};
 use sim::{ReplayRecording, ReplayShape};
@@ -194,7 +195,9 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
         if let (Some(results), Some(middle)) = (results, ids.get(ids.len().saturating_sub(1) / 2)) {
             let at =
                 format!("adapt-eval at {} ({})", label(middle.unknown), evaluation.requirements[0]);
-            for (approach, name) in [("id", "ID's choice"), ("naive", "naive choice")] {
+            for (approach, name) in
+                [(Approach::Id, "ID's choice"), (Approach::Naive, "naive choice")]
+            {
                 if let Some(run) =
                     results.runs_of(0, approach).find(|run| run.unknown == middle.unknown)
                 {
@@ -209,12 +212,11 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
             }
         }
     }
-    let front_trials: HashMap<i64, i64> = lab::sensitivity::tables::solutions(store.connection())
-        .map_err(|source| {
-            store_error(lab::StoreError::Sqlite { path: store.path().into(), source })
-        })?
+    let front_trials: HashMap<i64, i64> = store
+        .sensitivity_solutions()
+        .map_err(store_error)?
         .into_iter()
-        .map(|(solution, _, _, trial)| (solution, trial))
+        .map(|s| (s.solution_id, s.trial_id))
         .collect();
     let mut walks: Vec<(i64, Walk)> = Vec::new();
     for (title, unknown, solution, stored) in chosen {
@@ -249,7 +251,7 @@ fn replay(
     let context_text = if context.is_empty() {
         String::new()
     } else {
-        format!(" on {}", lab::config::Contexts::label(context))
+        format!(" on {}", features::context_label(context))
     };
     let outcome_text = match (outcome.success, outcome.fall_time) {
         (true, _) => format!("walked the whole {} s{context_text}{speed}", outcome.duration),

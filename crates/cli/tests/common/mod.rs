@@ -76,16 +76,14 @@ pub fn small_quick(dir: &Path) -> PathBuf {
     path
 }
 
-/// Everything deterministic in a store (lab::store::deterministic_dump).
+/// Everything deterministic in a store (store::Store::dump).
 pub fn dump(store: &Path) -> String {
-    let store = lab::Store::open_existing(store).unwrap();
-    lab::store::deterministic_dump(store.connection()).unwrap()
+    store::Store::open_existing(store).unwrap().dump().unwrap()
 }
 
 /// One number from the store.
 pub fn count(store: &Path, sql: &str) -> i64 {
-    let store = lab::Store::open_existing(store).unwrap();
-    store.connection().query_row(sql, [], |r| r.get(0)).unwrap()
+    store::inspect::open(store).query_row(sql, [], |r| r.get(0)).unwrap()
 }
 
 /// Generations committed so far (0 while the store does not exist yet).
@@ -93,7 +91,9 @@ pub fn committed_generations(store: &Path) -> i64 {
     lab::Store::open_existing(store)
         .ok()
         .and_then(|s| {
-            s.connection().query_row("SELECT count(*) FROM generations", [], |r| r.get(0)).ok()
+            store::inspect::open(s.path())
+                .query_row("SELECT count(*) FROM generations", [], |r| r.get(0))
+                .ok()
         })
         .unwrap_or(0)
 }

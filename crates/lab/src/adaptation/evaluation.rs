@@ -18,11 +18,11 @@
 use std::collections::HashMap;
 
 use analysis::{
-    ContextKey, IdSolution, IdentificationMode, IdentificationOptions, IdentifiedContext,
-    Normalization, Row, SensitivityData, WilcoxonError, identify_context, random_context,
-    select_at_context, select_id_solution, select_solution, summarize, wilcoxon,
+    Approach, ContextKey, DatasetVariant, IdSolution, IdentificationMode, IdentificationOptions,
+    IdentifiedContext, Normalization, Row, SensitivityData, WilcoxonError, identify_context,
+    random_context, select_at_context, select_id_solution, select_solution, summarize, wilcoxon,
 };
-use rusqlite::params;
+use store::{Decision, IdentificationRow, Store};
 
 use super::{NamedRequirements, TrialCache, analysis_error, observation};
 use crate::error::LabError;
@@ -30,7 +30,6 @@ use crate::evaluate::Evaluator;
 use crate::seeds::derive_seed;
 use crate::sensitivity::dataset::Dataset;
 use crate::solution_trials::TrialsObserver;
-use crate::store::{Store, StoreError};
 use crate::table::{Table, Value};
 
 /// The purpose name of the random baseline's streams (one per unknown value).
@@ -58,7 +57,7 @@ pub struct Run {
     pub unknown: f64,
     /// Index in the plan's requirements.
     pub requirements: usize,
-    pub approach: &'static str,
+    pub approach: Approach,
     /// The context the choice was made at (ID: θ_id; random: the draw).
     pub theta: Option<f64>,
     pub solution: usize,
@@ -84,19 +83,18 @@ pub struct Identification {
 /// The results over one dataset (D_s or the reduced one).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DatasetResults {
-    /// `full` or `reduced:0,2,4`.
-    pub dataset: String,
+    pub dataset: DatasetVariant,
     pub identifications: Vec<Identification>,
     pub runs: Vec<Run>,
 }
 
 impl DatasetResults {
     /// The final trials of `approach` under the requirements at index `requirements`.
-    pub fn runs_of<'a>(
-        &'a self,
+    pub fn runs_of(
+        &self,
         requirements: usize,
-        approach: &'a str,
-    ) -> impl Iterator<Item = &'a Run> + 'a {
+        approach: Approach,
+    ) -> impl Iterator<Item = &Run> + '_ {
         self.runs
             .iter()
             .filter(move |run| run.requirements == requirements && run.approach == approach)
@@ -107,10 +105,10 @@ impl DatasetResults {
     pub fn pairs(
         &self,
         requirements: usize,
-        other: &str,
+        other: Approach,
         value: fn(&Run) -> Option<f64>,
     ) -> (Vec<f64>, Vec<f64>) {
-        let pick = |unknown: f64, approach: &str| {
+        let pick = |unknown: f64, approach: Approach| {
             self.runs.iter().find(|run| {
                 run.requirements == requirements
                     && run.approach == approach
@@ -119,7 +117,9 @@ impl DatasetResults {
         };
         self.identifications
             .iter()
-            .filter_map(|i| Some((value(pick(i.unknown, "id")?)?, value(pick(i.unknown, other)?)?)))
+            .filter_map(|i| {
+                Some((value(pick(i.unknown, Approach::Id)?)?, value(pick(i.unknown, other)?)?))
+            })
             .unzip()
     }
 }
@@ -142,15 +142,6 @@ pub enum EvalEnd {
     Stopped,
 }
 
-/// The approaches, in report order.
-pub fn approaches(oracle: bool) -> Vec<&'static str> {
-    let mut list = vec!["id", "random", "naive"];
-    if oracle {
-        list.push("oracle");
-    }
-    list
-}
-
 /// The identification settings as stored with each decision.
 pub fn settings_key(options: &IdentificationOptions) -> String {
     let mode = match options.mode {
@@ -164,7 +155,7 @@ pub fn settings_key(options: &IdentificationOptions) -> String {
 #[derive(Debug, Clone, Copy)]
 struct Choice {
     requirements: usize,
-    approach: &'static str,
+    approach: Approach,
     theta: Option<f64>,
     solution: usize,
 }
@@ -178,11 +169,10 @@ pub fn evaluate(
     observer: &mut dyn TrialsObserver,
 ) -> Result<EvalEnd, LabError> {
     plan.options.validate().map_err(analysis_error)?;
-    let mut variants: Vec<(String, SensitivityData)> =
-        vec![("full".to_owned(), dataset.data.clone())];
+    let mut variants: Vec<(DatasetVariant, SensitivityData)> =
+        vec![(DatasetVariant::Full, dataset.data.clone())];
     if let Some(values) = &plan.reduced {
-        let list: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-        variants.push((format!("reduced:{}", list.join(",")), dataset.restricted(values)?));
+        variants.push((DatasetVariant::Reduced(values.clone()), dataset.restricted(values)?));
     }
     let torque = crate::sensitivity::torque_objective(store)?;
     let session = store.begin_session("adapt-eval", evaluator.workers())?;
@@ -244,19 +234,19 @@ pub fn evaluate(
                 };
                 choices.push(Choice {
                     requirements: r,
-                    approach: "id",
+                    approach: Approach::Id,
                     theta: Some(identified.context.value()),
                     solution: at(identified.context)?,
                 });
                 choices.push(Choice {
                     requirements: r,
-                    approach: "random",
+                    approach: Approach::Random,
                     theta: Some(drawn.value()),
                     solution: at(drawn)?,
                 });
                 choices.push(Choice {
                     requirements: r,
-                    approach: "naive",
+                    approach: Approach::Naive,
                     theta: None,
                     solution: naive[r],
                 });
@@ -266,7 +256,7 @@ pub fn evaluate(
                             .map_err(analysis_error)?;
                     choices.push(Choice {
                         requirements: r,
-                        approach: "oracle",
+                        approach: Approach::Oracle,
                         theta: None,
                         solution: best.solution,
                     });
@@ -372,61 +362,44 @@ fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<Sensitivity
 /// Decisions to keep in the store, written in one transaction.
 #[derive(Default)]
 pub(crate) struct Decisions {
-    choices: Vec<StoredChoice>,
-    identifications: Vec<StoredIdentification>,
-}
-
-struct StoredChoice {
-    dataset: String,
-    test_context_id: i64,
-    requirements: String,
-    approach: &'static str,
-    theta: Option<f64>,
-    solution: usize,
-}
-
-struct StoredIdentification {
-    dataset: String,
-    test_context_id: i64,
-    id_solution: usize,
-    theta_id: f64,
-    distance: f64,
-    outcome_matched: bool,
-    random_theta: Option<f64>,
+    choices: Vec<Decision>,
+    identifications: Vec<IdentificationRow>,
 }
 
 impl Decisions {
     pub(crate) fn choice(
         &mut self,
-        dataset: &str,
+        dataset: &DatasetVariant,
         test_context_id: i64,
         requirements: &str,
-        approach: &'static str,
+        approach: Approach,
         theta: Option<f64>,
         solution: usize,
     ) {
-        self.choices.push(StoredChoice {
-            dataset: dataset.to_owned(),
+        self.choices.push(Decision {
+            settings: String::new(),
+            dataset: dataset.clone(),
             test_context_id,
             requirements: requirements.to_owned(),
             approach,
             theta,
-            solution,
+            solution_id: solution as i64,
         });
     }
 
     pub(crate) fn identification(
         &mut self,
-        dataset: &str,
+        dataset: &DatasetVariant,
         test_context_id: i64,
         id: &IdSolution,
         identified: &IdentifiedContext,
         random_theta: Option<f64>,
     ) {
-        self.identifications.push(StoredIdentification {
-            dataset: dataset.to_owned(),
+        self.identifications.push(IdentificationRow {
+            settings: String::new(),
+            dataset: dataset.clone(),
             test_context_id,
-            id_solution: id.solution,
+            id_solution: id.solution as i64,
             theta_id: identified.context.value(),
             distance: identified.distance,
             outcome_matched: identified.outcome_matched,
@@ -434,61 +407,23 @@ impl Decisions {
         });
     }
 
-    /// Stores them, replacing earlier decisions of the same settings,
-    /// dataset, context (and requirements and approach).
+    /// Stores them under the identification settings of `options`,
+    /// replacing earlier decisions of the same settings, dataset, context
+    /// (and requirements and approach).
     pub(crate) fn save(
-        &self,
+        mut self,
         store: &mut Store,
         options: &IdentificationOptions,
     ) -> Result<(), LabError> {
-        let path = store.path().to_owned();
-        let fail = |source| LabError::Store(StoreError::Sqlite { path: path.clone(), source });
         let settings = settings_key(options);
-        let tx = store.transaction()?;
-        {
-            let mut choice = tx
-                .prepare(
-                    "INSERT OR REPLACE INTO adaptation_results
-                       (settings, dataset, test_context_id, requirements, approach, theta, solution_id)
-                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
-                )
-                .map_err(fail)?;
-            for c in &self.choices {
-                choice
-                    .execute(params![
-                        settings,
-                        c.dataset,
-                        c.test_context_id,
-                        c.requirements,
-                        c.approach,
-                        c.theta,
-                        c.solution as i64
-                    ])
-                    .map_err(fail)?;
-            }
-            let mut identification = tx
-                .prepare(
-                    "INSERT OR REPLACE INTO adaptation_identifications
-                       (settings, dataset, test_context_id, id_solution, theta_id, distance, outcome_matched, random_theta)
-                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-                )
-                .map_err(fail)?;
-            for i in &self.identifications {
-                identification
-                    .execute(params![
-                        settings,
-                        i.dataset,
-                        i.test_context_id,
-                        i.id_solution as i64,
-                        i.theta_id,
-                        i.distance,
-                        i.outcome_matched,
-                        i.random_theta
-                    ])
-                    .map_err(fail)?;
-            }
+        for choice in &mut self.choices {
+            choice.settings = settings.clone();
         }
-        tx.commit().map_err(fail)
+        for identification in &mut self.identifications {
+            identification.settings = settings.clone();
+        }
+        store.save_decisions(&self.choices, &self.identifications)?;
+        Ok(())
     }
 }
 
@@ -503,8 +438,8 @@ impl Evaluation {
     }
 
     fn dataset_tables(&self, results: &DatasetResults) -> Vec<Table> {
-        let suffix = if results.dataset == "full" { String::new() } else { "-reduced".to_owned() };
-        let what = if results.dataset == "full" {
+        let suffix = if results.dataset.is_full() { String::new() } else { "-reduced".to_owned() };
+        let what = if results.dataset.is_full() {
             "D_s".to_owned()
         } else {
             format!("D_s {}", results.dataset)
@@ -546,7 +481,7 @@ impl Evaluation {
         );
         for (r, name) in self.requirements.iter().enumerate() {
             for (feature, higher, value) in self.measures() {
-                for other in ["random", "naive"] {
+                for other in [Approach::Random, Approach::Naive] {
                     let (x, y) = results.pairs(r, other, value);
                     let mut row = vec![
                         Value::text(name.clone()),
@@ -621,10 +556,10 @@ impl Evaluation {
             header,
         );
         for (r, name) in self.requirements.iter().enumerate() {
-            let of = |approach: &'static str| results.runs_of(r, approach);
-            let oracle_v = summarize(of("oracle").map(|run| (run.success, run.v_mean)));
-            let oracle_t = summarize(of("oracle").map(|run| (run.success, run.torque)));
-            for approach in approaches(self.oracle) {
+            let of = |approach: Approach| results.runs_of(r, approach);
+            let oracle_v = summarize(of(Approach::Oracle).map(|run| (run.success, run.v_mean)));
+            let oracle_t = summarize(of(Approach::Oracle).map(|run| (run.success, run.torque)));
+            for approach in Approach::in_order(self.oracle) {
                 let v = summarize(of(approach).map(|run| (run.success, run.v_mean)));
                 let t = summarize(of(approach).map(|run| (run.success, run.torque)));
                 let fast = analysis::success_rate(
@@ -633,7 +568,7 @@ impl Evaluation {
                 );
                 let mut row = vec![
                     Value::text(name.clone()),
-                    Value::text(approach),
+                    Value::text(approach.as_str()),
                     Value::Int(v.trials as i64),
                     Value::real(v.success_rate.map(|s| 100.0 * s), 1),
                     Value::real(fast.map(|s| 100.0 * s), 1),

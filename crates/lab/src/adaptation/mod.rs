@@ -10,8 +10,8 @@
 //!   naive, oracle} (`gaitlab adapt-eval`) and its tables;
 //! - [`stored`]: both read back from the store (for the report).
 //!
-//! Every trial at an unknown context is a solution trial (prefix
-//! `adaptation`, see [`crate::solution_trials`]) keyed by (solution,
+//! Every trial at an unknown context is a solution trial
+//! ([`TrialSet::Adaptation`], see [`crate::solution_trials`]) keyed by (solution,
 //! context): the simulator is deterministic, so a pair already stored is
 //! never run again, whichever command or approach needs it, and a killed
 //! evaluation resumes with the trials it had.
@@ -26,58 +26,16 @@ use std::collections::HashMap;
 use analysis::{AnalysisError, IdentificationOptions, Observation};
 use features::Context;
 
+use store::{Store, TrialSet};
+
 use crate::error::LabError;
 use crate::evaluate::Evaluator;
-use crate::solution_trials::{
-    Pending, StoredTrial, TrialTables, TrialsObserver, batch_size, run_pending,
-};
-use crate::store::{Store, StoreError};
+use crate::solution_trials::{Pending, StoredTrial, TrialsObserver, batch_size, run_pending};
 
 pub use requirements::NamedRequirements;
 
-pub const SCHEMA_VERSION: &str = "1";
-
 /// Trials of D_s solutions at unknown contexts.
-pub const TRIALS: TrialTables = TrialTables { prefix: "adaptation" };
-
-fn create_sql() -> String {
-    format!(
-        "{}
-        -- One decision of adapt-eval (or adapt): which solution an approach chose.
-        CREATE TABLE IF NOT EXISTS adaptation_results (
-            settings        TEXT NOT NULL,     -- c_s, c_d, mode (and seed) of the identification
-            dataset         TEXT NOT NULL,     -- full | reduced:0,2,4 (the contexts D_s was restricted to)
-            test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),  -- θ_new
-            requirements    TEXT NOT NULL,     -- preset name or file, as given
-            approach        TEXT NOT NULL,     -- id | random | naive | oracle
-            theta           REAL,              -- the context chosen at: θ_id (id), the draw (random); NULL otherwise
-            solution_id     INTEGER NOT NULL,  -- the chosen solution; its trial: adaptation_trials
-            PRIMARY KEY (settings, dataset, test_context_id, requirements, approach)
-        );
-        -- The identification of each unknown context (Figs. 7.1–7.3).
-        CREATE TABLE IF NOT EXISTS adaptation_identifications (
-            settings        TEXT NOT NULL,
-            dataset         TEXT NOT NULL,
-            test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),
-            id_solution     INTEGER NOT NULL,  -- x_id
-            theta_id        REAL NOT NULL,     -- the identified context θ_id
-            distance        REAL NOT NULL,     -- of b_new to the nearest B_id row (normalized features)
-            outcome_matched INTEGER NOT NULL,  -- 0/1: compared with B_id rows of the same outcome
-            random_theta    REAL,              -- the random baseline's draw (NULL: gaitlab adapt)
-            PRIMARY KEY (settings, dataset, test_context_id)
-        );
-        -- Each online adaptation (gaitlab adapt): its choices are the id (and
-        -- naive) rows of adaptation_results, which adapt-eval may share.
-        CREATE TABLE IF NOT EXISTS adaptation_online (
-            settings        TEXT NOT NULL,
-            test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),
-            requirements    TEXT NOT NULL,
-            naive           INTEGER NOT NULL,  -- 0/1: the naive choice walked there too
-            PRIMARY KEY (settings, test_context_id, requirements)
-        );",
-        TRIALS.create_sql()
-    )
-}
+const TRIALS: TrialSet = TrialSet::Adaptation;
 
 /// The thesis's cut-offs for the context variable: c_s = 10, c_d = 0.7
 /// for slopes, c_s = 5, c_d = 0.8 for friction (and anything else).
@@ -124,8 +82,6 @@ impl TrialCache {
         unknown: &[f64],
         evaluator: &dyn Evaluator,
     ) -> Result<TrialCache, LabError> {
-        let path = store.path().to_owned();
-        let fail = |source| LabError::Store(StoreError::Sqlite { path: path.clone(), source });
         let extra = if evaluator.by_operator() {
             Context::from([(OPERATOR.to_owned(), 1.0)])
         } else {
@@ -138,15 +94,7 @@ impl TrialCache {
             trials: HashMap::new(),
         };
         let contexts: Vec<Context> = unknown.iter().map(|&v| cache.context(v)).collect();
-        let tx = store.transaction()?;
-        tx.execute_batch(&create_sql()).map_err(fail)?;
-        tx.execute(
-            "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.adaptation', ?1)",
-            [SCHEMA_VERSION],
-        )
-        .map_err(fail)?;
-        let ids = TRIALS.ensure_contexts(&tx, &contexts).map_err(fail)?;
-        tx.commit().map_err(fail)?;
+        let ids = store.open_adaptation(&contexts)?;
         cache.ids = unknown.iter().map(|v| v.to_bits()).zip(ids).collect();
         cache.reload(store)?;
         Ok(cache)
@@ -160,7 +108,7 @@ impl TrialCache {
     }
 
     fn reload(&mut self, store: &Store) -> Result<(), LabError> {
-        let trials = TRIALS.trials(store.connection()).map_err(crate::error::sql(store))?;
+        let trials = store.solution_trials(TRIALS)?;
         self.trials = trials.into_iter().map(|t| ((t.solution_id, t.test_context_id), t)).collect();
         Ok(())
     }

@@ -6,8 +6,8 @@
 use std::time::{Duration, Instant};
 
 use analysis::{
-    IdSolution, IdentificationOptions, IdentifiedContext, Normalization, Selection,
-    identify_context, select_at_context, select_id_solution, select_solution,
+    Approach, DatasetVariant, IdSolution, IdentificationOptions, IdentifiedContext, Normalization,
+    Selection, identify_context, select_at_context, select_id_solution, select_solution,
 };
 
 use super::evaluation::{Decisions, settings_key};
@@ -16,7 +16,7 @@ use crate::error::LabError;
 use crate::evaluate::Evaluator;
 use crate::sensitivity::dataset::Dataset;
 use crate::solution_trials::{StoredTrial, TrialsObserver};
-use crate::store::Store;
+use store::{OnlineRow, Store};
 
 /// What one adaptation decided and measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,27 +98,27 @@ pub fn adapt(
     // Kept with adapt-eval's decisions (dataset `full`).
     let mut decisions = Decisions::default();
     let context_id = cache.id(unknown);
-    decisions.identification("full", context_id, &id_solution, &identified, None);
+    let full = DatasetVariant::Full;
+    decisions.identification(&full, context_id, &id_solution, &identified, None);
     decisions.choice(
-        "full",
+        &full,
         context_id,
         &requirements.name,
-        "id",
+        Approach::Id,
         Some(identified.context.value()),
         selection.solution,
     );
     if let Some((s, _)) = &naive {
-        decisions.choice("full", context_id, &requirements.name, "naive", None, s.solution);
+        decisions.choice(&full, context_id, &requirements.name, Approach::Naive, None, s.solution);
     }
     decisions.save(store, options)?;
     // These decisions are this command's (adapt-eval may make the same ones).
-    store
-        .connection()
-        .execute(
-            "INSERT OR REPLACE INTO adaptation_online (settings, test_context_id, requirements, naive) VALUES (?1, ?2, ?3, ?4)",
-            rusqlite::params![settings_key(options), context_id, requirements.name, naive.is_some()],
-        )
-        .map_err(crate::error::sql(store))?;
+    store.mark_online(&OnlineRow {
+        settings: settings_key(options),
+        test_context_id: context_id,
+        requirements: requirements.name.clone(),
+        naive: naive.is_some(),
+    })?;
     Ok(Online {
         unknown,
         id_solution,

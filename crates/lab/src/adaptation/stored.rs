@@ -10,15 +10,15 @@
 
 use std::collections::{BTreeMap, HashMap};
 
+use analysis::{Approach, DatasetVariant};
 use features::Context;
-use rusqlite::Connection;
+use store::{Decision, IdentificationRow, OnlineRow, Store, TrialSet};
 
 use super::TRIALS;
-use super::evaluation::{DatasetResults, Identification, Run, approaches};
-use crate::error::{LabError, sql};
-use crate::sensitivity::{tables, torque_objective};
+use super::evaluation::{DatasetResults, Identification, Run};
+use crate::error::LabError;
+use crate::sensitivity::torque_objective;
 use crate::solution_trials::StoredTrial;
-use crate::store::{Store, table_exists};
 
 /// Everything adaptation stored.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,69 +71,34 @@ pub struct Choice {
     pub trial: StoredTrial,
 }
 
-/// One `adaptation_results` row.
-struct Decision {
-    settings: String,
-    dataset: String,
-    test_context_id: i64,
-    requirements: String,
-    approach: String,
-    theta: Option<f64>,
-    solution_id: i64,
-}
-
-impl Decision {
-    /// The same unknown context, dataset and settings as `other`.
-    fn beside(&self, other: &Decision) -> bool {
-        (&self.settings, &self.dataset, self.test_context_id)
-            == (&other.settings, &other.dataset, other.test_context_id)
-    }
-}
-
-/// One `adaptation_online` row.
-struct OnlineRow {
-    settings: String,
-    test_context_id: i64,
-    requirements: String,
-    naive: bool,
-}
-
-/// One `adaptation_identifications` row.
-struct IdentificationRow {
-    settings: String,
-    dataset: String,
-    test_context_id: i64,
-    id_solution: i64,
-    theta_id: f64,
-    distance: f64,
+/// The same unknown context, dataset and settings.
+fn beside(a: &Decision, b: &Decision) -> bool {
+    (&a.settings, &a.dataset, a.test_context_id) == (&b.settings, &b.dataset, b.test_context_id)
 }
 
 /// The store's adaptation results; `None` when neither command ran.
 pub fn read(store: &Store) -> Result<Option<StoredAdaptation>, LabError> {
-    let conn = store.connection();
-    if !table_exists(conn, "adaptation_results").map_err(sql(store))? {
+    if !store.has_adaptation()? {
         return Ok(None);
     }
-    let unknown: HashMap<i64, Context> =
-        TRIALS.contexts(conn).map_err(sql(store))?.into_iter().collect();
+    let unknown: HashMap<i64, Context> = store.test_contexts(TRIALS)?.into_iter().collect();
     // D_s's variable (an operator's contexts also set `operator`).
     let variable = unknown.values().find_map(|c| c.keys().find(|k| *k != super::OPERATOR).cloned());
     let Some(variable) = variable else { return Ok(None) };
     let reader = Reader {
         store,
-        trials: TRIALS
-            .trials(conn)
-            .map_err(sql(store))?
+        trials: store
+            .solution_trials(TRIALS)?
             .into_iter()
             .map(|t| ((t.solution_id, t.test_context_id), t))
             .collect(),
-        decisions: decisions(conn).map_err(sql(store))?,
+        decisions: store.decisions()?,
         unknown,
         variable,
     };
     Ok(Some(StoredAdaptation {
-        evaluation: reader.evaluation(&identifications(conn).map_err(sql(store))?)?,
-        online: reader.online(&online_rows(conn).map_err(sql(store))?)?,
+        evaluation: reader.evaluation(&store.identifications()?)?,
+        online: reader.online(&store.online_adaptations()?)?,
         variable: reader.variable,
     }))
 }
@@ -177,40 +142,31 @@ impl Reader<'_> {
     /// Whether `d` is one of adapt-eval's decisions: its requirements there
     /// have a random choice.
     fn evaluated(&self, d: &Decision) -> bool {
-        self.decisions
-            .iter()
-            .any(|r| r.approach == "random" && r.beside(d) && r.requirements == d.requirements)
+        self.decisions.iter().any(|r| {
+            r.approach == Approach::Random && beside(r, d) && r.requirements == d.requirements
+        })
     }
 
     fn online(&self, marks: &[OnlineRow]) -> Result<Vec<OnlineAdaptation>, LabError> {
         let mut online = Vec::new();
         for mark in marks {
-            let decision = |approach: &str| {
+            let decision = |approach: Approach| {
                 self.decisions.iter().find(|d| {
-                    (
-                        d.approach.as_str(),
-                        d.dataset.as_str(),
-                        &d.settings,
-                        d.test_context_id,
-                        &d.requirements,
-                    ) == (
-                        approach,
-                        "full",
-                        &mark.settings,
-                        mark.test_context_id,
-                        &mark.requirements,
-                    )
+                    d.approach == approach
+                        && d.dataset.is_full()
+                        && (&d.settings, d.test_context_id, &d.requirements)
+                            == (&mark.settings, mark.test_context_id, &mark.requirements)
                 })
             };
-            let missing = |approach: &str| {
+            let missing = |approach: Approach| {
                 self.corrupt(format!(
                     "the online adaptation at context {} ({}) has no {approach} decision",
                     mark.test_context_id, mark.requirements
                 ))
             };
-            let id = decision("id").ok_or_else(|| missing("id"))?;
+            let id = decision(Approach::Id).ok_or_else(|| missing(Approach::Id))?;
             let naive = if mark.naive {
-                Some(decision("naive").ok_or_else(|| missing("naive"))?)
+                Some(decision(Approach::Naive).ok_or_else(|| missing(Approach::Naive))?)
             } else {
                 None
             };
@@ -241,7 +197,7 @@ impl Reader<'_> {
         // Evaluated unknown contexts per settings; the most wins (ties: the first by name).
         let random = |i: &IdentificationRow| {
             self.decisions.iter().find(|d| {
-                d.approach == "random"
+                d.approach == Approach::Random
                     && (&d.settings, &d.dataset, d.test_context_id)
                         == (&i.settings, &i.dataset, i.test_context_id)
             })
@@ -260,7 +216,7 @@ impl Reader<'_> {
         let rows: Vec<&Decision> =
             self.decisions.iter().filter(|d| d.settings == settings && self.evaluated(d)).collect();
         let mut requirements: Vec<String> = Vec::new();
-        let mut datasets: Vec<String> = Vec::new();
+        let mut datasets: Vec<DatasetVariant> = Vec::new();
         for d in &rows {
             if !requirements.contains(&d.requirements) {
                 requirements.push(d.requirements.clone());
@@ -269,9 +225,9 @@ impl Reader<'_> {
                 datasets.push(d.dataset.clone());
             }
         }
-        datasets.sort_by_key(|d| (d != "full", d.clone()));
+        datasets.sort_by_key(|d| (!d.is_full(), d.to_string()));
         let torque = torque_objective(self.store)?;
-        let order = approaches(true);
+        let order = Approach::in_order(true);
         let mut results = Vec::new();
         for dataset in datasets {
             let mut result =
@@ -294,10 +250,8 @@ impl Reader<'_> {
                         self.corrupt("a random decision has no drawn context".into())
                     })?,
                 });
-                for d in rows.iter().filter(|d| d.beside(random)) {
-                    let approach = order.iter().find(|a| **a == d.approach).ok_or_else(|| {
-                        self.corrupt(format!("unknown adaptation approach {:?}", d.approach))
-                    })?;
+                for d in rows.iter().filter(|d| beside(d, random)) {
+                    let approach = d.approach;
                     let trial = self.trial(d.solution_id, d.test_context_id)?;
                     result.runs.push(Run {
                         unknown,
@@ -317,22 +271,16 @@ impl Reader<'_> {
                 }
             }
             result.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
-            let rank = |a: &str| order.iter().position(|o| *o == a);
+            let rank = |a: Approach| order.iter().position(|o| *o == a);
             result.runs.sort_by(|a, b| {
                 a.unknown
                     .total_cmp(&b.unknown)
                     .then(a.requirements.cmp(&b.requirements))
                     .then(rank(a.approach).cmp(&rank(b.approach)))
             });
-            let sampled = match result.dataset.strip_prefix("reduced:") {
-                Some(list) => list
-                    .split(',')
-                    .map(|v| v.parse().ok())
-                    .collect::<Option<Vec<f64>>>()
-                    .ok_or_else(|| {
-                        self.corrupt(format!("unreadable adaptation dataset {:?}", result.dataset))
-                    })?,
-                None => self.sampled()?,
+            let sampled = match &result.dataset {
+                DatasetVariant::Reduced(values) => values.clone(),
+                DatasetVariant::Full => self.sampled()?,
             };
             results.push((sampled, result));
         }
@@ -349,67 +297,10 @@ impl Reader<'_> {
 
     /// Θ_s: the contexts of D_s, ascending.
     fn sampled(&self) -> Result<Vec<f64>, LabError> {
-        let contexts = tables::TRIALS.contexts(self.store.connection()).map_err(sql(self.store))?;
+        let contexts = self.store.test_contexts(TrialSet::Sensitivity)?;
         let mut values: Vec<f64> =
             contexts.into_iter().filter_map(|(_, c)| c.get(&self.variable).copied()).collect();
         values.sort_by(f64::total_cmp);
         Ok(values)
     }
-}
-
-/// In the order they were written (adapt-eval writes the requirements in
-/// the order it was given them).
-fn decisions(conn: &Connection) -> rusqlite::Result<Vec<Decision>> {
-    conn.prepare(
-        "SELECT settings, dataset, test_context_id, requirements, approach, theta, solution_id
-           FROM adaptation_results ORDER BY rowid",
-    )?
-    .query_map([], |r| {
-        Ok(Decision {
-            settings: r.get(0)?,
-            dataset: r.get(1)?,
-            test_context_id: r.get(2)?,
-            requirements: r.get(3)?,
-            approach: r.get(4)?,
-            theta: r.get(5)?,
-            solution_id: r.get(6)?,
-        })
-    })?
-    .collect()
-}
-
-/// Empty in a store whose adaptations predate the table (the next adapt or
-/// adapt-eval creates it).
-fn online_rows(conn: &Connection) -> rusqlite::Result<Vec<OnlineRow>> {
-    if !table_exists(conn, "adaptation_online")? {
-        return Ok(Vec::new());
-    }
-    conn.prepare("SELECT settings, test_context_id, requirements, naive FROM adaptation_online")?
-        .query_map([], |r| {
-            Ok(OnlineRow {
-                settings: r.get(0)?,
-                test_context_id: r.get(1)?,
-                requirements: r.get(2)?,
-                naive: r.get(3)?,
-            })
-        })?
-        .collect()
-}
-
-fn identifications(conn: &Connection) -> rusqlite::Result<Vec<IdentificationRow>> {
-    conn.prepare(
-        "SELECT settings, dataset, test_context_id, id_solution, theta_id, distance
-           FROM adaptation_identifications ORDER BY settings, dataset, test_context_id",
-    )?
-    .query_map([], |r| {
-        Ok(IdentificationRow {
-            settings: r.get(0)?,
-            dataset: r.get(1)?,
-            test_context_id: r.get(2)?,
-            id_solution: r.get(3)?,
-            theta_id: r.get(4)?,
-            distance: r.get(5)?,
-        })
-    })?
-    .collect()
 }

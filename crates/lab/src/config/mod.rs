@@ -64,13 +64,6 @@ pub struct Contexts {
     pub points: Vec<Context>,
 }
 
-impl Contexts {
-    /// `slope=4`, or `height=1.6,mass=51.2` for several variables.
-    pub fn label(context: &Context) -> String {
-        context.iter().map(|(name, value)| format!("{name}={value}")).collect::<Vec<_>>().join(",")
-    }
-}
-
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
 pub struct TrialSpec {
     /// t_f, seconds.
@@ -96,6 +89,41 @@ impl Experiment {
 
     pub fn controller_name(&self) -> &'static str {
         self.controller.name()
+    }
+
+    /// What a new store records about this experiment.
+    pub fn description(&self) -> store::RunDescription {
+        let space = &self.space;
+        let parameters = space
+            .specs
+            .iter()
+            .zip(&space.base)
+            .enumerate()
+            .map(|(index, (spec, base))| {
+                let gene = space.tuned.iter().position(|p| p.spec_index == index);
+                let (min, max) =
+                    gene.map_or((spec.min, spec.max), |g| (space.tuned[g].min, space.tuned[g].max));
+                store::ParameterRow {
+                    param_index: index as i64,
+                    id: spec.id.to_owned(),
+                    unit: spec.unit.to_owned(),
+                    genome_index: gene.map(|g| g as i64),
+                    min,
+                    max,
+                    base_value: *base,
+                }
+            })
+            .collect();
+        store::RunDescription {
+            config_path: self.path.display().to_string(),
+            config_text: self.text.clone(),
+            canonical: self.canonical().to_string(),
+            // TOML integers are i64, so a config's seed always fits.
+            seed: self.seed as i64,
+            contexts: self.contexts.points.clone(),
+            parameters,
+            objectives: self.objectives.iter().map(Objective::row).collect(),
+        }
     }
 
     /// Everything that determines the results, as canonical JSON: two configs

@@ -409,7 +409,8 @@ fn contexts(
             }
         }
         if points[..index].contains(point) {
-            problems.add("context", format!("point {} appears twice", Contexts::label(point)));
+            problems
+                .add("context", format!("point {} appears twice", features::context_label(point)));
         }
     }
     let variables = points.first().map(|p| p.keys().cloned().collect()).unwrap_or_default();

@@ -17,17 +17,13 @@ pub mod prune;
 pub mod stats;
 
 use features::Context;
-use rusqlite::params;
+use store::{CorrelationRow, Store, Trials};
 
-use crate::config::Contexts;
-use crate::error::{LabError, sql};
-use crate::store::Store;
+use crate::error::LabError;
 use crate::table::{Table, Value, file_safe};
 use choice::{Choice, Rule, Weights, choose};
 use matrix::{Correlations, Dataset, Trial, correlate};
 use prune::{Pruned, prune};
-
-pub const SCHEMA_VERSION: &str = "1";
 
 /// D_t of one context (or all), with what the analysis needs beside it.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,7 +60,7 @@ pub fn explored(store: &Store, context: Option<&Context>) -> Result<Explored, La
             let allowed: Vec<&str> = contexts.iter().map(|c| c.label.as_str()).collect();
             LabError::usage(format!(
                 "--context {}: not an explored context of {}; allowed: {}",
-                Contexts::label(wanted),
+                features::context_label(wanted),
                 store.path().display(),
                 allowed.join(", ")
             ))
@@ -76,43 +72,27 @@ pub fn explored(store: &Store, context: Option<&Context>) -> Result<Explored, La
         .filter_map(|p| p.genome_index.map(|g| (g, p.param_index, p.id, p.min, p.max)))
         .collect();
     tuned.sort_by_key(|t| t.0);
-    let conn = store.connection();
-    let objectives: Vec<String> = conn
-        .prepare("SELECT feature FROM objectives ORDER BY objective_index")
-        .and_then(|mut s| s.query_map([], |r| r.get(0))?.collect())
-        .map_err(sql(store))?;
+    let objectives: Vec<String> = store.objectives()?.into_iter().map(|o| o.feature).collect();
     let context_id = chosen.map(|c| c.context_id);
-    let rows: Vec<(i64, bool)> = conn
-        .prepare("SELECT trial_id, success FROM trials WHERE ?1 IS NULL OR context_id = ?1 ORDER BY trial_id")
-        .and_then(|mut s| s.query_map([context_id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect())
-        .map_err(sql(store))?;
-    let mut values = conn
-        .prepare("SELECT param_index, value FROM trial_params WHERE trial_id = ?1")
-        .map_err(sql(store))?;
-    let mut measured = conn
-        .prepare("SELECT feature, measured FROM trial_features WHERE trial_id = ?1")
-        .map_err(sql(store))?;
-    let mut trials = Vec::with_capacity(rows.len());
-    for &(trial_id, success) in &rows {
-        let by_index: std::collections::HashMap<i64, f64> = values
-            .query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?)))
-            .and_then(|m| m.collect())
-            .map_err(sql(store))?;
-        let features: std::collections::HashMap<String, Option<f64>> = measured
-            .query_map([trial_id], |r| Ok((r.get(0)?, r.get(1)?)))
-            .and_then(|m| m.collect())
-            .map_err(sql(store))?;
+    let which = context_id.map_or(Trials::All, Trials::Context);
+    let (mut trials, mut trial_ids) = (Vec::new(), Vec::new());
+    store.each_trial(which, |row| {
+        trial_ids.push(row.trial_id);
         trials.push(Trial {
-            success,
-            params: tuned.iter().map(|t| by_index.get(&t.1).copied().unwrap_or(f64::NAN)).collect(),
-            objectives: objectives.iter().map(|o| features.get(o).copied().flatten()).collect(),
+            success: row.success,
+            params: tuned
+                .iter()
+                .map(|t| row.params.get(&t.1).copied().unwrap_or(f64::NAN))
+                .collect(),
+            objectives: objectives.iter().map(|o| row.measured.get(o).copied().flatten()).collect(),
         });
-    }
+        Ok::<(), LabError>(())
+    })?;
     Ok(Explored {
         data: Dataset { params: tuned.iter().map(|t| t.2.clone()).collect(), objectives, trials },
         param_index: tuned.iter().map(|t| t.1).collect(),
         ranges: tuned.iter().map(|t| (t.3, t.4)).collect(),
-        trial_ids: rows.iter().map(|r| r.0).collect(),
+        trial_ids,
         scope: chosen.map_or("every context".to_owned(), |c| c.label.clone()),
         context_id,
     })
@@ -207,70 +187,28 @@ impl Analysis {
 
     /// Stores Table 5.13 of this scope (replacing an earlier one).
     pub fn save(&self, store: &mut Store, explored: &Explored) -> Result<(), LabError> {
-        let path = store.path().to_owned();
-        let fail = |source| {
-            LabError::Store(crate::store::StoreError::Sqlite { path: path.clone(), source })
-        };
-        let tx = store.transaction()?;
-        tx.execute_batch(CREATE).map_err(fail)?;
-        tx.execute(
-            "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema.correlation', ?1)",
-            [SCHEMA_VERSION],
-        )
-        .map_err(fail)?;
-        let scope = &explored.scope;
-        tx.execute("DELETE FROM correlation_objectives WHERE scope = ?1", [scope]).map_err(fail)?;
-        tx.execute("DELETE FROM correlations WHERE scope = ?1", [scope]).map_err(fail)?;
         let c = &self.correlations;
-        for (p, stats) in c.stats.iter().enumerate() {
-            tx.execute(
-                "INSERT INTO correlations (scope, param_index, trials, successful, cv_percent, mean_abs_r_params, r_success,
-                                           mean_abs_r_objectives) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-                params![
-                    scope,
-                    explored.param_index[p],
-                    c.trials as i64,
-                    c.successful as i64,
-                    stats.cv,
-                    stats.mean_abs_r_params,
-                    stats.r_success,
-                    stats.mean_abs_r_objectives
-                ],
-            )
-            .map_err(fail)?;
-            for (feature, r) in c.objectives.iter().zip(&stats.r_objectives) {
-                tx.execute(
-                    "INSERT INTO correlation_objectives (scope, param_index, feature, r) VALUES (?1, ?2, ?3, ?4)",
-                    params![scope, explored.param_index[p], feature, r],
-                )
-                .map_err(fail)?;
-            }
-        }
-        tx.commit().map_err(fail)
+        let rows: Vec<CorrelationRow> = c
+            .stats
+            .iter()
+            .enumerate()
+            .map(|(p, stats)| CorrelationRow {
+                param_index: explored.param_index[p],
+                trials: c.trials as i64,
+                successful: c.successful as i64,
+                cv_percent: stats.cv,
+                mean_abs_r_params: stats.mean_abs_r_params,
+                r_success: stats.r_success,
+                mean_abs_r_objectives: stats.mean_abs_r_objectives,
+                r_objectives: c
+                    .objectives
+                    .iter()
+                    .cloned()
+                    .zip(stats.r_objectives.clone())
+                    .collect(),
+            })
+            .collect();
+        store.save_correlations(&explored.scope, &rows)?;
+        Ok(())
     }
 }
-
-/// The correlation tables (schema `schema.correlation`): Table 5.13 per
-/// scope (`every context` or a context's label). The choice depends on the
-/// command's weights, so it is printed and saved as CSV, not stored.
-const CREATE: &str = "
-CREATE TABLE IF NOT EXISTS correlations (
-    scope                 TEXT NOT NULL,     -- every context | a context label
-    param_index           INTEGER NOT NULL REFERENCES parameters (param_index),
-    trials                INTEGER NOT NULL,
-    successful            INTEGER NOT NULL,
-    cv_percent            REAL,              -- σ/|μ|·100 over the successful trials; NULL: undefined
-    mean_abs_r_params     REAL,
-    r_success             REAL,              -- over all trials
-    mean_abs_r_objectives REAL,
-    PRIMARY KEY (scope, param_index)
-);
-CREATE TABLE IF NOT EXISTS correlation_objectives (
-    scope       TEXT NOT NULL,
-    param_index INTEGER NOT NULL,
-    feature     TEXT NOT NULL,
-    r           REAL,                        -- over the successful trials
-    PRIMARY KEY (scope, param_index, feature),
-    FOREIGN KEY (scope, param_index) REFERENCES correlations (scope, param_index)
-);
-";

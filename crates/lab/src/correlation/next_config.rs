@@ -13,11 +13,11 @@ use std::path::{Path, PathBuf};
 
 use super::{Analysis, Explored};
 use crate::config::{RobotChoice, Vocabulary};
-use crate::error::{LabError, sql};
+use crate::error::LabError;
 use crate::objectives::Objective;
 use crate::setup::TrialSetup;
-use crate::store::Store;
 use crate::table::write_atomic;
+use store::Store;
 
 /// What `write` wrote.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,10 +118,10 @@ pub fn write(
         values = lines.join("\n"),
     );
 
-    let config_text: String = store
-        .connection()
-        .query_row("SELECT config_text FROM run WHERE id = 1", [], |r| r.get(0))
-        .map_err(sql(store))?;
+    let config_text = store
+        .run_record()?
+        .ok_or_else(|| LabError::usage(format!("{} holds no experiment", store.path().display())))?
+        .config_text;
     let mut config: toml::Table = toml::from_str(&config_text).map_err(|e| {
         LabError::Failed(format!(
             "{}: the stored config does not parse: {e}",

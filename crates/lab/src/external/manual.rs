@@ -15,7 +15,7 @@ use features::{Context, TrialOutcome};
 use serde_json::{Map, Value};
 
 use super::protocol::Contract;
-use crate::config::{Contexts, TrialSpec};
+use crate::config::TrialSpec;
 use crate::evaluate::{Evaluator, Stopped, TrialResult};
 use crate::setup::TrialSetup;
 
@@ -257,7 +257,7 @@ impl<I: BufRead, O: Write> Dialog<'_, I, O> {
         terrain.remove(crate::adaptation::OPERATOR);
         self.say(&format!(
             "\n== a trial to run on the robot: {duration} s, context {}",
-            Contexts::label(&terrain)
+            features::context_label(&terrain)
         ))?;
         let width = parameters.iter().map(|p| p.name.len()).max().unwrap_or(0);
         for (parameter, value) in parameters.iter().zip(values) {

@@ -3,14 +3,13 @@
 //! and declarations the exploration used, read from the stored canonical
 //! experiment, not from the config file.
 
-use rusqlite::OptionalExtension;
 use serde::Deserialize;
+use store::Store;
 
 use super::spec::ExternalBackend;
 use crate::config::{RobotChoice, TrialSpec};
-use crate::error::{LabError, sql};
+use crate::error::LabError;
 use crate::setup::TrialSetup;
-use crate::store::Store;
 
 /// The parts of `Experiment::canonical` an external setup needs.
 #[derive(Deserialize)]
@@ -23,11 +22,7 @@ struct Canonical {
 /// The trial setup of `store` when an external backend explored it; None
 /// for a MuJoCo store.
 pub fn stored_setup(store: &Store) -> Result<Option<TrialSetup>, LabError> {
-    let text: Option<String> = store
-        .connection()
-        .query_row("SELECT experiment FROM run WHERE id = 1", [], |row| row.get(0))
-        .optional()
-        .map_err(sql(store))?;
+    let text = store.experiment()?;
     let Some(text) = text else { return Ok(None) };
     let path = store.path().display();
     let unreadable = |e: serde_json::Error| {

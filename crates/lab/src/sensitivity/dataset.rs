@@ -8,9 +8,9 @@
 
 use analysis::{ContextKey, Row, SensitivityData};
 
-use super::tables::{self, TRIALS};
-use crate::error::{LabError, sql};
-use crate::store::Store;
+use store::{Store, TrialSet};
+
+use crate::error::LabError;
 
 /// A solution of X_Pf_all.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,14 +56,13 @@ impl Dataset {
 
 /// D_s of the store; it must be complete and over one context variable.
 pub fn load(store: &Store) -> Result<Dataset, LabError> {
-    let conn = store.connection();
     let path = store.path().display();
-    if tables::stored_min_speed(conn).map_err(sql(store))?.is_none() {
+    if store.sensitivity_min_speed()?.is_none() {
         return Err(super::no_sensitivity(store));
     }
-    let contexts = TRIALS.contexts(conn).map_err(sql(store))?;
-    let solutions = tables::solutions(conn).map_err(sql(store))?;
-    let trials = TRIALS.trials(conn).map_err(sql(store))?;
+    let contexts = store.test_contexts(TrialSet::Sensitivity)?;
+    let solutions = store.sensitivity_solutions()?;
+    let trials = store.solution_trials(TrialSet::Sensitivity)?;
     if trials.len() < contexts.len() * solutions.len() {
         return Err(LabError::usage(format!(
             "{path}: D_s is incomplete ({} of {} trials); run `gaitlab sensitivity {path}` to finish it",
@@ -112,12 +111,12 @@ pub fn load(store: &Store) -> Result<Dataset, LabError> {
         store.contexts()?.into_iter().map(|c| (c.context_id, c.label)).collect();
     let solutions = solutions
         .into_iter()
-        .map(|(solution_id, context_id, _, trial_id)| {
+        .map(|s| {
             Ok(SolutionInfo {
-                solution_id: solution_id as usize,
-                front: labels.get(&context_id).cloned().unwrap_or_default(),
-                trial_id,
-                params: store.trial_params(trial_id)?,
+                solution_id: s.solution_id as usize,
+                front: labels.get(&s.context_id).cloned().unwrap_or_default(),
+                trial_id: s.trial_id,
+                params: store.trial_params(s.trial_id)?,
             })
         })
         .collect::<Result<_, LabError>>()?;

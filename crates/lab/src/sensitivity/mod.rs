@@ -3,7 +3,6 @@
 //! dataset D_s that the adaptation phase selects from.
 //!
 //! - [`solutions`]: X_Pf_all from the fronts (minimum speed, no repeats);
-//! - [`tables`]: the store's sensitivity tables;
 //! - [`report`]: the thesis's tables over D_s (a plain function);
 //! - [`dataset`]: D_s as `analysis::SensitivityData`, for adaptation.
 //!
@@ -16,20 +15,19 @@
 pub mod dataset;
 pub mod report;
 pub mod solutions;
-pub mod tables;
 
 use std::cmp::Ordering;
 
-use features::Context;
-use rusqlite::OptionalExtension;
+use features::{Context, context_label};
+use store::{SensitivityStart, SolutionRow, Store, TrialSet};
 
-use crate::config::Contexts;
-use crate::error::{LabError, sql};
+use crate::error::LabError;
 use crate::evaluate::Evaluator;
 use crate::solution_trials::{Pending, TrialsObserver, batch_size, run_pending};
-use crate::store::Store;
 use report::{DsRow, Front, ReportInput, Tested};
-use tables::TRIALS;
+
+/// D_s: X_Pf_all × Θ_s.
+const TRIALS: TrialSet = TrialSet::Sensitivity;
 
 /// What to test.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +84,7 @@ pub fn run(
         observer,
     )?;
     if summary.complete {
-        tables::mark_finished(store.connection()).map_err(sql(store))?;
+        store.finish_sensitivity()?;
     }
     store.end_session(session)?;
     Ok(summary)
@@ -96,12 +94,7 @@ pub fn run(
 /// transaction), and lists the trials still to run.
 pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>), LabError> {
     let path = store.path().display().to_string();
-    let finished: Option<String> = store
-        .connection()
-        .query_row("SELECT finished_at FROM run WHERE id = 1", [], |r| r.get(0))
-        .optional()
-        .map_err(sql(store))?
-        .flatten();
+    let finished = store.run_record()?.and_then(|run| run.finished_at);
     if finished.is_none() {
         return Err(LabError::usage(format!(
             "{path}: the exploration is not finished, so not every front is stored; finish it with \
@@ -110,7 +103,7 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
     }
     let explored: Vec<Context> = store.contexts()?.into_iter().map(|c| c.values).collect();
     check_variables(&explored, &plan.contexts)?;
-    let stored_min = tables::stored_min_speed(store.connection()).map_err(sql(store))?;
+    let stored_min = store.sensitivity_min_speed()?;
     if let Some(stored) = stored_min
         && stored != plan.min_speed
     {
@@ -126,7 +119,7 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
         Some(_) => None,
         None => {
             let members = store.front_members()?;
-            let speeds = front_speeds(store)?;
+            let speeds = store.front_feature("v_mean")?;
             let solutions = solutions::gather(
                 &members,
                 |trial| speeds.get(&trial).copied().flatten(),
@@ -145,35 +138,36 @@ pub fn prepare(store: &mut Store, plan: &Plan) -> Result<(Summary, Vec<Pending>)
         }
     };
 
-    let tx = store.transaction()?;
-    let fail = |source| {
-        LabError::Store(crate::store::StoreError::Sqlite { path: path.clone().into(), source })
-    };
-    tx.execute_batch(&tables::create_sql()).map_err(fail)?;
-    if let Some(solutions) = &solutions {
-        tables::insert_run(&tx, plan.min_speed).map_err(fail)?;
-        tables::insert_solutions(&tx, solutions).map_err(fail)?;
-    }
-    let before: Vec<Context> =
-        TRIALS.contexts(&tx).map_err(fail)?.into_iter().map(|(_, c)| c).collect();
+    let before: Vec<Context> = store.test_contexts(TRIALS)?.into_iter().map(|(_, c)| c).collect();
     let mut added: Vec<Context> =
         explored.iter().chain(&plan.contexts).filter(|c| !before.contains(c)).cloned().collect();
     added.sort_by(context_order);
     added.dedup();
-    TRIALS.ensure_contexts(&tx, &added).map_err(fail)?;
-    tx.commit().map_err(fail)?;
+    let rows: Vec<SolutionRow> = solutions
+        .iter()
+        .flatten()
+        .map(|s| SolutionRow {
+            solution_id: s.solution_id,
+            context_id: s.context_id,
+            position: s.position,
+            trial_id: s.trial_id,
+        })
+        .collect();
+    let start = solutions
+        .is_some()
+        .then_some(SensitivityStart { min_speed: plan.min_speed, solutions: &rows });
+    store.start_sensitivity(start, &added)?;
 
-    let conn = store.connection();
-    let theta_s = TRIALS.contexts(conn).map_err(sql(store))?;
-    let stored_solutions = tables::solutions(conn).map_err(sql(store))?;
-    let done = TRIALS.done(conn).map_err(sql(store))?;
+    let theta_s = store.test_contexts(TRIALS)?;
+    let stored_solutions = store.sensitivity_solutions()?;
+    let done = store.done_pairs(TRIALS)?;
     let mut pending = Vec::new();
-    for &(solution_id, _, _, trial_id) in &stored_solutions {
-        let params = store.trial_params(trial_id)?;
+    for solution in &stored_solutions {
+        let params = store.trial_params(solution.trial_id)?;
         for (test_context_id, context) in &theta_s {
-            if !done.contains(&(solution_id, *test_context_id)) {
+            if !done.contains(&(solution.solution_id, *test_context_id)) {
                 pending.push(Pending {
-                    solution_id,
+                    solution_id: solution.solution_id,
                     test_context_id: *test_context_id,
                     params: params.clone(),
                     context: context.clone(),
@@ -210,7 +204,7 @@ fn check_variables(explored: &[Context], asked: &[Context]) -> Result<(), LabErr
         if context.keys().ne(first.keys()) {
             return Err(LabError::usage(format!(
                 "--contexts {}: the store's contexts set {}; a tested context must set the same variable{}",
-                Contexts::label(context),
+                context_label(context),
                 names(first),
                 if first.len() == 1 { "" } else { "s" }
             )));
@@ -219,53 +213,31 @@ fn check_variables(explored: &[Context], asked: &[Context]) -> Result<(), LabErr
     Ok(())
 }
 
-/// The penalized v_mean of every front trial, by trial id.
-fn front_speeds(store: &Store) -> Result<std::collections::HashMap<i64, Option<f64>>, LabError> {
-    store
-        .connection()
-        .prepare(
-            "SELECT f.trial_id, tf.penalized FROM fronts f
-               LEFT JOIN trial_features tf ON tf.trial_id = f.trial_id AND tf.feature = 'v_mean'",
-        )
-        .and_then(|mut s| s.query_map([], |r| Ok((r.get(0)?, r.get(1)?)))?.collect())
-        .map_err(sql(store))
-}
-
 /// The store's torque objective: `tau_mean` or `tau_total`, whichever the
 /// exploration optimized (the first, if both).
 pub fn torque_objective(store: &Store) -> Result<Option<String>, LabError> {
-    store
-        .connection()
-        .query_row(
-            "SELECT feature FROM objectives WHERE feature IN ('tau_mean', 'tau_total') ORDER BY objective_index LIMIT 1",
-            [],
-            |r| r.get(0),
-        )
-        .optional()
-        .map_err(sql(store))
+    Ok(store
+        .objectives()?
+        .into_iter()
+        .map(|o| o.feature)
+        .find(|f| f == "tau_mean" || f == "tau_total"))
 }
 
 /// The tables' input from the store's D_s.
 pub fn report_input(store: &Store) -> Result<ReportInput, LabError> {
-    let conn = store.connection();
-    let min_speed =
-        tables::stored_min_speed(conn).map_err(sql(store))?.ok_or_else(|| no_sensitivity(store))?;
+    let min_speed = store.sensitivity_min_speed()?.ok_or_else(|| no_sensitivity(store))?;
     let torque = torque_objective(store)?;
     let fronts = store
         .contexts()?
         .into_iter()
         .map(|c| Front { context_id: c.context_id, label: c.label })
         .collect();
-    let mut tested = TRIALS.contexts(conn).map_err(sql(store))?;
+    let mut tested = store.test_contexts(TRIALS)?;
     tested.sort_by(|a, b| context_order(&a.1, &b.1));
-    let solutions = tables::solutions(conn)
-        .map_err(sql(store))?
-        .into_iter()
-        .map(|(s, c, _, _)| (s, c))
-        .collect();
-    let rows = TRIALS
-        .trials(conn)
-        .map_err(sql(store))?
+    let solutions =
+        store.sensitivity_solutions()?.into_iter().map(|s| (s.solution_id, s.context_id)).collect();
+    let rows = store
+        .solution_trials(TRIALS)?
         .into_iter()
         .map(|t| DsRow {
             solution_id: t.solution_id,
@@ -279,7 +251,7 @@ pub fn report_input(store: &Store) -> Result<ReportInput, LabError> {
         fronts,
         tested: tested
             .into_iter()
-            .map(|(id, c)| Tested { test_context_id: id, label: Contexts::label(&c) })
+            .map(|(id, c)| Tested { test_context_id: id, label: context_label(&c) })
             .collect(),
         solutions,
         rows,

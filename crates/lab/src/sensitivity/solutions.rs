@@ -1,7 +1,7 @@
 //! X_Pf_all: the solutions of every stored front, optionally only those fast
 //! enough, without repeats.
 
-use crate::store::FrontMember;
+use store::FrontMember;
 
 /// One solution of X_Pf_all.
 #[derive(Debug, Clone, PartialEq)]

@@ -12,7 +12,7 @@ use features::{Context, Failure, FeatureValues, PenaltyMode, TrialOutcome};
 use lab::config::{ContextVariable, Experiment, Vocabulary};
 use lab::evaluate::{ErrorShape, ThreadPoolEvaluator};
 use lab::explore::{ExploreEnd, Observer, Silent, explore};
-use lab::store::Store;
+use store::Store;
 
 pub struct Toy;
 
@@ -181,7 +181,7 @@ pub fn run<F>(
 where
     F: Fn(&[f64], &Context) -> TrialOutcome + Sync,
 {
-    let mut store = Store::open_exploration(store_path, experiment).unwrap();
+    let mut store = Store::open_exploration(store_path, &experiment.description()).unwrap();
     explore(experiment, &mut store, &evaluator(workers, experiment, trial), observer).unwrap()
 }
 
@@ -191,18 +191,17 @@ pub fn run_silent(experiment: &Experiment, store_path: &Path, workers: usize) ->
 
 /// One number from the store.
 pub fn count(store: &Path, sql: &str) -> i64 {
-    rusqlite::Connection::open(store).unwrap().query_row(sql, [], |r| r.get(0)).unwrap()
+    store::inspect::Connection::open(store).unwrap().query_row(sql, [], |r| r.get(0)).unwrap()
 }
 
 /// One number from a store another process is writing: 0 until the store
 /// and its tables exist.
 pub fn count_so_far(store: &Path, sql: &str) -> i64 {
-    let Ok(conn) = rusqlite::Connection::open(store) else { return 0 };
+    let Ok(conn) = store::inspect::Connection::open(store) else { return 0 };
     conn.busy_timeout(std::time::Duration::from_secs(5)).unwrap();
     conn.query_row(sql, [], |r| r.get(0)).unwrap_or(0)
 }
 
 pub fn dump(store_path: &Path) -> String {
-    let conn = rusqlite::Connection::open(store_path).unwrap();
-    lab::store::deterministic_dump(&conn).unwrap()
+    Store::open_existing(store_path).unwrap().dump().unwrap()
 }

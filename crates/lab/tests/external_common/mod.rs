@@ -11,7 +11,7 @@ use lab::Experiment;
 use lab::evaluate::Evaluator;
 use lab::explore::{ExploreEnd, Observer, explore};
 use lab::setup::TrialSetup;
-use lab::store::Store;
+use store::Store;
 
 use crate::common;
 
@@ -83,7 +83,7 @@ pub fn run(
     workers: usize,
     observer: &mut dyn Observer,
 ) -> ExploreEnd {
-    let mut store = Store::open_exploration(store_path, experiment).unwrap();
+    let mut store = Store::open_exploration(store_path, &experiment.description()).unwrap();
     let dir = store_path.parent().unwrap();
     explore(experiment, &mut store, evaluator(experiment, workers, dir).as_ref(), observer).unwrap()
 }

@@ -2,13 +2,19 @@
 
 use std::collections::HashMap;
 
+use analysis::GenerationStats;
+use features::{FeatureValues, TrialOutcome, TrialResult};
 use rusqlite::{Transaction, params};
 
-use super::{Checkpoint, Store, StoreError};
-use crate::config::FrontFilter;
-use crate::evaluate::TrialResult;
-use crate::front::Candidate;
-use crate::stats::GenerationStats;
+use crate::{Store, StoreError};
+
+/// The optimizer state after `generations_done` committed generations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    pub generations_done: usize,
+    /// The optimizer as JSON (moo::Nsga2, RNG included).
+    pub optimizer: String,
+}
 
 /// Everything one generation of one context produced.
 pub struct GenerationRecord<'a> {
@@ -26,10 +32,20 @@ pub struct GenerationRecord<'a> {
     pub checkpoint: &'a Checkpoint,
 }
 
+/// A trial of the final non-dominated set, as the front filter sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    pub trial_id: i64,
+    pub success: bool,
+    pub penalized: FeatureValues,
+}
+
 /// The final non-dominated genomes of a context, to store as its front.
 pub struct FrontRequest<'a> {
     pub genomes: Vec<&'a [f64]>,
-    pub filter: &'a FrontFilter,
+    /// The trial ids to keep, in front order, from the candidates (the
+    /// genomes' trials, in genome order).
+    pub select: &'a dyn Fn(&[Candidate]) -> Vec<i64>,
 }
 
 impl Store {
@@ -43,7 +59,7 @@ impl Store {
         let path = self.path.clone();
         let genome_params = self.genome_params.clone();
         let fail = |source| StoreError::Sqlite { path: path.clone(), source };
-        let tx = self.conn.transaction().map_err(fail)?;
+        let tx = self.transaction()?;
         insert_trials(&tx, record, &genome_params).map_err(fail)?;
         insert_stats(&tx, record).map_err(fail)?;
         tx.execute(
@@ -99,7 +115,7 @@ fn insert_trials(
             record.generation as i64,
             individual as i64,
             outcome.success,
-            outcome.failure.map(failure_name),
+            outcome.failure.map(|f| f.as_str()),
             outcome.reason,
             outcome.fall_time,
             outcome.duration,
@@ -154,7 +170,7 @@ fn insert_stats(tx: &Transaction, record: &GenerationRecord) -> rusqlite::Result
 /// One (feature, measured, penalized) row per feature the outcome measured
 /// or penalized: the shape of every `*_features` table.
 pub(crate) fn feature_rows(
-    outcome: &features::TrialOutcome,
+    outcome: &TrialOutcome,
 ) -> impl Iterator<Item = (&str, Option<f64>, Option<f64>)> {
     let names = outcome
         .features
@@ -165,14 +181,6 @@ pub(crate) fn feature_rows(
         let penalized = outcome.penalized.get(name).copied().flatten();
         (name.as_str(), measured, penalized)
     })
-}
-
-pub(crate) fn failure_name(failure: features::Failure) -> &'static str {
-    match failure {
-        features::Failure::Fall => "fall",
-        features::Failure::Explosion => "explosion",
-        features::Failure::Error => "error",
-    }
 }
 
 enum FrontError {
@@ -188,7 +196,7 @@ impl From<rusqlite::Error> for FrontError {
 }
 
 /// Finds the trial of each front genome (the earliest with a bit-identical
-/// genome: survivors are copies of evaluated individuals), filters, inserts.
+/// genome: survivors are copies of evaluated individuals), selects, inserts.
 fn insert_front(
     tx: &Transaction,
     context_id: usize,
@@ -234,7 +242,7 @@ fn insert_front(
             .collect::<Result<_, _>>()?;
         candidates.push(Candidate { trial_id, success, penalized });
     }
-    let kept = front.filter.select(&candidates);
+    let kept = (front.select)(&candidates);
     let mut insert = tx.prepare_cached(
         "INSERT INTO fronts (context_id, position, trial_id) VALUES (?1, ?2, ?3)",
     )?;

@@ -1,39 +1,52 @@
-//! The run store: one SQLite file holding an experiment's config, every trial
-//! (D_t), per-generation statistics, the fronts (D_Pf) and the optimizer
-//! checkpoints. See `schema` for the tables.
+//! The run store: one SQLite file per experiment, holding its config, every
+//! trial (D_t), per-generation statistics, the fronts (D_Pf), the optimizer
+//! checkpoints, and the tables each later command adds (D_s, correlation,
+//! adaptation). The whole schema is in [`schema`]; this is the only crate
+//! that speaks SQL. Every read and write is a typed method of [`Store`], one
+//! module per phase:
+//!
+//! - [`run`]: the experiment a store belongs to, sessions, totals;
+//! - [`explore`]: a generation and its front, committed together; D_t read back;
+//! - [`trial_sets`]: stored solutions re-tested in given contexts (D_s, the
+//!   adaptation trials), keyed by (solution, context);
+//! - [`sensitivity`], [`adaptation`], [`correlation`]: those commands' tables;
+//! - [`dump`]: everything deterministic, as text (to compare two stores).
 //!
 //! Each generation is written in one transaction together with the optimizer
 //! state that follows it, so a killed process loses at most the generation in
-//! flight and a rerun resumes exactly where the store left off.
+//! flight and a rerun resumes exactly where the store left off; the later
+//! phases commit their trials in batches the same way.
 
-mod dump;
-pub(crate) mod read;
-mod report_read;
+pub mod adaptation;
+pub mod correlation;
+pub mod dump;
+pub mod explore;
+mod generation;
+#[cfg(feature = "inspect")]
+pub mod inspect;
+pub mod run;
 pub mod schema;
-pub(crate) mod write;
+pub mod sensitivity;
+pub mod trial_sets;
 
 use std::path::{Path, PathBuf};
 
 use rusqlite::{Connection, OptionalExtension, params};
 
-use crate::config::Experiment;
-
-pub use dump::{NON_DETERMINISTIC_COLUMNS, NON_DETERMINISTIC_TABLES, deterministic_dump};
-pub use read::{ContextRow, ContextTotals, FrontMember, ParameterRow};
-pub use report_read::{
-    FrontValues, GenerationRow, GenerationStat, ObjectiveRow, RunRecord, RunTotals,
+pub use adaptation::{Decision, IdentificationRow, OnlineRow};
+pub use correlation::CorrelationRow;
+pub use dump::{NON_DETERMINISTIC_COLUMNS, NON_DETERMINISTIC_TABLES};
+pub use explore::{
+    ContextRow, ContextTotals, FrontMember, FrontValues, GenerationRow, GenerationStat,
+    ObjectiveRow, ParameterRow, TrialRow, Trials,
 };
-pub use write::{FrontRequest, GenerationRecord};
+pub use generation::{Candidate, Checkpoint, FrontRequest, GenerationRecord};
+pub use run::{RunDescription, RunRecord, RunTotals};
+pub use sensitivity::{SensitivityStart, SolutionRow};
+pub use trial_sets::{SolutionTrial, StoredTrial, TrialSet};
 
-/// Whether the store has a table of that name (the tables of a phase exist
-/// once its command ran).
-pub fn table_exists(conn: &Connection, name: &str) -> rusqlite::Result<bool> {
-    conn.query_row(
-        "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1",
-        [name],
-        |r| r.get(0),
-    )
-}
+/// The program version stored with runs and sessions (the workspace's).
+pub const PROGRAM_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
@@ -57,6 +70,9 @@ pub enum StoreError {
     DifferentConfig { path: PathBuf, differences: Vec<String> },
     #[error("{path}: corrupt checkpoint of context {context_id}: {message}")]
     Checkpoint { path: PathBuf, context_id: usize, message: String },
+    /// A stored value this program cannot read (a damaged or foreign store).
+    #[error("{path}: {message}")]
+    Corrupt { path: PathBuf, message: String },
 }
 
 impl StoreError {
@@ -71,13 +87,6 @@ impl StoreError {
     }
 }
 
-/// The optimizer state after `generations_done` committed generations.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Checkpoint {
-    pub generations_done: usize,
-    pub optimizer: String,
-}
-
 pub struct Store {
     conn: Connection,
     path: PathBuf,
@@ -85,28 +94,29 @@ pub struct Store {
     genome_params: Vec<i64>,
 }
 
-pub(crate) const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+/// The current time as stored (UTC, ISO 8601).
+const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 impl Store {
-    /// Opens the store of an exploration of `experiment` at `path`, creating
-    /// it (and its folder) when missing. An existing store must belong to the
-    /// same experiment (same canonical config); it is then resumed.
-    pub fn open_exploration(path: &Path, experiment: &Experiment) -> Result<Store, StoreError> {
+    /// Opens the store of the exploration `run` describes at `path`,
+    /// creating it (and its folder) when missing. An existing store must
+    /// belong to the same experiment (same canonical config); it is then
+    /// resumed.
+    pub fn open_exploration(path: &Path, run: &RunDescription) -> Result<Store, StoreError> {
         if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.exists()) {
             std::fs::create_dir_all(folder)
                 .map_err(|source| StoreError::Folder { path: path.to_owned(), source })?;
         }
         let mut store = Store::connect(path)?;
-        let canonical = experiment.canonical().to_string();
-        match store.stored_experiment()? {
-            Some(stored) if stored == canonical => {}
+        match store.experiment()? {
+            Some(stored) if stored == run.canonical => {}
             Some(stored) => {
                 return Err(StoreError::DifferentConfig {
                     path: path.to_owned(),
-                    differences: differences(&stored, &canonical),
+                    differences: differences(&stored, &run.canonical),
                 });
             }
-            None => store.create(experiment, &canonical)?,
+            None => store.create(run)?,
         }
         store.check_version()?;
         store.genome_params = store.load_genome_params()?;
@@ -119,7 +129,7 @@ impl Store {
             return Err(StoreError::Missing { path: path.to_owned() });
         }
         let mut store = Store::connect(path)?;
-        if store.stored_experiment()?.is_none() {
+        if store.experiment()?.is_none() {
             return Err(StoreError::NotAStore { path: path.to_owned() });
         }
         store.check_version()?;
@@ -147,18 +157,26 @@ impl Store {
         &self.path
     }
 
-    /// The connection, for commands that add their own tables (see `schema`).
-    pub fn connection(&self) -> &Connection {
-        &self.conn
-    }
-
-    /// A transaction on the store, for commands that commit their own tables.
-    pub(crate) fn transaction(&mut self) -> Result<rusqlite::Transaction<'_>, StoreError> {
+    /// A transaction on the store.
+    fn transaction(&mut self) -> Result<rusqlite::Transaction<'_>, StoreError> {
         let path = self.path.clone();
         self.conn.transaction().map_err(|source| StoreError::Sqlite { path, source })
     }
 
-    pub(crate) fn error(&self, source: rusqlite::Error) -> StoreError {
+    /// Runs `work` in one transaction, committed when it succeeds.
+    fn in_transaction<T>(
+        &mut self,
+        work: impl FnOnce(&rusqlite::Transaction) -> rusqlite::Result<T>,
+    ) -> Result<T, StoreError> {
+        let path = self.path.clone();
+        let fail = |source| StoreError::Sqlite { path: path.clone(), source };
+        let tx = self.transaction()?;
+        let value = work(&tx).map_err(fail)?;
+        tx.commit().map_err(fail)?;
+        Ok(value)
+    }
+
+    fn error(&self, source: rusqlite::Error) -> StoreError {
         match source.sqlite_error_code() {
             // Some other file (a CSV, a log): refuse it, never touch it.
             Some(rusqlite::ErrorCode::NotADatabase) => {
@@ -168,25 +186,14 @@ impl Store {
         }
     }
 
-    /// The canonical experiment of an existing store; None for a new (empty)
-    /// file, or one left empty by a kill before its first commit.
-    fn stored_experiment(&self) -> Result<Option<String>, StoreError> {
-        let tables: i64 = self
-            .conn
-            .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table'", [], |row| {
-                row.get(0)
-            })
-            .map_err(|e| self.error(e))?;
-        if tables == 0 {
-            return Ok(None);
-        }
-        if !table_exists(&self.conn, "meta").map_err(|e| self.error(e))? {
-            return Err(StoreError::NotAStore { path: self.path.clone() });
-        }
-        self.conn
-            .query_row("SELECT experiment FROM run WHERE id = 1", [], |row| row.get(0))
-            .optional()
-            .map_err(|e| self.error(e))
+    fn corrupt(&self, message: impl Into<String>) -> StoreError {
+        StoreError::Corrupt { path: self.path.clone(), message: message.into() }
+    }
+
+    /// Whether the store has a table of that name (the tables of a phase
+    /// exist once its command ran).
+    fn has_table(&self, name: &str) -> Result<bool, StoreError> {
+        table_exists(&self.conn, name).map_err(|e| self.error(e))
     }
 
     fn check_version(&self) -> Result<(), StoreError> {
@@ -207,68 +214,6 @@ impl Store {
         }
     }
 
-    /// Creates the tables and describes the experiment, in one transaction.
-    fn create(&mut self, experiment: &Experiment, canonical: &str) -> Result<(), StoreError> {
-        let path = self.path.clone();
-        let fail = |source| StoreError::Sqlite { path: path.clone(), source };
-        let tx = self.conn.transaction().map_err(fail)?;
-        tx.execute_batch(schema::CREATE).map_err(fail)?;
-        tx.execute(
-            "INSERT INTO meta (key, value) VALUES ('schema.explore', ?1)",
-            [schema::EXPLORE_SCHEMA_VERSION],
-        )
-        .map_err(fail)?;
-        tx.execute(
-            &format!(
-                "INSERT INTO run (id, config_path, config_text, experiment, seed, program_version, started_at)
-                 VALUES (1, ?1, ?2, ?3, ?4, ?5, {NOW})"
-            ),
-            params![
-                experiment.path.display().to_string(),
-                experiment.text,
-                canonical,
-                // TOML integers are i64, so a config's seed always fits.
-                experiment.seed as i64,
-                crate::PROGRAM_VERSION
-            ],
-        )
-        .map_err(fail)?;
-        for (id, point) in experiment.contexts.points.iter().enumerate() {
-            tx.execute(
-                "INSERT INTO contexts (context_id, label) VALUES (?1, ?2)",
-                params![id as i64, crate::config::Contexts::label(point)],
-            )
-            .map_err(fail)?;
-            for (name, value) in point {
-                tx.execute(
-                    "INSERT INTO context_values (context_id, name, value) VALUES (?1, ?2, ?3)",
-                    params![id as i64, name, value],
-                )
-                .map_err(fail)?;
-            }
-        }
-        let space = &experiment.space;
-        for (index, (spec, base)) in space.specs.iter().zip(&space.base).enumerate() {
-            let gene = space.tuned.iter().position(|p| p.spec_index == index);
-            let (min, max) =
-                gene.map_or((spec.min, spec.max), |g| (space.tuned[g].min, space.tuned[g].max));
-            tx.execute(
-                "INSERT INTO parameters (param_index, id, unit, tuned, genome_index, min, max, base_value)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-                params![index as i64, spec.id, spec.unit, gene.is_some(), gene.map(|g| g as i64), min, max, base],
-            )
-            .map_err(fail)?;
-        }
-        for (index, objective) in experiment.objectives.iter().enumerate() {
-            tx.execute(
-                "INSERT INTO objectives (objective_index, feature, direction, worst) VALUES (?1, ?2, ?3, ?4)",
-                params![index as i64, objective.feature, objective.direction_name(), objective.worst()],
-            )
-            .map_err(fail)?;
-        }
-        tx.commit().map_err(fail)
-    }
-
     fn load_genome_params(&self) -> Result<Vec<i64>, StoreError> {
         let mut statement = self
             .conn
@@ -283,7 +228,7 @@ impl Store {
         self.conn
             .execute(
                 &format!("INSERT INTO sessions (command, program_version, workers, started_at) VALUES (?1, ?2, ?3, {NOW})"),
-                params![command, crate::PROGRAM_VERSION, workers as i64],
+                params![command, PROGRAM_VERSION, workers as i64],
             )
             .map_err(|e| self.error(e))?;
         Ok(self.conn.last_insert_rowid())
@@ -299,33 +244,18 @@ impl Store {
         Ok(())
     }
 
-    /// Marks the exploration complete (first completion only).
-    pub fn mark_finished(&self) -> Result<(), StoreError> {
-        self.conn
-            .execute(
-                &format!("UPDATE run SET finished_at = {NOW} WHERE id = 1 AND finished_at IS NULL"),
-                [],
-            )
-            .map_err(|e| self.error(e))?;
-        Ok(())
+    /// Everything deterministic in the store, as text (see [`dump`]).
+    pub fn dump(&self) -> Result<String, StoreError> {
+        dump::deterministic_dump(&self.conn).map_err(|e| self.error(e))
     }
+}
 
-    /// The optimizer state of context `context_id`, if a generation was committed.
-    pub fn checkpoint(&self, context_id: usize) -> Result<Option<Checkpoint>, StoreError> {
-        self.conn
-            .query_row(
-                "SELECT generations_done, optimizer FROM checkpoints WHERE context_id = ?1",
-                [context_id as i64],
-                |row| {
-                    Ok(Checkpoint {
-                        generations_done: row.get::<_, i64>(0)? as usize,
-                        optimizer: row.get(1)?,
-                    })
-                },
-            )
-            .optional()
-            .map_err(|e| self.error(e))
-    }
+fn table_exists(conn: &Connection, name: &str) -> rusqlite::Result<bool> {
+    conn.query_row(
+        "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1",
+        [name],
+        |r| r.get(0),
+    )
 }
 
 /// Human-readable differences between two canonical experiments: each leaf

@@ -5,7 +5,7 @@
 //! Left out, because they depend on the machine or the invocation:
 //! the columns in [`NON_DETERMINISTIC_COLUMNS`] (computer time and
 //! timestamps, and the config path as typed) and the tables in
-//! [`NON_DETERMINISTIC_TABLES`] (one row per invocation).
+//! [`NON_DETERMINISTIC_TABLES`] (one row per invocation). See [`Store::dump`](crate::Store::dump).
 
 use rusqlite::Connection;
 use rusqlite::types::ValueRef;
@@ -16,7 +16,7 @@ pub const NON_DETERMINISTIC_TABLES: [&str; 1] = ["sessions"];
 
 /// Every table (by name) with its deterministic columns, rows sorted; floats
 /// written exactly (`{:?}` round-trips f64).
-pub fn deterministic_dump(conn: &Connection) -> rusqlite::Result<String> {
+pub(crate) fn deterministic_dump(conn: &Connection) -> rusqlite::Result<String> {
     let tables: Vec<String> = conn
         .prepare("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' ORDER BY name")?
         .query_map([], |row| row.get(0))?

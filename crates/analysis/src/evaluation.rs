@@ -1,0 +1,122 @@
+//! The vocabulary of the adaptation's evaluation (thesis 7.2, 7.3): the
+//! approaches that choose a solution at an unknown context, and the D_s
+//! they choose from. Both are stored by name (see `as_str`).
+
+use std::fmt;
+use std::str::FromStr;
+
+/// Who chooses a solution of D_s at an unknown context.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Approach {
+    /// The framework: x_id's trial → θ_id → Alg. 8 on D_id.
+    Id,
+    /// θ_id drawn uniformly from Θ_s, then Alg. 8 on its rows.
+    Random,
+    /// No identification: Alg. 8 over all of D_s.
+    Naive,
+    /// Alg. 8 on every solution's true trial at the unknown context.
+    Oracle,
+}
+
+impl Approach {
+    /// In report order; the oracle when asked for.
+    pub fn in_order(oracle: bool) -> Vec<Approach> {
+        let mut list = vec![Approach::Id, Approach::Random, Approach::Naive];
+        if oracle {
+            list.push(Approach::Oracle);
+        }
+        list
+    }
+
+    /// `id`, `random`, `naive`, `oracle`: the stored and printed name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Approach::Id => "id",
+            Approach::Random => "random",
+            Approach::Naive => "naive",
+            Approach::Oracle => "oracle",
+        }
+    }
+}
+
+impl fmt::Display for Approach {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Approach {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        Approach::in_order(true)
+            .into_iter()
+            .find(|a| a.as_str() == text)
+            .ok_or_else(|| format!("unknown adaptation approach {text:?}"))
+    }
+}
+
+/// The D_s an evaluation chose from: the whole of it, or D_s restricted to
+/// some of its contexts (the thesis's reduced dataset).
+#[derive(Debug, Clone, PartialEq)]
+pub enum DatasetVariant {
+    Full,
+    /// The context values kept, in the order given.
+    Reduced(Vec<f64>),
+}
+
+impl DatasetVariant {
+    pub fn is_full(&self) -> bool {
+        matches!(self, DatasetVariant::Full)
+    }
+}
+
+/// `full` or `reduced:0,2,4` (values as Rust prints them, so they read back exactly).
+impl fmt::Display for DatasetVariant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DatasetVariant::Full => f.write_str("full"),
+            DatasetVariant::Reduced(values) => {
+                let list: Vec<String> = values.iter().map(f64::to_string).collect();
+                write!(f, "reduced:{}", list.join(","))
+            }
+        }
+    }
+}
+
+impl FromStr for DatasetVariant {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text.strip_prefix("reduced:") {
+            None if text == "full" => Ok(DatasetVariant::Full),
+            Some(list) => list
+                .split(',')
+                .map(|v| v.parse().ok())
+                .collect::<Option<Vec<f64>>>()
+                .map(DatasetVariant::Reduced)
+                .ok_or_else(|| format!("unreadable adaptation dataset {text:?}")),
+            None => Err(format!("unreadable adaptation dataset {text:?}")),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_read_back_to_the_same_values() {
+        for approach in Approach::in_order(true) {
+            assert_eq!(approach.as_str().parse::<Approach>(), Ok(approach));
+        }
+        assert_eq!(Approach::in_order(false).len(), 3);
+        assert!("ID".parse::<Approach>().is_err());
+        let reduced = DatasetVariant::Reduced(vec![0.0, 2.5, -4.0, 0.1]);
+        assert_eq!(reduced.to_string(), "reduced:0,2.5,-4,0.1");
+        assert_eq!(reduced.to_string().parse::<DatasetVariant>(), Ok(reduced));
+        assert_eq!("full".parse::<DatasetVariant>(), Ok(DatasetVariant::Full));
+        assert!("reduced:1,x".parse::<DatasetVariant>().is_err());
+        assert!("half".parse::<DatasetVariant>().is_err());
+    }
+}

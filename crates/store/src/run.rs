@@ -1,0 +1,192 @@
+//! The experiment a store belongs to (tables `run`, `meta`, `contexts`,
+//! `parameters`, `objectives`, written once when the store is created) and
+//! what a report shows of it: its description and totals.
+
+use features::Context;
+use rusqlite::{OptionalExtension, params};
+
+use crate::explore::{ObjectiveRow, ParameterRow};
+use crate::{NOW, PROGRAM_VERSION, Store, StoreError, schema};
+
+/// What a new store records about its exploration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunDescription {
+    /// The config file, as given on the command line.
+    pub config_path: String,
+    /// Its text, verbatim.
+    pub config_text: String,
+    /// The canonical JSON of the validated config: a store is resumed only
+    /// by the same canonical experiment.
+    pub canonical: String,
+    pub seed: i64,
+    /// Θ_t in config order.
+    pub contexts: Vec<Context>,
+    /// The controller's whole parameter table, in its order.
+    pub parameters: Vec<ParameterRow>,
+    pub objectives: Vec<ObjectiveRow>,
+}
+
+/// The `run` row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRecord {
+    pub config_path: String,
+    pub config_text: String,
+    pub seed: i64,
+    pub program_version: String,
+    pub started_at: String,
+    pub finished_at: Option<String>,
+    /// The canonical experiment (JSON), as compared on resume.
+    pub experiment: String,
+}
+
+/// Totals over every stored exploration trial.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunTotals {
+    pub trials: i64,
+    pub successes: i64,
+    /// Time walked: the whole duration, or up to the fall, s.
+    pub simulated_s: f64,
+    /// Computer time of the trials, summed, s.
+    pub trial_wall_s: f64,
+    /// Elapsed time of the generations, s.
+    pub generation_wall_s: f64,
+}
+
+impl Store {
+    /// Creates the tables and describes the experiment, in one transaction.
+    pub(crate) fn create(&mut self, run: &RunDescription) -> Result<(), StoreError> {
+        self.in_transaction(|tx| {
+            tx.execute_batch(schema::EXPLORE)?;
+            tx.execute(
+                "INSERT INTO meta (key, value) VALUES ('schema.explore', ?1)",
+                [schema::EXPLORE_SCHEMA_VERSION],
+            )?;
+            tx.execute(
+                &format!(
+                    "INSERT INTO run (id, config_path, config_text, experiment, seed, program_version, started_at)
+                     VALUES (1, ?1, ?2, ?3, ?4, ?5, {NOW})"
+                ),
+                params![
+                    run.config_path,
+                    run.config_text,
+                    run.canonical,
+                    run.seed,
+                    PROGRAM_VERSION
+                ],
+            )?;
+            for (id, context) in run.contexts.iter().enumerate() {
+                tx.execute(
+                    "INSERT INTO contexts (context_id, label) VALUES (?1, ?2)",
+                    params![id as i64, features::context_label(context)],
+                )?;
+                for (name, value) in context {
+                    tx.execute(
+                        "INSERT INTO context_values (context_id, name, value) VALUES (?1, ?2, ?3)",
+                        params![id as i64, name, value],
+                    )?;
+                }
+            }
+            for p in &run.parameters {
+                tx.execute(
+                    "INSERT INTO parameters (param_index, id, unit, tuned, genome_index, min, max, base_value)
+                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                    params![
+                        p.param_index,
+                        p.id,
+                        p.unit,
+                        p.genome_index.is_some(),
+                        p.genome_index,
+                        p.min,
+                        p.max,
+                        p.base_value
+                    ],
+                )?;
+            }
+            for (index, objective) in run.objectives.iter().enumerate() {
+                tx.execute(
+                    "INSERT INTO objectives (objective_index, feature, direction, worst) VALUES (?1, ?2, ?3, ?4)",
+                    params![
+                        index as i64,
+                        objective.feature,
+                        objective.direction.as_str(),
+                        objective.worst
+                    ],
+                )?;
+            }
+            Ok(())
+        })
+    }
+
+    /// The canonical experiment of an existing store; None for a new (empty)
+    /// file, or one left empty by a kill before its first commit.
+    pub fn experiment(&self) -> Result<Option<String>, StoreError> {
+        let tables: i64 = self
+            .conn
+            .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table'", [], |row| {
+                row.get(0)
+            })
+            .map_err(|e| self.error(e))?;
+        if tables == 0 {
+            return Ok(None);
+        }
+        if !self.has_table("meta")? {
+            return Err(StoreError::NotAStore { path: self.path.clone() });
+        }
+        self.conn
+            .query_row("SELECT experiment FROM run WHERE id = 1", [], |row| row.get(0))
+            .optional()
+            .map_err(|e| self.error(e))
+    }
+
+    pub fn run_record(&self) -> Result<Option<RunRecord>, StoreError> {
+        self.conn
+            .query_row(
+                "SELECT config_path, config_text, seed, program_version, started_at, finished_at, experiment
+                   FROM run WHERE id = 1",
+                [],
+                |r| {
+                    Ok(RunRecord {
+                        config_path: r.get(0)?,
+                        config_text: r.get(1)?,
+                        seed: r.get(2)?,
+                        program_version: r.get(3)?,
+                        started_at: r.get(4)?,
+                        finished_at: r.get(5)?,
+                        experiment: r.get(6)?,
+                    })
+                },
+            )
+            .optional()
+            .map_err(|e| self.error(e))
+    }
+
+    /// Marks the exploration complete (first completion only).
+    pub fn mark_finished(&self) -> Result<(), StoreError> {
+        self.conn
+            .execute(
+                &format!("UPDATE run SET finished_at = {NOW} WHERE id = 1 AND finished_at IS NULL"),
+                [],
+            )
+            .map_err(|e| self.error(e))?;
+        Ok(())
+    }
+
+    pub fn run_totals(&self) -> Result<RunTotals, StoreError> {
+        let (trials, successes, simulated_s, trial_wall_s) = self
+            .conn
+            .query_row(
+                "SELECT count(*), coalesce(sum(success), 0),
+                        coalesce(sum(CASE WHEN success THEN duration ELSE coalesce(fall_time, duration) END), 0.0),
+                        coalesce(sum(wall_time), 0.0)
+                   FROM trials",
+                [],
+                |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)),
+            )
+            .map_err(|e| self.error(e))?;
+        let generation_wall_s = self
+            .conn
+            .query_row("SELECT coalesce(sum(wall_time), 0.0) FROM generations", [], |r| r.get(0))
+            .map_err(|e| self.error(e))?;
+        Ok(RunTotals { trials, successes, simulated_s, trial_wall_s, generation_wall_s })
+    }
+}
