@@ -4,10 +4,10 @@
 
 use std::path::PathBuf;
 
+use evaluate::Evaluator;
+use evaluate::external::ManualTrial;
 use lab::Store;
 use lab::adaptation::{self, online};
-use lab::evaluate::Evaluator;
-use lab::external::ManualTrial;
 use lab::progress::TrialsProgress;
 use lab::sensitivity::dataset::{self, Dataset};
 use lab::solution_trials::StoredTrial;
@@ -16,7 +16,7 @@ use serde_json::json;
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{IdentificationArgs, Trials, lab_error, tuned_params, workers};
+use crate::common::{IdentificationArgs, lab_error, stored_backend, tuned_params, workers};
 use crate::error::usage;
 use crate::params::parse_assignment;
 
@@ -58,17 +58,17 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let requirements =
         adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(lab_error)?;
     let options = args.identification.options(&dataset.variable)?;
-    let trials = Trials::of(&store)?;
+    let backend = stored_backend(&store)?;
     let evaluator: Box<dyn Evaluator> = if args.manual {
         // Prompts go to stderr, so that stdout holds the report (or JSON) alone.
         Box::new(ManualTrial::for_setup(
-            &trials.setup,
+            &backend.setup,
             std::io::BufReader::new(std::io::stdin()),
             std::io::stderr(),
         ))
     } else {
         let context = features::Context::from([(name.clone(), unknown)]);
-        trials.evaluator(&[context], &format!("--context {}", args.context), workers)?
+        backend.evaluator(&[context], &format!("--context {}", args.context), workers)?
     };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
     let result = online::adapt(
@@ -86,7 +86,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         store: &store,
         dataset: &dataset,
         result: &result,
-        duration: trials.setup.trial.duration,
+        duration: backend.setup.trial.duration,
     };
     if args.json {
         println!("{}", report.json(&requirements, &options)?);

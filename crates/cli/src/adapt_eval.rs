@@ -5,9 +5,9 @@
 
 use std::path::PathBuf;
 
+use evaluate::{Evaluator, Prepared};
 use lab::Store;
 use lab::adaptation::evaluation::{self, EvalEnd, EvalPlan};
-use lab::evaluate::Evaluator;
 use lab::progress::TrialsProgress;
 use lab::sensitivity::dataset::{self, Dataset};
 
@@ -15,8 +15,7 @@ use crate::CliError;
 use crate::adapt::check_variable;
 use crate::common::store_error;
 use crate::common::{
-    IdentificationArgs, Prepared, RunArgs, Trials, context_list, lab_error, min_speed,
-    print_and_save,
+    IdentificationArgs, RunArgs, context_list, lab_error, min_speed, print_and_save, stored_backend,
 };
 use crate::error::usage;
 
@@ -48,7 +47,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    args.run.run(
+    args.run.runner().run(
         || prepare(&args),
         |(mut store, dataset, plan), evaluator| {
             finish(&args, &mut store, &dataset, &plan, evaluator)
@@ -80,7 +79,7 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError
     if let Some(values) = &reduced {
         dataset.restricted(values).map_err(lab_error)?;
     }
-    let trials = Trials::of(&store)?;
+    let backend = stored_backend(&store)?;
     let plan = EvalPlan {
         unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
         requirements,
@@ -88,12 +87,12 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError
         options,
         oracle: args.oracle,
         min_speed,
-        seed: trials.setup.seed,
+        seed: backend.setup.seed,
     };
     let what = format!("--unknown {}", args.unknown);
     Ok(Prepared {
         input: (store, dataset, plan),
-        trials,
+        backend,
         contexts: unknown_contexts,
         what,
         workers: None,

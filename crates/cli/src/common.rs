@@ -1,13 +1,11 @@
-//! What the commands share: error mapping, worker counts, the trials of an
-//! experiment and who runs them, and printing/saving result tables.
+//! What the commands share: error mapping, worker counts, who runs a batch
+//! command's trials, and printing/saving result tables.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::anyhow;
+use evaluate::{Backend, Runner};
 use features::Context;
-use lab::backend::BackendError;
-use lab::evaluate::Evaluator;
-use lab::setup::TrialSetup;
 use lab::table::Table;
 use lab::{LabError, Store, Vocabulary};
 
@@ -16,12 +14,6 @@ use crate::error::usage;
 
 pub fn store_error(error: lab::StoreError) -> CliError {
     if error.is_usage() { usage(error) } else { CliError::Failed(anyhow!(error)) }
-}
-
-/// A backend that cannot run `source`'s trials (a config or a store).
-fn backend_error(source: &Path, error: BackendError) -> CliError {
-    let message = format!("{}: {error}", source.display());
-    if error.is_usage() { usage(message) } else { CliError::Failed(anyhow!(message)) }
 }
 
 pub fn lab_error(error: LabError) -> CliError {
@@ -34,11 +26,7 @@ pub fn lab_error(error: LabError) -> CliError {
 
 /// `--workers` (at least 1), else every core.
 pub fn workers(asked: Option<usize>) -> Result<usize, CliError> {
-    match asked {
-        Some(0) => Err(usage("--workers must be at least 1")),
-        Some(workers) => Ok(workers),
-        None => Ok(std::thread::available_parallelism().map_or(1, usize::from)),
-    }
+    Ok(evaluate::workers(asked)?)
 }
 
 /// A minimum speed given on the command line: a finite number.
@@ -52,72 +40,16 @@ pub fn min_speed(value: Option<f64>) -> Result<Option<f64>, CliError> {
 }
 
 /// `NAME=VALUES` (see `lab::context_list`) → one context per value (the
-/// evaluator checks them: [`Trials::evaluator`]).
+/// evaluator checks them).
 pub fn context_list(text: &str, flag: &str) -> Result<Vec<Context>, CliError> {
     let (name, values) = lab::context_list::parse_named(text, flag).map_err(usage)?;
     Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
 }
 
-/// The trials of an experiment, run by its backend: MuJoCo, or the external
-/// worker processes the config declares (they log beside the store).
-pub struct Trials {
-    pub setup: TrialSetup,
-    logs: PathBuf,
-    /// The config or store they come from, for messages.
-    source: PathBuf,
-}
-
-impl Trials {
-    /// The trials of `setup` (from `source`) for a command writing `store`.
-    pub fn new(setup: TrialSetup, source: &Path, store: &Path) -> Trials {
-        Trials { setup, logs: lab::external::log_folder(store), source: source.to_owned() }
-    }
-
-    /// What the store's exploration ran, so that later trials are the same trials.
-    pub fn of(store: &Store) -> Result<Trials, CliError> {
-        let setup = TrialSetup::from_store(store, &Vocabulary::builtin()).map_err(lab_error)?;
-        Ok(Trials::new(setup, store.path(), store.path()))
-    }
-
-    /// The evaluator of `workers` workers once `contexts` are checked (a
-    /// context the backend refuses is reported as given in `what`, e.g.
-    /// `--contexts slope=0:12:1`).
-    pub fn evaluator(
-        &self,
-        contexts: &[Context],
-        what: &str,
-        workers: usize,
-    ) -> Result<Box<dyn Evaluator>, CliError> {
-        lab::backend::evaluator(&self.setup, contexts, workers, &self.logs).map_err(|error| {
-            match error {
-                BackendError::Context(message) => usage(format!("{what}: {message}")),
-                error => backend_error(&self.source, error),
-            }
-        })
-    }
-
-    /// The same trials run by MPI rank `rank`: external workers log apart.
-    #[cfg(feature = "mpi")]
-    pub fn for_rank(self, rank: usize) -> Trials {
-        Trials { logs: self.logs.join(format!("rank-{rank}")), ..self }
-    }
-}
-
-/// A batch command ready to run: its own input and the trials it will run,
-/// in `contexts`, checked as given in `what`.
-pub struct Prepared<S> {
-    pub input: S,
-    pub trials: Trials,
-    pub contexts: Vec<Context>,
-    pub what: String,
-    /// Workers when `--workers` is not given (explore's config may say), else every core.
-    pub workers: Option<usize>,
-}
-
-impl<S> Prepared<S> {
-    pub fn evaluator(&self, workers: usize) -> Result<Box<dyn Evaluator>, CliError> {
-        self.trials.evaluator(&self.contexts, &self.what, workers)
-    }
+/// What the store's exploration ran, so that later trials are the same trials.
+pub fn stored_backend(store: &Store) -> Result<Backend, CliError> {
+    let setup = lab::setup::stored_setup(store, &Vocabulary::builtin()).map_err(lab_error)?;
+    Ok(Backend::new(setup, store.path(), store.path()))
 }
 
 /// Who runs a batch command's trials: worker threads or processes here, or
@@ -137,21 +69,12 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// `prepare` (every check, before anything is written), then `finish`
-    /// with the evaluator. Under `--mpi` every rank prepares, rank 0
-    /// finishes and the others serve trials; they get `None`.
-    pub fn run<S, T>(
-        &self,
-        prepare: impl FnOnce() -> Result<Prepared<S>, CliError>,
-        finish: impl FnOnce(S, &dyn Evaluator) -> Result<T, CliError>,
-    ) -> Result<Option<T>, CliError> {
-        #[cfg(feature = "mpi")]
-        if self.mpi {
-            return crate::mpi::run(prepare, finish);
+    pub fn runner(&self) -> Runner {
+        Runner {
+            workers: self.workers,
+            #[cfg(feature = "mpi")]
+            mpi: self.mpi,
         }
-        let prepared = prepare()?;
-        let evaluator = prepared.evaluator(workers(self.workers.or(prepared.workers))?)?;
-        finish(prepared.input, evaluator.as_ref()).map(Some)
     }
 }
 

@@ -35,6 +35,22 @@ impl From<anyhow::Error> for CliError {
     }
 }
 
+impl From<evaluate::SetupError> for CliError {
+    fn from(error: evaluate::SetupError) -> Self {
+        if error.usage {
+            CliError::Usage(error.message)
+        } else {
+            CliError::Failed(anyhow::anyhow!(error.message))
+        }
+    }
+}
+
+impl evaluate::JobError for CliError {
+    fn exit_code(&self) -> i32 {
+        CliError::exit_code(self)
+    }
+}
+
 /// Shorthand for a usage error from anything displayable.
 pub fn usage(message: impl fmt::Display) -> CliError {
     CliError::Usage(message.to_string())

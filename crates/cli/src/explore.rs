@@ -5,13 +5,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use lab::evaluate::Evaluator;
+use evaluate::{Backend, Evaluator, Prepared};
 use lab::explore::ExploreEnd;
 use lab::progress::Progress;
 use lab::{Experiment, Store, Vocabulary};
 
 use crate::CliError;
-use crate::common::{Prepared, RunArgs, Trials, store_error};
+use crate::common::{RunArgs, lab_error, store_error};
 use crate::error::usage;
 
 #[derive(clap::Args)]
@@ -37,7 +37,7 @@ fn store_path(args: &Args) -> PathBuf {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    args.run.run(
+    args.run.runner().run(
         || prepare(&args),
         |experiment, evaluator| explore_with(&args, &experiment, evaluator),
     )?;
@@ -48,13 +48,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// external backend, logging beside the store); nothing is written yet.
 fn prepare(args: &Args) -> Result<Prepared<Experiment>, CliError> {
     let experiment = lab::config::load(&args.config, &Vocabulary::builtin()).map_err(usage)?;
-    let trials =
-        Trials::new(lab::setup::TrialSetup::of(&experiment), &args.config, &store_path(args));
+    let backend = Backend::new(experiment.setup(), &args.config, &store_path(args));
     let contexts = experiment.contexts.points.clone();
     let workers = experiment.workers;
     Ok(Prepared {
         input: experiment,
-        trials,
+        backend,
         contexts,
         what: args.config.display().to_string(),
         workers,
@@ -79,7 +78,7 @@ fn explore_with(
         store_path.display()
     );
     let mut progress = Progress::terminal();
-    match lab::explore(experiment, &mut store, evaluator, &mut progress).map_err(store_error)? {
+    match lab::explore(experiment, &mut store, evaluator, &mut progress).map_err(lab_error)? {
         ExploreEnd::Complete(_) => {
             eprintln!(
                 "store: {} (export with `gaitlab export {} --table trials`)",

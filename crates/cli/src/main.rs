@@ -8,8 +8,6 @@ mod demo;
 mod error;
 mod explore;
 mod export;
-#[cfg(feature = "mpi")]
-mod mpi;
 mod params;
 mod report;
 mod sensitivity;
@@ -53,16 +51,9 @@ enum Command {
 }
 
 fn main() {
-    quiet_panics_for_stops_and_closed_stdout();
+    quiet_panic_for_closed_stdout();
     let cli = Cli::parse();
-    // An evaluator that gives up a batch (lab::evaluate::Stopped) ends the
-    // command as an error; every other panic goes on unwinding.
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command)))
-        .unwrap_or_else(|payload| match payload.downcast::<lab::evaluate::Stopped>() {
-            Ok(stopped) => Err(CliError::Failed(anyhow::anyhow!(stopped.0))),
-            Err(payload) => std::panic::resume_unwind(payload),
-        });
-    if let Err(error) = result {
+    if let Err(error) = run(cli.command) {
         eprintln!("gaitlab: {error}");
         std::process::exit(error.exit_code());
     }
@@ -82,17 +73,13 @@ fn run(command: Command) -> Result<(), CliError> {
     }
 }
 
-/// No panic message for a [`lab::evaluate::Stopped`] (main reports it).
 /// `gaitlab … | head`: when the reader closes stdout, print nothing more and
 /// exit with 141 (a process ended by SIGPIPE), as Unix tools do, instead of
 /// panicking. (SIGPIPE itself stays ignored: external workers that die must
 /// not take gaitlab with them.)
-fn quiet_panics_for_stops_and_closed_stdout() {
+fn quiet_panic_for_closed_stdout() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        if info.payload().is::<lab::evaluate::Stopped>() {
-            return;
-        }
         let message = info.payload().downcast_ref::<String>().map_or("", String::as_str);
         if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
             std::process::exit(141);

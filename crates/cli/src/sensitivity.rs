@@ -11,9 +11,8 @@ use lab::sensitivity::{self, Plan, Summary};
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{
-    Prepared, RunArgs, Trials, context_list, lab_error, min_speed, print_and_save,
-};
+use crate::common::{RunArgs, context_list, lab_error, min_speed, print_and_save, stored_backend};
+use evaluate::Prepared;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -42,7 +41,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// Runs (or resumes) the sensitivity analysis; D_s's state and the tables'
 /// input (none on an MPI worker rank).
 pub(crate) fn execute(args: &Args) -> Result<Option<(Summary, ReportInput)>, CliError> {
-    args.run.run(
+    args.run.runner().run(
         || prepare(args),
         |(mut store, plan), evaluator| {
             let mut progress = TrialsProgress::terminal("sensitivity");
@@ -61,12 +60,12 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Plan)>, CliError> {
     };
     let plan = Plan { min_speed: min_speed(args.min_speed)?, contexts };
     let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let trials = Trials::of(&store)?;
+    let backend = stored_backend(&store)?;
     let what = format!("--contexts {}", args.contexts.as_deref().unwrap_or_default());
     Ok(Prepared {
         contexts: plan.contexts.clone(),
         input: (store, plan),
-        trials,
+        backend,
         what,
         workers: None,
     })

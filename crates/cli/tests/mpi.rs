@@ -16,7 +16,7 @@ use common::*;
 
 /// `mpirun -n RANKS gaitlab ARGS` in `dir`.
 fn mpi_gaitlab(ranks: usize, dir: &Path, args: &[&str]) -> Output {
-    lab::mpi::launch::mpirun(ranks)
+    evaluate::mpi::launch::mpirun(ranks)
         .current_dir(dir)
         .arg(env!("CARGO_BIN_EXE_gaitlab"))
         .args(args)

@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use lab::evaluate::{ErrorShape, ThreadPoolEvaluator};
+use evaluate::{ErrorShape, ThreadPoolEvaluator};
 use lab::explore::{ExploreEnd, Silent, explore};
 use lab::{Store, Vocabulary};
 
@@ -19,7 +19,7 @@ fn main() {
     let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/quick.toml");
     let experiment =
         lab::config::load(&config, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
-    let robot = lab::backend::load_robot(&experiment).expect("robot loads");
+    let robot = experiment.load_robot().expect("robot loads");
     let workers: Vec<usize> = std::env::var("GAITLAB_BENCH_WORKERS")
         .unwrap_or_else(|_| "1,2".into())
         .split(',')
@@ -41,8 +41,7 @@ fn main() {
         let mut store = Store::open_exploration(&path, &experiment.description()).unwrap();
         let shape = ErrorShape::catalog(experiment.trial.duration, experiment.trial.penalty);
         let evaluator =
-            ThreadPoolEvaluator::new(count, lab::backend::sim_trial(&robot, &experiment), shape)
-                .unwrap();
+            ThreadPoolEvaluator::new(count, experiment.setup().sim_trial(&robot), shape).unwrap();
         let start = Instant::now();
         let end = explore(&experiment, &mut store, &evaluator, &mut Silent).unwrap();
         let seconds = start.elapsed().as_secs_f64();

@@ -14,10 +14,10 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::Instant;
 
+use evaluate::mpi::Mpi;
+use evaluate::{ErrorShape, Evaluator, ThreadPoolEvaluator};
 use features::{Context, TrialOutcome};
-use lab::evaluate::{ErrorShape, Evaluator, ThreadPoolEvaluator};
 use lab::explore::{ExploreEnd, Silent, explore};
-use lab::mpi::Mpi;
 use lab::{Experiment, Store, Vocabulary};
 
 /// Do-nothing trials timed for the messaging cost, in batches of a generation's size.
@@ -69,8 +69,8 @@ fn rank_main(mode: &str, dir: &Path) {
                 std::fs::write(dir.join("explore.txt"), format!("{seconds} {trials}")).unwrap();
             }
             ("explore", false) => {
-                let robot = lab::backend::load_robot(&experiment).expect("robot loads");
-                mpi.serve(&lab::backend::sim_trial(&robot, &experiment), &shape(&experiment));
+                let robot = experiment.load_robot().expect("robot loads");
+                mpi.serve(&experiment.setup().sim_trial(&robot), &shape(&experiment));
             }
             ("messages", true) => {
                 let evaluator = mpi.evaluator().unwrap();
@@ -78,7 +78,7 @@ fn rank_main(mode: &str, dir: &Path) {
                 let context = &experiment.contexts.points[0];
                 let start = Instant::now();
                 for _ in 0..EMPTY_TRIALS / EMPTY_BATCH {
-                    evaluator.evaluate(&batch, context, &|_| {});
+                    evaluator.evaluate(&batch, context, &|_| {}).unwrap();
                 }
                 let per_trial = start.elapsed().as_secs_f64() / EMPTY_TRIALS as f64;
                 std::fs::write(
@@ -98,7 +98,7 @@ fn rank_main(mode: &str, dir: &Path) {
 /// Runs this benchmark as `mpirun -n RANKS` in `mode`; seconds of the whole job.
 fn mpi_job(ranks: usize, mode: &str, dir: &Path, extra: &str) -> f64 {
     let start = Instant::now();
-    let status = lab::mpi::launch::mpirun(ranks)
+    let status = evaluate::mpi::launch::mpirun(ranks)
         .args(extra.split_whitespace())
         .arg(std::env::current_exe().unwrap())
         .args(["--mpi-rank", mode, &dir.display().to_string()])
@@ -126,13 +126,10 @@ fn main() {
     let trials_per_run = experiment.trials_per_context() * experiment.contexts.points.len();
     println!("configs/quick.toml: {trials_per_run} trials per run, {cores} cores available");
 
-    let robot = lab::backend::load_robot(&experiment).expect("robot loads");
-    let pool = ThreadPoolEvaluator::new(
-        2,
-        lab::backend::sim_trial(&robot, &experiment),
-        shape(&experiment),
-    )
-    .unwrap();
+    let robot = experiment.load_robot().expect("robot loads");
+    let pool =
+        ThreadPoolEvaluator::new(2, experiment.setup().sim_trial(&robot), shape(&experiment))
+            .unwrap();
     let (local_seconds, trials) =
         timed_explore(&experiment, &dir.join("quick-local.sqlite"), &pool);
 

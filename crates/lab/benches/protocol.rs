@@ -10,10 +10,9 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use evaluate::external::protocol::{self, Contract};
 use features::Context;
 use lab::Vocabulary;
-use lab::external::protocol::{self, Contract};
-use lab::setup::TrialSetup;
 
 /// An external config declaring what the MuJoCo experiment has.
 fn echo_config(experiment: &lab::Experiment) -> String {
@@ -57,8 +56,8 @@ fn main() {
     let context = Context::from([("slope".to_owned(), 0.0)]);
 
     // One MuJoCo trial (mid-range tuned parameters, flat floor), best of 3.
-    let robot = lab::backend::load_robot(&experiment).expect("robot loads");
-    let trial = lab::backend::sim_trial(&robot, &experiment);
+    let robot = experiment.load_robot().expect("robot loads");
+    let trial = experiment.setup().sim_trial(&robot);
     let mujoco = (0..3)
         .map(|_| {
             let start = Instant::now();
@@ -98,15 +97,13 @@ fn main() {
     println!("{:>8} {:>14} {:>12}", "workers", "µs per trial", "trials/s");
     let mut single = None;
     for workers in [1, 2] {
-        let evaluator =
-            lab::backend::evaluator(&TrialSetup::of(&echo), &[], workers, &dir.join("logs"))
-                .unwrap();
+        let evaluator = echo.setup().evaluator(&[], workers, &dir.join("logs")).unwrap();
         let batch = vec![params.clone(); 100];
         // Batches of 100, as a generation; the median batch is reported.
         let per_trial: Vec<f64> = (0..trials.div_ceil(100))
             .map(|_| {
                 let start = Instant::now();
-                let results = evaluator.evaluate(&batch, &context, &|_| {});
+                let results = evaluator.evaluate(&batch, &context, &|_| {}).unwrap();
                 assert!(
                     results.iter().all(|r| r.outcome.success),
                     "the echo worker answers every trial"

@@ -8,6 +8,9 @@ use store::StoreError;
 pub enum LabError {
     #[error(transparent)]
     Store(#[from] StoreError),
+    /// The evaluator gave up a batch (nothing of it is stored).
+    #[error(transparent)]
+    Stopped(#[from] evaluate::Stopped),
     /// Bad input: the message names the file, field or value and what is
     /// allowed (or which command to run first). Nothing was written.
     #[error("{0}")]
@@ -23,7 +26,7 @@ impl LabError {
         match self {
             LabError::Store(error) => error.is_usage(),
             LabError::Usage(_) => true,
-            LabError::Failed(_) => false,
+            LabError::Stopped(_) | LabError::Failed(_) => false,
         }
     }
 

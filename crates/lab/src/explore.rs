@@ -16,10 +16,11 @@ use std::time::Instant;
 use moo::Nsga2;
 
 use crate::config::Experiment;
-use crate::evaluate::{Evaluator, TrialResult};
+use crate::error::LabError;
 use crate::objectives::{Objective, objective_vector};
 use crate::seeds::{EXPLORE, derive_seed};
 use analysis::GenerationStats;
+use evaluate::{Evaluator, TrialResult};
 use store::{Candidate, Checkpoint, FrontRequest, GenerationRecord, Store, StoreError};
 
 pub use store::ContextTotals;
@@ -93,7 +94,7 @@ pub fn explore(
     store: &mut Store,
     evaluator: &dyn Evaluator,
     observer: &mut dyn Observer,
-) -> Result<ExploreEnd, StoreError> {
+) -> Result<ExploreEnd, LabError> {
     // A session without an end time is one that crashed or was killed.
     let session = store.begin_session("explore", evaluator.workers())?;
     let mut summaries = Vec::with_capacity(experiment.contexts.points.len());
@@ -147,7 +148,7 @@ fn explore_context(
     store: &mut Store,
     evaluator: &dyn Evaluator,
     observer: &mut dyn Observer,
-) -> Result<Option<ContextSummary>, StoreError> {
+) -> Result<Option<ContextSummary>, LabError> {
     let context = &experiment.contexts.points[context_id];
     let label = features::context_label(context);
     let generations = experiment.nsga2.generations;
@@ -171,7 +172,7 @@ fn explore_context(
         let batch: Vec<Vec<f64>> =
             tuned_values.iter().map(|v| experiment.space.full_from_tuned(v)).collect();
         let watcher: &dyn Observer = observer;
-        let results = evaluator.evaluate(&batch, context, &|result| watcher.trial_done(result));
+        let results = evaluator.evaluate(&batch, context, &|result| watcher.trial_done(result))?;
         assert_eq!(
             results.len(),
             batch.len(),

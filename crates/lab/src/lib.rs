@@ -2,14 +2,12 @@
 //! exploration phase (one NSGA-II per context, every trial stored), and the
 //! analyses and adaptation that follow it.
 //!
-//! Everything here works on a trial *function* (`Fn(&[f64], &Context) ->
-//! TrialOutcome`), so it is tested with synthetic robots in milliseconds;
-//! [`backend`] plugs in MuJoCo.
+//! Everything here runs its trials through an [`evaluate::Evaluator`], so it
+//! is tested with synthetic robots in milliseconds.
 //!
 //! - [`config`]: experiment configs, validated as a whole;
 //! - [`space`]: tuned parameters, genome scaling;
 //! - [`objectives`]: features → the optimizer's objective vector;
-//! - [`evaluate`]: how a batch of trials runs (threads), failure isolation;
 //! - [`explore`]: the exploration loop, resumable;
 //! - [`front`]: which final non-dominated individuals are stored as the front;
 //! - [`progress`]: bars and summaries; [`export`]: CSV.
@@ -18,24 +16,16 @@
 //!   committed in batches (D_s, adaptation trials);
 //! - [`setup`]: a stored experiment's trial setup; [`table`]: result tables
 //!   as Markdown and CSV; [`context_list`]: `slope=0:12:1` lists.
-//! - [`external`]: trials run by worker processes of any program (another
-//!   simulator, the real robot) over a JSON-lines protocol, or by an operator;
-//! - `mpi` (cargo feature `mpi`): batches evaluated on MPI worker ranks.
 
 pub mod adaptation;
-pub mod backend;
 pub mod config;
 pub mod context_list;
 pub mod correlation;
 mod csv;
 pub mod error;
-pub mod evaluate;
 pub mod explore;
 pub mod export;
-pub mod external;
 pub mod front;
-#[cfg(feature = "mpi")]
-pub mod mpi;
 pub mod objectives;
 pub mod progress;
 pub mod seeds;
@@ -49,6 +39,6 @@ pub mod table;
 pub use analysis;
 pub use config::{ConfigError, Experiment, Vocabulary};
 pub use error::LabError;
-pub use evaluate::{Evaluator, ThreadPoolEvaluator, TrialResult};
+pub use evaluate;
 pub use explore::{ExploreEnd, Observer, explore};
 pub use store::{Store, StoreError};

@@ -13,9 +13,9 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::evaluate::TrialResult;
 use crate::explore::{ContextStart, ContextSummary, GenerationReport, Observer};
 use crate::solution_trials::TrialsObserver;
+use evaluate::TrialResult;
 
 /// What the bar's message shows; updated from the worker threads.
 #[derive(Default)]

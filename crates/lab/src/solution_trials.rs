@@ -10,7 +10,7 @@ use features::Context;
 use store::{SolutionTrial, Store, TrialSet};
 
 use crate::error::LabError;
-use crate::evaluate::{Evaluator, TrialResult};
+use evaluate::{Evaluator, TrialResult};
 
 pub use store::StoredTrial;
 
@@ -74,7 +74,7 @@ pub fn run_pending(
         let params: Vec<Vec<f64>> = chunk.iter().map(|p| p.params.clone()).collect();
         let watcher: &dyn TrialsObserver = observer;
         let results =
-            evaluator.evaluate(&params, &chunk[0].context, &|result| watcher.trial_done(result));
+            evaluator.evaluate(&params, &chunk[0].context, &|result| watcher.trial_done(result))?;
         assert_eq!(
             results.len(),
             chunk.len(),

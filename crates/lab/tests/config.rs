@@ -5,7 +5,8 @@ mod common;
 use std::path::Path;
 
 use common::*;
-use lab::config::{RobotChoice, Vocabulary};
+use evaluate::RobotChoice;
+use lab::config::Vocabulary;
 
 fn problems(dir: &Path, config: &str) -> Vec<String> {
     let path = write_config(dir, config);

@@ -7,8 +7,8 @@ use std::ops::ControlFlow;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use common::*;
+use evaluate::{Evaluator, Stopped, TrialResult};
 use features::{Context, TrialOutcome};
-use lab::evaluate::{Evaluator, TrialResult};
 use lab::explore::{ExploreEnd, GenerationReport, Observer, Silent, explore};
 use lab::progress::Progress;
 use store::inspect::Connection;
@@ -87,10 +87,10 @@ impl<E: Evaluator> Evaluator for CrashingEvaluator<E> {
         batch: &[Vec<f64>],
         context: &Context,
         on_done: &(dyn Fn(&TrialResult) + Sync),
-    ) -> Vec<TrialResult> {
+    ) -> Result<Vec<TrialResult>, Stopped> {
         let index = self.batches.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
         if index == self.crash_at {
-            self.inner.evaluate(&batch[..batch.len() / 2], context, on_done);
+            self.inner.evaluate(&batch[..batch.len() / 2], context, on_done)?;
             panic!("simulated crash in generation batch {index}");
         }
         self.inner.evaluate(batch, context, on_done)

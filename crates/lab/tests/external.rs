@@ -104,9 +104,9 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
 
     // The later phase reads the backend from the store, not from the config.
     let mut store = Store::open_existing(&external).unwrap();
-    let setup = lab::setup::TrialSetup::from_store(&store, &lab::Vocabulary::builtin()).unwrap();
-    assert!(matches!(setup.robot, lab::config::RobotChoice::External(_)));
-    let evaluator = lab::backend::evaluator(&setup, &plan.contexts, 2, &dir.join("logs")).unwrap();
+    let setup = lab::setup::stored_setup(&store, &lab::Vocabulary::builtin()).unwrap();
+    assert!(matches!(setup.robot, evaluate::RobotChoice::External(_)));
+    let evaluator = setup.evaluator(&plan.contexts, 2, &dir.join("logs")).unwrap();
     let summary = sensitivity::run(&mut store, &plan, evaluator.as_ref(), &mut Quiet).unwrap();
     assert!(summary.complete && summary.solutions > 0);
 
@@ -117,9 +117,7 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
 
     // A context the backend does not declare is refused before any trial.
     let bad = [Context::from([("mass_scale".to_owned(), 2.0)])];
-    let Err(error) = lab::backend::evaluator(&setup, &bad, 1, &dir.join("logs")) else {
-        panic!("accepted")
-    };
+    let Err(error) = setup.evaluator(&bad, 1, &dir.join("logs")) else { panic!("accepted") };
     assert!(error.is_usage());
     assert!(
         error.to_string().contains(
@@ -133,12 +131,12 @@ mod later_phases {
     use std::path::{Path, PathBuf};
 
     use analysis::IdentificationOptions;
+    use evaluate::Evaluator;
+    use evaluate::external::ManualTrial;
     use features::{Context, TrialOutcome};
     use lab::adaptation::evaluation::{self, EvalEnd, EvalPlan};
     use lab::adaptation::{online, requirements};
-    use lab::evaluate::Evaluator;
     use lab::explore::Silent;
-    use lab::external::ManualTrial;
     use lab::sensitivity::{self, Plan, dataset};
     use lab::solution_trials::Quiet;
     use store::Store;
@@ -152,8 +150,8 @@ mod later_phases {
 
     /// The evaluator a later command gets for `store`: from what the store recorded.
     fn stored_evaluator(store: &Store, contexts: &[Context], dir: &Path) -> Box<dyn Evaluator> {
-        let setup = lab::setup::TrialSetup::from_store(store, &lab::Vocabulary::builtin()).unwrap();
-        lab::backend::evaluator(&setup, contexts, 2, &dir.join("logs")).unwrap()
+        let setup = lab::setup::stored_setup(store, &lab::Vocabulary::builtin()).unwrap();
+        setup.evaluator(contexts, 2, &dir.join("logs")).unwrap()
     }
 
     fn options() -> IdentificationOptions {
@@ -267,8 +265,7 @@ mod later_phases {
         );
         let input = format!("{}\n{}\n", id.display(), last.display());
         let mut store = Store::open_existing(&manual_store).unwrap();
-        let setup =
-            lab::setup::TrialSetup::from_store(&store, &lab::Vocabulary::builtin()).unwrap();
+        let setup = lab::setup::stored_setup(&store, &lab::Vocabulary::builtin()).unwrap();
         let operator = ManualTrial::for_setup(&setup, input.as_bytes(), Vec::new());
         let manual =
             online::adapt(&mut store, &data, 5.0, &options(), &speed, false, &operator, &mut Quiet)

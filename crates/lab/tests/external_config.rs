@@ -7,8 +7,8 @@ mod external_common;
 use std::path::Path;
 
 use common::{scratch, write_config};
+use evaluate::RobotChoice;
 use external_common::*;
-use lab::config::RobotChoice;
 use moo::Direction;
 
 fn problems(dir: &Path, config: &str) -> Vec<String> {

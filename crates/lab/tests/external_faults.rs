@@ -10,11 +10,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use common::{scratch, toy_trial};
+use evaluate::TrialResult;
 use external_common::*;
 use features::{Context, Failure};
-use lab::evaluate::TrialResult;
 use lab::explore::{ExploreEnd, Silent};
-use lab::setup::TrialSetup;
 use store::inspect::Connection;
 
 /// Trial timeout of these tests, s: long enough for a healthy answer on a
@@ -40,9 +39,9 @@ fn batch() -> Vec<Vec<f64>> {
 /// fault in a fresh worker).
 fn evaluate(worker: &str, workers: usize, dir: &Path) -> Vec<TrialResult> {
     let experiment = experiment(dir, &config_with(worker, TIMEOUT, 1));
-    let setup = TrialSetup::of(&experiment);
-    let evaluator = lab::backend::evaluator(&setup, &[], workers, &dir.join("logs")).unwrap();
-    evaluator.evaluate(&batch(), &slope(4.0), &|_| {})
+    let setup = experiment.setup();
+    let evaluator = setup.evaluator(&[], workers, &dir.join("logs")).unwrap();
+    evaluator.evaluate(&batch(), &slope(4.0), &|_| {}).unwrap()
 }
 
 /// The healthy trials are the toy trials; the faulty ones are errors with
@@ -160,9 +159,7 @@ fn explorations_with_faulty_workers_complete_with_the_same_store_on_1_and_2_work
 fn a_worker_that_disagrees_with_the_declarations_is_refused_before_any_trial() {
     let dir = scratch("fault-mismatch");
     let experiment = experiment(&dir, &config("mismatch.py"));
-    let Err(error) =
-        lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 2, &dir.join("logs"))
-    else {
+    let Err(error) = experiment.setup().evaluator(&[], 2, &dir.join("logs")) else {
         panic!("started")
     };
     assert!(error.is_usage());
@@ -178,9 +175,7 @@ fn a_worker_that_dies_at_start_is_reported_with_its_log() {
     let config =
         common::CONFIG.replace("robot = \"toybot\"", "") + &backend_section(command, TIMEOUT, 1);
     let experiment = experiment(&dir, &config);
-    let Err(error) =
-        lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 1, &dir.join("logs"))
-    else {
+    let Err(error) = experiment.setup().evaluator(&[], 1, &dir.join("logs")) else {
         panic!("started")
     };
     assert!(!error.is_usage(), "the worker failed; the config is fine");

@@ -6,7 +6,6 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 
 use features::Context;
-use lab::setup::TrialSetup;
 
 fn has_mujoco_bindings() -> bool {
     Command::new("python3")
@@ -28,12 +27,12 @@ fn the_mujoco_worker_runs_darwin_trials_that_depend_on_the_request_only() {
         lab::config::load(&config, &lab::Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
     let logs = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("external-mujoco-{}", std::process::id()));
-    let evaluator = lab::backend::evaluator(&TrialSetup::of(&experiment), &[], 2, &logs)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let evaluator = experiment.setup().evaluator(&[], 2, &logs).unwrap_or_else(|e| panic!("{e}"));
     // period, hip, knee, roll amplitudes: standing still, and a sinusoidal gait twice.
     let batch =
         vec![vec![0.5, 0.0, 0.0, 0.0], vec![0.5, 0.1, 0.2, 0.08], vec![0.5, 0.1, 0.2, 0.08]];
-    let results = evaluator.evaluate(&batch, &Context::from([("slope".to_owned(), 0.0)]), &|_| {});
+    let results =
+        evaluator.evaluate(&batch, &Context::from([("slope".to_owned(), 0.0)]), &|_| {}).unwrap();
     let stand = &results[0].outcome;
     assert!(stand.success, "the stand keyframe holds for 5 s: {stand:?}");
     assert!(stand.features["v_mean"].unwrap().abs() < 0.01, "{stand:?}");

@@ -17,11 +17,11 @@ use std::process::{Child, Command, ExitStatus, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use common::*;
+use evaluate::mpi::Mpi;
+use evaluate::{ErrorShape, Evaluator};
 use features::{Context, TrialOutcome};
 use lab::Experiment;
-use lab::evaluate::{ErrorShape, Evaluator};
 use lab::explore::{ExploreEnd, GenerationReport, Observer, Silent, explore};
-use lab::mpi::Mpi;
 use lab::sensitivity::{self, Plan};
 use lab::solution_trials::Quiet;
 use store::Store;
@@ -39,7 +39,7 @@ fn uneven_trial(params: &[f64], context: &Context) -> TrialOutcome {
 
 /// This test binary, re-run as `mpirun -n 3` in child mode for `test`.
 fn mpi_job(dir: &Path, test: &str) -> Command {
-    let mut command = lab::mpi::launch::mpirun(3);
+    let mut command = evaluate::mpi::launch::mpirun(3);
     command
         .args(["-x", CHILD])
         .arg(std::env::current_exe().unwrap())

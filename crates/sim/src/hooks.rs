@@ -71,11 +71,15 @@ pub fn catch_mujoco<T>(work: impl FnOnce() -> T) -> Result<T, String> {
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(MujocoError(text)) = payload.downcast_ref::<MujocoError>() {
         format!("MuJoCo error: {text}")
-    } else if let Some(text) = payload.downcast_ref::<&str>() {
-        format!("panic: {text}")
-    } else if let Some(text) = payload.downcast_ref::<String>() {
-        format!("panic: {text}")
     } else {
-        "panic".to_string()
+        panic_text(payload).map_or("panic".to_string(), |text| format!("panic: {text}"))
     }
+}
+
+/// The text a panic was raised with, if it was raised with text.
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> Option<&str> {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
 }

@@ -16,6 +16,7 @@ mod trial;
 pub use bench::{StepRates, step_rates};
 pub use context::{ContextVariable, check_context, context_names, context_variables};
 pub use error::SimError;
+pub use hooks::panic_text;
 pub use record::Recorder;
 pub use replay::{ReplayGeom, ReplayRecording, ReplayShape, run_trial_replay};
 pub use robot::{ContextRobot, Robot, robot_names};

@@ -21,8 +21,8 @@ pub const FALL_TILT_DEGREES: f64 = 60.0;
 /// friction ratios.
 pub const CONTACT_THRESHOLD_WEIGHT_FRACTION: f64 = 0.01;
 
-/// How a trial runs.
-#[derive(Debug, Clone, PartialEq)]
+/// How a trial runs (configs and stores name its fields the same).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrialSettings {
     /// Length of the walk t_f, s.
     pub duration: f64,

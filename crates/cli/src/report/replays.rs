@@ -10,7 +10,6 @@ use features::{Context, TrialOutcome};
 use lab::Store;
 use lab::adaptation::stored::{Choice, StoredAdaptation};
 use lab::analysis::Approach;
-use lab::setup::TrialSetup;
 use report::{Replay, ReplayGeom, Report, Shape};
 use sim::{ReplayRecording, ReplayShape};
 
@@ -53,12 +52,10 @@ pub(crate) fn replays(
     if walks.is_empty() {
         return Ok((Vec::new(), notes));
     }
-    let loaded = TrialSetup::from_store(store, &lab::Vocabulary::builtin())
+    let loaded = lab::setup::stored_setup(store, &lab::Vocabulary::builtin())
         .map_err(|e| e.to_string())
         .and_then(|setup| {
-            lab::backend::load_setup_robot(&setup)
-                .map(|robot| (setup, robot))
-                .map_err(|e| e.to_string())
+            setup.load_robot().map(|robot| (setup, robot)).map_err(|e| e.to_string())
         });
     let (setup, robot) = match loaded {
         Ok(loaded) => loaded,
@@ -67,11 +64,7 @@ pub(crate) fn replays(
             return Ok((Vec::new(), notes));
         }
     };
-    let settings = sim::TrialSettings {
-        duration: setup.trial.duration,
-        control_period: setup.trial.control_period,
-        penalty: setup.trial.penalty,
-    };
+    let settings = setup.trial;
     // Walks are independent: one thread each (a handful).
     let recorded: Vec<(TrialOutcome, Option<ReplayRecording>)> = std::thread::scope(|scope| {
         let runs: Vec<_> = walks

@@ -26,11 +26,11 @@ use store::{Decision, IdentificationRow, Store};
 
 use super::{NamedRequirements, TrialCache, analysis_error, observation};
 use crate::error::LabError;
-use crate::evaluate::Evaluator;
 use crate::seeds::derive_seed;
 use crate::sensitivity::dataset::Dataset;
 use crate::solution_trials::TrialsObserver;
 use crate::table::{Table, Value};
+use evaluate::Evaluator;
 
 /// The purpose name of the random baseline's streams (one per unknown value).
 pub const RANDOM: &str = "adapt-eval.random";

@@ -29,8 +29,8 @@ use features::Context;
 use store::{Store, TrialSet};
 
 use crate::error::LabError;
-use crate::evaluate::Evaluator;
 use crate::solution_trials::{Pending, StoredTrial, TrialsObserver, batch_size, run_pending};
+use evaluate::Evaluator;
 
 pub use requirements::NamedRequirements;
 
@@ -56,10 +56,7 @@ pub fn observation(trial: &StoredTrial) -> Observation {
     Observation { success: trial.success, features: trial.penalized.clone() }
 }
 
-/// The context variable that keeps an operator's trials (the physical
-/// robot's, typed in) apart from the backend's at the same unknown value:
-/// `operator=1, slope=3` is not `slope=3`.
-pub const OPERATOR: &str = "operator";
+pub use evaluate::OPERATOR;
 
 /// The adaptation trials of the store: which are stored, and running the
 /// missing ones.

@@ -13,9 +13,9 @@ use analysis::{
 use super::evaluation::{Decisions, settings_key};
 use super::{NamedRequirements, TrialCache, analysis_error, observation};
 use crate::error::LabError;
-use crate::evaluate::Evaluator;
 use crate::sensitivity::dataset::Dataset;
 use crate::solution_trials::{StoredTrial, TrialsObserver};
+use evaluate::Evaluator;
 use store::{OnlineRow, Store};
 
 /// What one adaptation decided and measured.

@@ -6,6 +6,7 @@
 //! value error (unknown names, bad ranges, impossible settings) is collected
 //! and reported at once.
 
+mod backend;
 pub(crate) mod raw;
 mod validate;
 mod vocabulary;
@@ -15,7 +16,9 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use control::ControllerKind;
-use features::{Context, PenaltyMode};
+use evaluate::{RobotChoice, TrialSetup};
+use features::Context;
+use sim::TrialSettings;
 
 use crate::objectives::Objective;
 use crate::space::ParameterSpace;
@@ -35,7 +38,7 @@ pub struct Experiment {
     pub space: ParameterSpace,
     pub objectives: Vec<Objective>,
     pub contexts: Contexts,
-    pub trial: TrialSpec,
+    pub trial: TrialSettings,
     pub nsga2: moo::Settings,
     pub front: FrontFilter,
     pub seed: u64,
@@ -44,33 +47,12 @@ pub struct Experiment {
     pub workers: Option<usize>,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-pub enum RobotChoice {
-    /// A robot the simulator ships, e.g. `darwin`.
-    Builtin(String),
-    /// A model file resolved against the config's folder: an MJCF file with
-    /// its joint map, or a joint map whose `model` field names the MJCF.
-    File { robot: PathBuf, joint_map: Option<PathBuf> },
-    /// A robot (simulated or physical) behind external worker processes
-    /// (`[backend] kind = "external"`): gaitlab knows what the config declares.
-    External(Box<crate::external::ExternalBackend>),
-}
-
 /// The contexts θ of Θ_t, each explored by its own NSGA-II.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Contexts {
     /// The variables every point sets, sorted.
     pub variables: Vec<String>,
     pub points: Vec<Context>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
-pub struct TrialSpec {
-    /// t_f, seconds.
-    pub duration: f64,
-    /// Seconds between controller steps.
-    pub control_period: f64,
-    pub penalty: PenaltyMode,
 }
 
 /// Which final non-dominated individuals are stored as the context's front.
@@ -89,6 +71,25 @@ impl Experiment {
 
     pub fn controller_name(&self) -> &'static str {
         self.controller.name()
+    }
+
+    /// What its trials need.
+    pub fn setup(&self) -> TrialSetup {
+        TrialSetup {
+            robot: self.robot.clone(),
+            controller: self.controller,
+            trial: self.trial,
+            seed: self.seed,
+        }
+    }
+
+    /// Loads its robot (once; every trial thread shares it) and checks that
+    /// it fits the controller, the trial settings and every context, so that
+    /// a mismatch is reported before any store is created.
+    pub fn load_robot(&self) -> Result<sim::Robot, sim::SimError> {
+        let robot = self.setup().load_robot()?;
+        evaluate::backend::check_contexts(&robot, &self.contexts.points)?;
+        Ok(robot)
     }
 
     /// What a new store records about this experiment.

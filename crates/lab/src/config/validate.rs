@@ -8,7 +8,10 @@ use control::{ControllerKind, ParamSpec};
 use features::{Context, FeatureInfo};
 
 use super::raw::{Preset, RawConfig, RawContext, RawFront, RawNsga2, RawParams, RawTrial};
-use super::{Contexts, Experiment, FrontFilter, Problem, RobotChoice, TrialSpec, Vocabulary};
+use evaluate::RobotChoice;
+use sim::TrialSettings;
+
+use super::{Contexts, Experiment, FrontFilter, Problem, Vocabulary};
 use crate::objectives::Objective;
 use crate::space::{ParameterSpace, TunedParam};
 
@@ -40,7 +43,7 @@ pub(super) fn validate(
     let mut problems = Problems::default();
     // An external backend declares the parameters, features and context
     // variables that MuJoCo and the built-in controllers provide otherwise.
-    let declared = crate::external::declare(&raw, folder, &mut problems.0);
+    let declared = super::backend::declare(&raw, folder, &mut problems.0);
     let vocabulary = declared.as_ref().map_or(vocabulary, |d| &d.vocabulary);
     let catalog = declared.as_ref().map_or(features::catalog(), |d| d.catalog);
     let robot = match (&declared, raw.robot.as_deref()) {
@@ -417,7 +420,7 @@ fn contexts(
     (problems.0.len() == before).then_some(Contexts { variables, points })
 }
 
-fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSpec> {
+fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSettings> {
     let before = problems.0.len();
     if !(raw.duration.is_finite() && raw.duration > 0.0) {
         problems.add(
@@ -426,7 +429,7 @@ fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSpec> {
         );
     }
     let control_period =
-        raw.control_period.unwrap_or_else(|| sim::TrialSettings::default().control_period);
+        raw.control_period.unwrap_or_else(|| TrialSettings::default().control_period);
     if !(control_period.is_finite()
         && control_period > 0.0
         && control_period <= raw.duration.max(0.0))
@@ -438,7 +441,7 @@ fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSpec> {
             ),
         );
     }
-    (problems.0.len() == before).then_some(TrialSpec {
+    (problems.0.len() == before).then_some(TrialSettings {
         duration: raw.duration,
         control_period,
         penalty: raw.penalty,

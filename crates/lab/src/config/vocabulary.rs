@@ -21,15 +21,18 @@ pub struct Vocabulary {
     pub controllers: Vec<&'static dyn ControllerKind>,
 }
 
+impl From<&sim::ContextVariable> for ContextVariable {
+    fn from(v: &sim::ContextVariable) -> Self {
+        ContextVariable { name: v.name, unit: v.unit, min: v.min, max: v.max }
+    }
+}
+
 impl Vocabulary {
     /// What the MuJoCo backend and the registered controllers offer.
     pub fn builtin() -> Self {
         Vocabulary {
             robots: sim::robot_names().to_vec(),
-            contexts: sim::context_variables()
-                .iter()
-                .map(|v| ContextVariable { name: v.name, unit: v.unit, min: v.min, max: v.max })
-                .collect(),
+            contexts: sim::context_variables().iter().map(ContextVariable::from).collect(),
             controllers: control::controllers().to_vec(),
         }
     }

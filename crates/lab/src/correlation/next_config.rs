@@ -12,10 +12,11 @@
 use std::path::{Path, PathBuf};
 
 use super::{Analysis, Explored};
-use crate::config::{RobotChoice, Vocabulary};
+use evaluate::RobotChoice;
+
+use crate::config::Vocabulary;
 use crate::error::LabError;
 use crate::objectives::Objective;
-use crate::setup::TrialSetup;
 use crate::table::write_atomic;
 use store::Store;
 
@@ -53,7 +54,7 @@ pub fn write(
             folder.display()
         )));
     }
-    let setup = TrialSetup::from_store(store, vocabulary)?;
+    let setup = crate::setup::stored_setup(store, vocabulary)?;
     let first = explored.data.objectives.first().and_then(|o| Objective::from_feature(o));
     let best = first.as_ref().and_then(|objective| {
         explored

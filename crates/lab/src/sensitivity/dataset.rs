@@ -83,8 +83,7 @@ pub fn load(store: &Store) -> Result<Dataset, LabError> {
     };
     let value_of = |id: i64| contexts.iter().find(|(c, _)| *c == id).map(|(_, c)| c[&variable]);
     // The backend's features (an external one declares its own), in its order.
-    let catalog =
-        crate::external::stored_setup(store)?.map_or(features::catalog(), |setup| setup.catalog());
+    let catalog = crate::setup::stored_catalog(store)?;
     let features: Vec<(String, features::Direction)> = catalog
         .iter()
         .filter(|f| trials.iter().any(|t| t.penalized.contains_key(f.name)))

@@ -22,8 +22,8 @@ use features::{Context, context_label};
 use store::{SensitivityStart, SolutionRow, Store, TrialSet};
 
 use crate::error::LabError;
-use crate::evaluate::Evaluator;
 use crate::solution_trials::{Pending, TrialsObserver, batch_size, run_pending};
+use evaluate::Evaluator;
 use report::{DsRow, Front, ReportInput, Tested};
 
 /// D_s: X_Pf_all × Θ_s.

@@ -8,9 +8,9 @@
 use std::path::{Path, PathBuf};
 
 use control::{Body, Controller, ControllerKind, ParamSpec, Role};
+use evaluate::{ErrorShape, ThreadPoolEvaluator};
 use features::{Context, Failure, FeatureValues, PenaltyMode, TrialOutcome};
 use lab::config::{ContextVariable, Experiment, Vocabulary};
-use lab::evaluate::{ErrorShape, ThreadPoolEvaluator};
 use lab::explore::{ExploreEnd, Observer, Silent, explore};
 use store::Store;
 

@@ -7,10 +7,9 @@
 
 use std::path::{Path, PathBuf};
 
+use evaluate::Evaluator;
 use lab::Experiment;
-use lab::evaluate::Evaluator;
 use lab::explore::{ExploreEnd, Observer, explore};
-use lab::setup::TrialSetup;
 use store::Store;
 
 use crate::common;
@@ -66,15 +65,12 @@ pub fn experiment(dir: &Path, config: &str) -> Experiment {
     common::experiment(dir, config)
 }
 
-/// The evaluator `lab::backend` gives the experiment (logs in `dir/logs`).
+/// The evaluator `evaluate::TrialSetup` gives the experiment (logs in `dir/logs`).
 pub fn evaluator(experiment: &Experiment, workers: usize, dir: &Path) -> Box<dyn Evaluator> {
-    lab::backend::evaluator(
-        &TrialSetup::of(experiment),
-        &experiment.contexts.points,
-        workers,
-        &dir.join("logs"),
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
+    experiment
+        .setup()
+        .evaluator(&experiment.contexts.points, workers, &dir.join("logs"))
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn run(

@@ -234,9 +234,9 @@ impl Contract {
                         self.duration
                     ));
                 }
-                let reason = raw.reason.unwrap_or_else(|| {
-                    format!("{} (the worker gave no reason)", failure_word(kind))
-                });
+                let reason = raw
+                    .reason
+                    .unwrap_or_else(|| format!("{} (the worker gave no reason)", kind.as_str()));
                 Some((kind, time, reason))
             }
         };
@@ -266,14 +266,6 @@ impl Contract {
         }
         // serde_json reads no NaN or infinity, so every number here is finite.
         Ok(self.features.iter().map(|name| (name.clone(), given.remove(name).flatten())).collect())
-    }
-}
-
-fn failure_word(failure: Failure) -> &'static str {
-    match failure {
-        Failure::Fall => "fall",
-        Failure::Explosion => "explosion",
-        Failure::Error => "error",
     }
 }
 

@@ -10,7 +10,7 @@ use std::fmt;
 
 use features::{Context, Failure, FeatureValues, TrialOutcome};
 
-use crate::evaluate::TrialResult;
+use crate::TrialResult;
 
 const JOB: u8 = 1;
 const STOP: u8 = 2;

@@ -15,7 +15,7 @@ use features::Context;
 
 use super::link::Link;
 use super::messages::{Order, Reply};
-use crate::evaluate::TrialResult;
+use crate::TrialResult;
 
 /// Runs `batch` on ranks `1..ranks` through `link`; results in batch order.
 /// `on_done` is called as each answer arrives.

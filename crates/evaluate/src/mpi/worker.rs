@@ -10,7 +10,7 @@ use features::{Context, TrialOutcome};
 
 use super::link::Link;
 use super::messages::{Order, Reply};
-use crate::evaluate::{ErrorShape, run_isolated};
+use crate::{ErrorShape, run_isolated};
 
 /// Serves trials from rank 0 until [`Order::Stop`]; returns how many ran.
 ///

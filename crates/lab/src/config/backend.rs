@@ -10,16 +10,14 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use features::FeatureInfo;
-
-use super::spec::{
+use evaluate::external::spec::{
     DEFAULT_CONTROLLER, DEFAULT_RETRIES, DEFAULT_ROBOT, DEFAULT_STARTUP_TIMEOUT, DeclaredFeature,
     DeclaredVariable, ExternalBackend, default_timeout,
 };
-use crate::config::raw::{
-    BackendKind, RawBackend, RawConfig, RawDeclaredContext, RawDeclaredParameter,
-};
-use crate::config::{Problem, Vocabulary};
+use features::FeatureInfo;
+
+use super::raw::{BackendKind, RawBackend, RawConfig, RawDeclaredContext, RawDeclaredParameter};
+use super::{ContextVariable, Problem, Vocabulary};
 
 /// Retries beyond this are a typo, not a policy (each may wait a timeout).
 const MAX_RETRIES: u32 = 10;
@@ -126,7 +124,7 @@ pub(crate) fn declare(
     };
     let vocabulary = Vocabulary {
         robots: Vec::new(),
-        contexts: valid.context_variables(),
+        contexts: valid.context_variables().iter().map(ContextVariable::from).collect(),
         controllers: vec![valid.controller_kind()],
     };
     let catalog = valid.catalog();

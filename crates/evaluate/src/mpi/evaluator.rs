@@ -6,7 +6,7 @@ use features::Context;
 
 use super::dispatcher::{dispatch, stop_workers};
 use super::link::WorldLink;
-use crate::evaluate::{Evaluator, TrialResult};
+use crate::{Evaluator, Stopped, TrialResult};
 
 /// Evaluates batches on ranks `1..size` of the world; lives on rank 0.
 ///
@@ -31,8 +31,8 @@ impl Evaluator for MpiEvaluator<'_> {
         batch: &[Vec<f64>],
         context: &Context,
         on_done: &(dyn Fn(&TrialResult) + Sync),
-    ) -> Vec<TrialResult> {
-        dispatch(&self.link, self.ranks, batch, context, on_done)
+    ) -> Result<Vec<TrialResult>, Stopped> {
+        Ok(dispatch(&self.link, self.ranks, batch, context, on_done))
     }
 
     /// One trial at a time per worker rank.

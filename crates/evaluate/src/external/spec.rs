@@ -2,7 +2,7 @@
 //! names gaitlab cannot introspect (parameters, features, context
 //! variables), as the config declared them.
 //!
-//! The rest of lab speaks in `&'static` tables (a controller's
+//! The rest of gaitlab speaks in `&'static` tables (a controller's
 //! [`ParamSpec`]s, the feature catalog, the context vocabulary), because the
 //! built-in ones are compiled in. A declared backend lives as long as the
 //! command that loaded it, so its tables are leaked once per load to give
@@ -14,8 +14,6 @@ use std::path::PathBuf;
 use control::{Body, Controller, ControllerKind, ParamSpec, Role};
 use features::{Direction, FeatureInfo};
 use serde::{Deserialize, Serialize};
-
-use crate::config::ContextVariable;
 
 /// The controller name of an external backend whose config names none.
 pub const DEFAULT_CONTROLLER: &str = "external";
@@ -157,15 +155,16 @@ impl ExternalBackend {
         Box::leak(infos.into_boxed_slice())
     }
 
-    /// The declared context variables, as a config vocabulary holds them.
-    pub fn context_variables(&self) -> Vec<ContextVariable> {
+    /// The declared context variables, as the simulator's are described.
+    pub fn context_variables(&self) -> Vec<sim::ContextVariable> {
         self.contexts
             .iter()
-            .map(|c| ContextVariable {
+            .map(|c| sim::ContextVariable {
                 name: leak(&c.name),
                 unit: leak(&c.unit),
                 min: c.min,
                 max: c.max,
+                doc: "declared by the external backend",
             })
             .collect()
     }

@@ -10,7 +10,8 @@
 //! - [`dispatcher`]: rank 0 hands out one trial at a time to free workers;
 //! - [`worker`]: a worker's loop;
 //! - [`evaluator`]: the [`Evaluator`] over the dispatcher;
-//! - [`launch`]: how tests and benchmarks start `mpirun` on this machine.
+//! - [`launch`]: how tests and benchmarks start `mpirun` on this machine;
+//! - [`job`]: a batch command as an MPI job (what `--mpi` runs).
 //!
 //! Failures: in MPI a dead rank ends the whole job (mpirun kills the
 //! others). A panic that unwinds past [`Mpi::abort_on_panic`] calls
@@ -18,10 +19,11 @@
 //! forever for ranks still waiting on it. The store's per-generation commit
 //! is the recovery: the same command, rerun, resumes (docs/mpi.md).
 //!
-//! [`Evaluator`]: crate::evaluate::Evaluator
+//! [`Evaluator`]: crate::Evaluator
 
 pub mod dispatcher;
 pub mod evaluator;
+pub mod job;
 pub mod launch;
 pub mod link;
 pub mod messages;
@@ -34,7 +36,7 @@ use mpi::collective::CommunicatorCollectives;
 use mpi::environment::Universe;
 use mpi::topology::{Communicator, SimpleCommunicator};
 
-use crate::evaluate::{ErrorShape, Stopped};
+use crate::ErrorShape;
 pub use evaluator::MpiEvaluator;
 use link::WorldLink;
 
@@ -126,19 +128,20 @@ impl Mpi {
     pub fn abort_on_panic<T>(&self, body: impl FnOnce() -> T) -> T {
         match catch_unwind(AssertUnwindSafe(body)) {
             Ok(value) => value,
-            Err(payload) => {
-                // The panic hook has printed the message already, but for a
-                // `Stopped` (the command line prints those itself).
-                if let Some(Stopped(message)) = payload.downcast_ref::<Stopped>() {
-                    eprintln!("gaitlab: {message}");
-                }
-                eprintln!(
-                    "gaitlab: rank {} on {} panicked: aborting the MPI job",
-                    self.rank(),
-                    self.host()
-                );
-                self.world.abort(PANIC_EXIT_CODE)
-            }
+            // The panic hook has printed the message already.
+            Err(_) => self.abort_job("panicked"),
         }
+    }
+
+    /// Ends the whole job with [`PANIC_EXIT_CODE`] after printing why: this
+    /// rank cannot go on (its trials' backend failed for good).
+    pub fn abort(&self, message: &str) -> ! {
+        eprintln!("gaitlab: {message}");
+        self.abort_job("stopped")
+    }
+
+    fn abort_job(&self, what: &str) -> ! {
+        eprintln!("gaitlab: rank {} on {} {what}: aborting the MPI job", self.rank(), self.host());
+        self.world.abort(PANIC_EXIT_CODE)
     }
 }

@@ -11,13 +11,18 @@ use std::io::{BufRead, Write};
 use std::path::Path;
 use std::sync::Mutex;
 
-use features::{Context, TrialOutcome};
+use features::{Context, Failure, TrialOutcome};
 use serde_json::{Map, Value};
 
 use super::protocol::Contract;
-use crate::config::TrialSpec;
-use crate::evaluate::{Evaluator, Stopped, TrialResult};
-use crate::setup::TrialSetup;
+use sim::TrialSettings;
+
+use crate::{Evaluator, Stopped, TrialResult, TrialSetup};
+
+/// The context variable that keeps an operator's trials (the physical
+/// robot's, typed in) apart from the backend's at the same unknown value:
+/// `operator=1, slope=3` is not `slope=3`.
+pub const OPERATOR: &str = "operator";
 
 /// A name and its unit.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,7 +53,7 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
     pub fn new(
         parameters: Vec<Named>,
         features: Vec<Named>,
-        trial: &TrialSpec,
+        trial: &TrialSettings,
         input: R,
         output: W,
     ) -> Self {
@@ -119,7 +124,7 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
         if !success {
             let failure = dialog
                 .ask("how did it end? [fall/explosion/error, blank = fall]: ", parse_failure)?;
-            body.insert("failure".into(), Value::String(failure));
+            body.insert("failure".into(), Value::String(failure.as_str().to_owned()));
             let duration = self.contract.duration;
             let time = dialog.ask(
                 &format!("when did it end, s from the start (0 to {duration}): "),
@@ -155,8 +160,7 @@ impl<R: BufRead + Send, W: Write + Send> ManualTrial<R, W> {
 }
 
 impl<R: BufRead + Send, W: Write + Send> Evaluator for ManualTrial<R, W> {
-    /// # Panics
-    /// With [`Stopped`] when the operator's input ends: the batch is not
+    /// [`Stopped`] when the operator's input ends: the batch is not
     /// returned, so none of it is stored (as with Ctrl-C), and the command
     /// can be rerun.
     fn evaluate(
@@ -164,17 +168,16 @@ impl<R: BufRead + Send, W: Write + Send> Evaluator for ManualTrial<R, W> {
         batch: &[Vec<f64>],
         context: &Context,
         on_done: &(dyn Fn(&TrialResult) + Sync),
-    ) -> Vec<TrialResult> {
+    ) -> Result<Vec<TrialResult>, Stopped> {
         batch
             .iter()
             .map(|params| {
                 let started = std::time::Instant::now();
-                let outcome = self
-                    .ask(params, context)
-                    .unwrap_or_else(|error| Stopped::raise(error.to_string()));
+                let outcome =
+                    self.ask(params, context).map_err(|error| Stopped(error.to_string()))?;
                 let result = TrialResult { outcome, wall_time: started.elapsed().as_secs_f64() };
                 on_done(&result);
-                result
+                Ok(result)
             })
             .collect()
     }
@@ -205,11 +208,10 @@ fn parse_walked(text: &str) -> Result<Walked, String> {
     }
 }
 
-fn parse_failure(text: &str) -> Result<String, String> {
+fn parse_failure(text: &str) -> Result<Failure, String> {
     match text {
-        "" => Ok("fall".into()),
-        "fall" | "explosion" | "error" => Ok(text.into()),
-        _ => Err(format!("`{text}`: answer fall, explosion or error")),
+        "" => Ok(Failure::Fall),
+        _ => text.parse().map_err(|_| format!("`{text}`: answer fall, explosion or error")),
     }
 }
 
@@ -254,7 +256,7 @@ impl<I: BufRead, O: Write> Dialog<'_, I, O> {
     ) -> Result<(), ManualError> {
         // The terrain the operator is told; `operator = 1` only files the trial.
         let mut terrain = context.clone();
-        terrain.remove(crate::adaptation::OPERATOR);
+        terrain.remove(OPERATOR);
         self.say(&format!(
             "\n== a trial to run on the robot: {duration} s, context {}",
             features::context_label(&terrain)
@@ -297,8 +299,11 @@ mod tests {
 
     fn manual(input: &str) -> ManualTrial<&[u8], Vec<u8>> {
         let named = |name: &str, unit: &str| Named { name: name.into(), unit: unit.into() };
-        let trial =
-            TrialSpec { duration: 10.0, control_period: 0.008, penalty: PenaltyMode::TimeScaled };
+        let trial = TrialSettings {
+            duration: 10.0,
+            control_period: 0.008,
+            penalty: PenaltyMode::TimeScaled,
+        };
         ManualTrial::new(
             vec![named("gain", "1"), named("lean", "deg")],
             vec![named("v_mean", "m/s"), named("effort", "")],
@@ -373,7 +378,7 @@ mod tests {
     #[test]
     fn evaluates_batches_in_order() {
         let trial = manual("y\n0.1\n1\ny\n0.2\n2\n");
-        let results = trial.evaluate(&[vec![1.0, 0.0], vec![2.0, 0.0]], &slope(), &|_| {});
+        let results = trial.evaluate(&[vec![1.0, 0.0], vec![2.0, 0.0]], &slope(), &|_| {}).unwrap();
         let speeds: Vec<_> = results.iter().map(|r| r.outcome.features["v_mean"]).collect();
         assert_eq!(speeds, [Some(0.1), Some(0.2)]);
         assert_eq!(trial.workers(), 1);

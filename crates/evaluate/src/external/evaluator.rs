@@ -12,8 +12,9 @@ use features::Context;
 use super::pool::WorkerPool;
 use super::spec::ExternalBackend;
 use super::worker::StartError;
-use crate::config::TrialSpec;
-use crate::evaluate::{Evaluator, Stopped, TrialResult};
+use sim::TrialSettings;
+
+use crate::{Evaluator, Stopped, TrialResult};
 
 pub struct ExternalEvaluator {
     pool: WorkerPool,
@@ -24,7 +25,7 @@ impl ExternalEvaluator {
     /// logging their stderr in `logs` (`worker-<i>.log`).
     pub fn start(
         backend: &ExternalBackend,
-        trial: &TrialSpec,
+        trial: &TrialSettings,
         workers: usize,
         logs: &Path,
     ) -> Result<Self, StartError> {
@@ -33,18 +34,16 @@ impl ExternalEvaluator {
 }
 
 impl Evaluator for ExternalEvaluator {
-    /// # Panics
-    /// With [`Stopped`] when a worker cannot be restarted (its program vanished, its
-    /// handshake now fails): the batch's results are not returned, so
-    /// nothing of it is stored, and the same command resumes once the
-    /// worker is fixed. A trial's own faults never panic: they are failed
-    /// trials.
+    /// [`Stopped`] when a worker cannot be restarted (its program
+    /// vanished, its handshake now fails): the batch's results are not
+    /// returned, so nothing of it is stored, and the same command resumes
+    /// once the worker is fixed. A trial's own faults are failed trials.
     fn evaluate(
         &self,
         batch: &[Vec<f64>],
         context: &Context,
         on_done: &(dyn Fn(&TrialResult) + Sync),
-    ) -> Vec<TrialResult> {
+    ) -> Result<Vec<TrialResult>, Stopped> {
         let next = AtomicUsize::new(0);
         let stop = AtomicBool::new(false);
         let results: Mutex<Vec<Option<TrialResult>>> = Mutex::new(vec![None; batch.len()]);
@@ -71,16 +70,16 @@ impl Evaluator for ExternalEvaluator {
             }
         });
         if let Some(error) = fatal.into_inner().expect("fatal lock") {
-            Stopped::raise(format!(
+            return Err(Stopped(format!(
                 "{error}\nThe trials in flight are not stored; fix the worker and run the same command again to resume."
-            ));
+            )));
         }
-        results
+        Ok(results
             .into_inner()
             .expect("results lock")
             .into_iter()
             .map(|r| r.expect("every trial ran"))
-            .collect()
+            .collect())
     }
 
     fn workers(&self) -> usize {

@@ -16,8 +16,9 @@ use features::Context;
 use super::protocol::Contract;
 use super::spec::ExternalBackend;
 use super::worker::{StartError, Worker};
-use crate::config::TrialSpec;
-use crate::evaluate::TrialResult;
+use sim::TrialSettings;
+
+use crate::TrialResult;
 
 /// How long all workers together may take to exit at the end.
 const SHUTDOWN_GRACE: Duration = Duration::from_secs(2);
@@ -44,7 +45,7 @@ impl WorkerPool {
     /// their stderr logged in `logs`.
     pub fn start(
         backend: &ExternalBackend,
-        trial: &TrialSpec,
+        trial: &TrialSettings,
         workers: usize,
         logs: &Path,
     ) -> Result<Self, StartError> {
