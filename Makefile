@@ -21,15 +21,16 @@ test: setup
 bench: setup
 	$(CARGO) bench -p sim --bench trial
 	$(CARGO) bench -p moo
-	$(CARGO) bench -p lab --bench explore
+	$(CARGO) bench -p pipeline --bench explore
 
 # The optional MPI feature (docs/mpi.md): installs Open MPI and libclang
 # (Debian packages, scripts/setup-mpi.sh), then runs the MPI module's unit
 # tests and the tests that start `mpirun -n 3`. `make test` needs none of it.
 # `--workspace` keeps the dependencies' features those of `make test`, so
-# after it only lab and gaitlab are rebuilt (with `-p lab` alone, cargo
-# would resolve other features and rebuild sim and MuJoCo's bindings).
-MPI_FEATURES = --workspace --features lab/mpi,gaitlab/mpi
+# after it only evaluate, pipeline and gaitlab are rebuilt (with `-p
+# evaluate` alone, cargo would resolve other features and rebuild sim and
+# MuJoCo's bindings).
+MPI_FEATURES = --workspace --features pipeline/mpi,gaitlab/mpi
 test-mpi: setup
 	@bash scripts/setup-mpi.sh
 	$(CARGO) test $(MPI_FEATURES) --lib mpi::
@@ -38,4 +39,4 @@ test-mpi: setup
 # Trials/s on 2 threads vs `mpirun -n 3`, and the messaging cost per trial.
 bench-mpi: setup
 	@bash scripts/setup-mpi.sh
-	$(CARGO) bench -p lab --features mpi --bench mpi
+	$(CARGO) bench -p pipeline --features mpi --bench mpi

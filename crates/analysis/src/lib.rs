@@ -1,6 +1,6 @@
 //! The adaptation stage of gaitlab (thesis Chapter 6, Algs. 4–8) and the
 //! statistics of its evaluation, as plain functions over plain data: no
-//! physics, no I/O. The caller (lab) fills the sensitivity dataset D_s from
+//! physics, no I/O. The caller (the pipeline) fills the sensitivity dataset D_s from
 //! its store and runs the two trials an adaptation needs.
 //!
 //! - [`SensitivityData`] — D_s: every Pareto solution tested in every
@@ -72,7 +72,7 @@
 //! let id = select_id_solution(&data, &norm, &options)?;
 //! assert_eq!(id.solution, 0);
 //!
-//! // The identification trial of x_id in the unknown context (lab runs it
+//! // The identification trial of x_id in the unknown context (the pipeline runs it
 //! // in MuJoCo); here it measures something close to friction 0.5.
 //! let b_new = Observation { success: true, features: features(0.16, 21.0) };
 //! let identified = identify_context(&data, &norm, &id, &b_new)?;

@@ -6,17 +6,17 @@ use std::path::PathBuf;
 
 use evaluate::Evaluator;
 use evaluate::external::ManualTrial;
-use lab::Store;
-use lab::adaptation::{self, online};
-use lab::progress::TrialsProgress;
-use lab::sensitivity::dataset::{self, Dataset};
-use lab::solution_trials::StoredTrial;
-use lab::table::{Table, Value, rounded};
+use pipeline::Store;
+use pipeline::adaptation::{self, online};
+use pipeline::progress::TrialsProgress;
+use pipeline::sensitivity::dataset::{self, Dataset};
+use pipeline::solution_trials::StoredTrial;
+use pipeline::table::{Table, Value, rounded};
 use serde_json::json;
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{IdentificationArgs, lab_error, stored_backend, tuned_params, workers};
+use crate::common::{IdentificationArgs, pipeline_error, stored_backend, tuned_params, workers};
 use crate::error::usage;
 use crate::params::parse_assignment;
 
@@ -53,10 +53,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let (name, unknown) = parse_assignment(&args.context, "--context")?;
     let workers = workers(args.workers)?;
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
-    let dataset = dataset::load(&store).map_err(lab_error)?;
+    let dataset = dataset::load(&store).map_err(pipeline_error)?;
     check_variable(&dataset, &name, &args.context, "--context")?;
     let requirements =
-        adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(lab_error)?;
+        adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(pipeline_error)?;
     let options = args.identification.options(&dataset.variable)?;
     let backend = stored_backend(&store)?;
     let evaluator: Box<dyn Evaluator> = if args.manual {
@@ -81,7 +81,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         evaluator.as_ref(),
         &mut progress,
     )
-    .map_err(lab_error)?;
+    .map_err(pipeline_error)?;
     let report = Report {
         store: &store,
         dataset: &dataset,
@@ -141,7 +141,7 @@ impl Report<'_> {
     fn features(&self, requirements: &adaptation::NamedRequirements) -> Vec<String> {
         let mut names = vec!["v_mean".to_owned()];
         names.extend(requirements.requirements.stages().iter().map(|s| s.feature.clone()));
-        names.extend(lab::sensitivity::torque_objective(self.store).ok().flatten());
+        names.extend(pipeline::sensitivity::torque_objective(self.store).ok().flatten());
         let mut unique = Vec::new();
         for name in names {
             if !unique.contains(&name) && self.dataset.data.feature_index(&name).is_some() {
@@ -154,7 +154,7 @@ impl Report<'_> {
     fn text(
         &self,
         requirements: &adaptation::NamedRequirements,
-        options: &lab::analysis::IdentificationOptions,
+        options: &pipeline::analysis::IdentificationOptions,
     ) -> Result<String, CliError> {
         let r = self.result;
         let data = &self.dataset.data;
@@ -262,7 +262,7 @@ impl Report<'_> {
     fn json(
         &self,
         requirements: &adaptation::NamedRequirements,
-        options: &lab::analysis::IdentificationOptions,
+        options: &pipeline::analysis::IdentificationOptions,
     ) -> Result<String, CliError> {
         let r = self.result;
         let variable = &self.dataset.variable;

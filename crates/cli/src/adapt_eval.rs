@@ -6,16 +6,16 @@
 use std::path::PathBuf;
 
 use evaluate::{Evaluator, Prepared};
-use lab::Store;
-use lab::adaptation::evaluation::{self, EvalEnd, EvalPlan};
-use lab::progress::TrialsProgress;
-use lab::sensitivity::dataset::{self, Dataset};
+use pipeline::Store;
+use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan};
+use pipeline::progress::TrialsProgress;
+use pipeline::sensitivity::dataset::{self, Dataset};
 
 use crate::CliError;
 use crate::adapt::check_variable;
 use crate::common::store_error;
 use crate::common::{
-    IdentificationArgs, RunArgs, context_list, lab_error, min_speed, print_and_save, stored_backend,
+    IdentificationArgs, RunArgs, context_list, pipeline_error, min_speed, print_and_save, stored_backend,
 };
 use crate::error::usage;
 
@@ -61,23 +61,23 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError
     let unknown_contexts = context_list(&args.unknown, "--unknown")?;
     let reduced = match &args.reduced {
         Some(text) => Some(
-            lab::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?,
+            pipeline::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?,
         ),
         None => None,
     };
     let min_speed = min_speed(Some(args.min_speed))?.expect("given");
     let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let dataset = dataset::load(&store).map_err(lab_error)?;
+    let dataset = dataset::load(&store).map_err(pipeline_error)?;
     let name = unknown_contexts[0].keys().next().expect("one variable").clone();
     check_variable(&dataset, &name, &args.unknown, "--unknown")?;
     let requirements = args
         .requirements
         .iter()
-        .map(|r| lab::adaptation::requirements::parse(r, &dataset.data).map_err(lab_error))
+        .map(|r| pipeline::adaptation::requirements::parse(r, &dataset.data).map_err(pipeline_error))
         .collect::<Result<Vec<_>, _>>()?;
     let options = args.identification.options(&dataset.variable)?;
     if let Some(values) = &reduced {
-        dataset.restricted(values).map_err(lab_error)?;
+        dataset.restricted(values).map_err(pipeline_error)?;
     }
     let backend = stored_backend(&store)?;
     let plan = EvalPlan {
@@ -111,14 +111,14 @@ fn finish(
         "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
         plan.unknown.len(),
         plan.requirements.len(),
-        lab::analysis::Approach::in_order(plan.oracle).len(),
+        pipeline::analysis::Approach::in_order(plan.oracle).len(),
         evaluator.workers(),
         dataset.solutions.len(),
         dataset.data.contexts().len()
     );
     let mut progress = TrialsProgress::terminal("adapt-eval");
     let EvalEnd::Complete(result) =
-        evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(lab_error)?
+        evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(pipeline_error)?
     else {
         return Err(CliError::Failed(anyhow::anyhow!("the evaluation stopped before its end")));
     };

@@ -6,19 +6,19 @@ use std::path::Path;
 use anyhow::anyhow;
 use evaluate::{Backend, Runner};
 use features::Context;
-use lab::table::Table;
-use lab::{LabError, Store, Vocabulary};
+use pipeline::table::Table;
+use pipeline::{Store, Vocabulary};
 
 use crate::CliError;
 use crate::error::usage;
 
-pub fn store_error(error: lab::StoreError) -> CliError {
+pub fn store_error(error: pipeline::StoreError) -> CliError {
     if error.is_usage() { usage(error) } else { CliError::Failed(anyhow!(error)) }
 }
 
-pub fn lab_error(error: LabError) -> CliError {
+pub fn pipeline_error(error: pipeline::Error) -> CliError {
     match error {
-        LabError::Store(error) => store_error(error),
+        pipeline::Error::Store(error) => store_error(error),
         error if error.is_usage() => usage(error),
         error => CliError::Failed(anyhow!(error)),
     }
@@ -39,16 +39,16 @@ pub fn min_speed(value: Option<f64>) -> Result<Option<f64>, CliError> {
     }
 }
 
-/// `NAME=VALUES` (see `lab::context_list`) → one context per value (the
+/// `NAME=VALUES` (see `pipeline::context_list`) → one context per value (the
 /// evaluator checks them).
 pub fn context_list(text: &str, flag: &str) -> Result<Vec<Context>, CliError> {
-    let (name, values) = lab::context_list::parse_named(text, flag).map_err(usage)?;
+    let (name, values) = pipeline::context_list::parse_named(text, flag).map_err(usage)?;
     Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
 }
 
 /// What the store's exploration ran, so that later trials are the same trials.
 pub fn stored_backend(store: &Store) -> Result<Backend, CliError> {
-    let setup = lab::setup::stored_setup(store, &Vocabulary::builtin()).map_err(lab_error)?;
+    let setup = pipeline::setup::stored_setup(store, &Vocabulary::builtin()).map_err(pipeline_error)?;
     Ok(Backend::new(setup, store.path(), store.path()))
 }
 
@@ -119,8 +119,8 @@ impl IdentificationArgs {
     pub fn options(
         &self,
         variable: &str,
-    ) -> Result<lab::analysis::IdentificationOptions, CliError> {
-        let mut options = lab::adaptation::default_options(variable);
+    ) -> Result<pipeline::analysis::IdentificationOptions, CliError> {
+        let mut options = pipeline::adaptation::default_options(variable);
         if let Some(c_s) = self.c_s {
             options.min_successes = c_s;
         }
@@ -131,8 +131,8 @@ impl IdentificationArgs {
             options.dispersion_ratio = c_d;
         }
         options.mode = match self.mode {
-            Mode::Thesis => lab::analysis::IdentificationMode::Thesis,
-            Mode::Normalized => lab::analysis::IdentificationMode::Normalized,
+            Mode::Thesis => pipeline::analysis::IdentificationMode::Thesis,
+            Mode::Normalized => pipeline::analysis::IdentificationMode::Normalized,
         };
         Ok(options)
     }

@@ -5,14 +5,14 @@
 use std::path::PathBuf;
 
 use features::Context;
-use lab::correlation::choice::{Rule, Weights};
-use lab::correlation::{self, ChoiceSettings};
-use lab::table::rounded;
-use lab::{Store, Vocabulary};
+use pipeline::correlation::choice::{Rule, Weights};
+use pipeline::correlation::{self, ChoiceSettings};
+use pipeline::table::rounded;
+use pipeline::{Store, Vocabulary};
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{lab_error, print_and_save};
+use crate::common::{pipeline_error, print_and_save};
 use crate::error::usage;
 use crate::params::parse_assignment;
 
@@ -88,10 +88,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     }
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
-    let explored = correlation::explored(&store, context.as_ref()).map_err(lab_error)?;
+    let explored = correlation::explored(&store, context.as_ref()).map_err(pipeline_error)?;
     let settings = ChoiceSettings { weights, rule, redundancy: args.redundancy, bins: args.bins };
     let analysis = correlation::analyse(&explored, &settings);
-    analysis.save(&mut store, &explored).map_err(lab_error)?;
+    analysis.save(&mut store, &explored).map_err(pipeline_error)?;
 
     let mut tables = analysis.correlations.tables(&explored.scope, &explored.suffix()).to_vec();
     tables.push(analysis.choice_table(&explored));
@@ -148,7 +148,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             out,
             &Vocabulary::builtin(),
         )
-        .map_err(lab_error)?;
+        .map_err(pipeline_error)?;
         println!();
         println!(
             "next experiment: {} (base parameters: {}; dropped parameters fixed at trial {}: {})",

@@ -138,7 +138,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         "sensitivity tables (CSV): {}",
         tables
             .iter()
-            .map(|t| lab::table::output_path(&store, &t.name, "csv").display().to_string())
+            .map(|t| pipeline::table::output_path(&store, &t.name, "csv").display().to_string())
             .collect::<Vec<_>>()
             .join(", ")
     );

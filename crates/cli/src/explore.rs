@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use evaluate::{Backend, Evaluator, Prepared};
-use lab::explore::ExploreEnd;
-use lab::progress::Progress;
-use lab::{Experiment, Store, Vocabulary};
+use pipeline::explore::ExploreEnd;
+use pipeline::progress::Progress;
+use pipeline::{Experiment, Store, Vocabulary};
 
 use crate::CliError;
-use crate::common::{RunArgs, lab_error, store_error};
+use crate::common::{RunArgs, pipeline_error, store_error};
 use crate::error::usage;
 
 #[derive(clap::Args)]
@@ -47,7 +47,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// The config, checked, and its trials (MuJoCo's robot, or the config's
 /// external backend, logging beside the store); nothing is written yet.
 fn prepare(args: &Args) -> Result<Prepared<Experiment>, CliError> {
-    let experiment = lab::config::load(&args.config, &Vocabulary::builtin()).map_err(usage)?;
+    let experiment = pipeline::config::load(&args.config, &Vocabulary::builtin()).map_err(usage)?;
     let backend = Backend::new(experiment.setup(), &args.config, &store_path(args));
     let contexts = experiment.contexts.points.clone();
     let workers = experiment.workers;
@@ -78,7 +78,7 @@ fn explore_with(
         store_path.display()
     );
     let mut progress = Progress::terminal();
-    match lab::explore(experiment, &mut store, evaluator, &mut progress).map_err(lab_error)? {
+    match pipeline::explore(experiment, &mut store, evaluator, &mut progress).map_err(pipeline_error)? {
         ExploreEnd::Complete(_) => {
             eprintln!(
                 "store: {} (export with `gaitlab export {} --table trials`)",

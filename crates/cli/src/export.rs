@@ -6,8 +6,8 @@ use std::io::{BufWriter, ErrorKind};
 use std::path::PathBuf;
 
 use anyhow::anyhow;
-use lab::Store;
-use lab::export::{ExportError, Table};
+use pipeline::Store;
+use pipeline::export::{ExportError, Table};
 
 use crate::CliError;
 use crate::common::store_error;
@@ -65,7 +65,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         None => {
             let stdout = std::io::stdout();
             let mut out = BufWriter::new(stdout.lock());
-            match lab::export::export(&store, table, &mut out) {
+            match pipeline::export::export(&store, table, &mut out) {
                 // `gaitlab export … | head` is not an error.
                 Err(ExportError::Io(error)) if error.kind() == ErrorKind::BrokenPipe => Ok(()),
                 result => result.map_err(failed),
@@ -76,7 +76,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let file = File::create(&partial)
                 .map_err(|e| usage(format!("cannot create {}: {e}", partial.display())))?;
             let mut out = BufWriter::new(file);
-            lab::export::export(&store, table, &mut out).map_err(|error| {
+            pipeline::export::export(&store, table, &mut out).map_err(|error| {
                 // A half-written (or, for a missing table, empty) file is no result.
                 let _ = std::fs::remove_file(&partial);
                 failed(error)

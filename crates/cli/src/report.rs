@@ -10,10 +10,10 @@ mod replays;
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use lab::Store;
+use pipeline::Store;
 
 use crate::CliError;
-use crate::common::lab_error;
+use crate::common::pipeline_error;
 use crate::common::store_error;
 use crate::error::usage;
 
@@ -42,7 +42,7 @@ fn default_out(store: &Path) -> PathBuf {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let adaptation = lab::adaptation::stored::read(&store).map_err(lab_error)?;
+    let adaptation = pipeline::adaptation::stored::read(&store).map_err(pipeline_error)?;
     let mut data = gather::report(&store, adaptation.as_ref())?;
     if !args.no_replay {
         let (found, notes) = replays::replays(&store, &data, adaptation.as_ref())?;

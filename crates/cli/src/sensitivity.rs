@@ -4,14 +4,14 @@
 use std::path::{Path, PathBuf};
 
 use features::context_label;
-use lab::Store;
-use lab::progress::TrialsProgress;
-use lab::sensitivity::report::ReportInput;
-use lab::sensitivity::{self, Plan, Summary};
+use pipeline::Store;
+use pipeline::progress::TrialsProgress;
+use pipeline::sensitivity::report::ReportInput;
+use pipeline::sensitivity::{self, Plan, Summary};
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{RunArgs, context_list, lab_error, min_speed, print_and_save, stored_backend};
+use crate::common::{RunArgs, context_list, pipeline_error, min_speed, print_and_save, stored_backend};
 use evaluate::Prepared;
 
 #[derive(clap::Args)]
@@ -46,8 +46,8 @@ pub(crate) fn execute(args: &Args) -> Result<Option<(Summary, ReportInput)>, Cli
         |(mut store, plan), evaluator| {
             let mut progress = TrialsProgress::terminal("sensitivity");
             let summary =
-                sensitivity::run(&mut store, &plan, evaluator, &mut progress).map_err(lab_error)?;
-            let input = sensitivity::report_input(&store).map_err(lab_error)?;
+                sensitivity::run(&mut store, &plan, evaluator, &mut progress).map_err(pipeline_error)?;
+            let input = sensitivity::report_input(&store).map_err(pipeline_error)?;
             Ok((summary, input))
         },
     )

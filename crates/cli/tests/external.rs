@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 use common::{committed_generations, count, dump, gaitlab, ok, root, text};
 
 fn fixtures() -> PathBuf {
-    root().join("crates/lab/tests/fixtures/external")
+    root().join("crates/pipeline/tests/fixtures/external")
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -1,4 +1,4 @@
-//! A checkpoint (the optimizer serialized as JSON, as lab stores it) resumes
+//! A checkpoint (the optimizer serialized as JSON, as the store keeps it) resumes
 //! bit-identically: random generator, population and pending batch included.
 
 use moo::problems::zdt1;

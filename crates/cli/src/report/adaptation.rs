@@ -4,9 +4,9 @@
 //! speed; the Wilcoxon tests of ID against random and naive, as adapt-eval
 //! prints them.
 
-use lab::adaptation::evaluation::{DatasetResults, Run};
-use lab::adaptation::stored::{StoredAdaptation, StoredEvaluation};
-use lab::analysis::{Approach, DatasetVariant, summarize, wilcoxon};
+use pipeline::adaptation::evaluation::{DatasetResults, Run};
+use pipeline::adaptation::stored::{StoredAdaptation, StoredEvaluation};
+use pipeline::analysis::{Approach, DatasetVariant, summarize, wilcoxon};
 use report::{Adaptation, EvaluationCell, IdentifiedVariable, WilcoxonTest};
 
 pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> Option<Adaptation> {

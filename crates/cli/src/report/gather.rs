@@ -3,8 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use lab::Store;
-use lab::adaptation::stored::StoredAdaptation;
+use pipeline::Store;
+use pipeline::adaptation::stored::StoredAdaptation;
 use report::{
     ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity,
     Spread, Totals,
@@ -12,7 +12,7 @@ use report::{
 use store::{FrontValues, GenerationRow, GenerationStat};
 
 use crate::CliError;
-use crate::common::lab_error;
+use crate::common::pipeline_error;
 use crate::common::store_error;
 
 pub(crate) fn report(
@@ -151,7 +151,7 @@ fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensiti
     if !store.has_sensitivity().map_err(store_error)? {
         return Ok(None);
     }
-    let input = lab::sensitivity::report_input(store).map_err(lab_error)?;
+    let input = pipeline::sensitivity::report_input(store).map_err(pipeline_error)?;
     let grid = input.grid();
     let find = |name: &str| objectives.iter().find(|o| o.feature == name).cloned();
     let speed = find("v_mean").unwrap_or(Objective {
@@ -164,7 +164,7 @@ fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensiti
         unit: String::new(),
         maximize: false,
     });
-    let matrix = |cell: &dyn Fn(&lab::sensitivity::report::CellStats) -> Option<f64>| {
+    let matrix = |cell: &dyn Fn(&pipeline::sensitivity::report::CellStats) -> Option<f64>| {
         grid.iter().map(|(_, _, cells)| cells.iter().map(cell).collect()).collect()
     };
     Ok(Some(Sensitivity {
@@ -200,7 +200,7 @@ fn correlation(
     if generations.is_empty() {
         return None;
     }
-    let explored = match lab::correlation::explored(store, None) {
+    let explored = match pipeline::correlation::explored(store, None) {
         Ok(explored) => explored,
         Err(e) => {
             notes.push(format!("no correlation figure: {e}"));
@@ -208,7 +208,7 @@ fn correlation(
         }
     };
     let analysis =
-        lab::correlation::analyse(&explored, &lab::correlation::ChoiceSettings::default());
+        pipeline::correlation::analyse(&explored, &pipeline::correlation::ChoiceSettings::default());
     let c = &analysis.correlations;
     let kept: BTreeMap<usize, bool> =
         analysis.choices.iter().map(|choice| (choice.param, choice.kept)).collect();

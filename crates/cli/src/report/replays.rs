@@ -7,9 +7,9 @@
 use std::collections::HashMap;
 
 use features::{Context, TrialOutcome};
-use lab::Store;
-use lab::adaptation::stored::{Choice, StoredAdaptation};
-use lab::analysis::Approach;
+use pipeline::Store;
+use pipeline::adaptation::stored::{Choice, StoredAdaptation};
+use pipeline::analysis::Approach;
 use report::{Replay, ReplayGeom, Report, Shape};
 use sim::{ReplayRecording, ReplayShape};
 
@@ -52,7 +52,7 @@ pub(crate) fn replays(
     if walks.is_empty() {
         return Ok((Vec::new(), notes));
     }
-    let loaded = lab::setup::stored_setup(store, &lab::Vocabulary::builtin())
+    let loaded = pipeline::setup::stored_setup(store, &pipeline::Vocabulary::builtin())
         .map_err(|e| e.to_string())
         .and_then(|setup| {
             setup.load_robot().map(|robot| (setup, robot)).map_err(|e| e.to_string())

@@ -88,7 +88,7 @@ pub fn count(store: &Path, sql: &str) -> i64 {
 
 /// Generations committed so far (0 while the store does not exist yet).
 pub fn committed_generations(store: &Path) -> i64 {
-    lab::Store::open_existing(store)
+    pipeline::Store::open_existing(store)
         .ok()
         .and_then(|s| {
             store::inspect::open(s.path())

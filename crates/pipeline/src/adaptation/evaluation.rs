@@ -1,0 +1,625 @@
+//! The thesis's evaluation of the adaptation (7.2, 7.3): for each unknown
+//! context value and each set of requirements, three approaches choose a
+//! solution of D_s, and each choice walks at the unknown value:
+//!
+//! - **ID**: the framework (x_id's trial → θ_id → Alg. 8 on D_id);
+//! - **random**: θ_id drawn uniformly from Θ_s (seeded from the
+//!   experiment's seed and the unknown value), then Alg. 8 on its rows;
+//! - **naive**: no identification, Alg. 8 over all of D_s;
+//! - **oracle** (optional): every solution of D_s walks at the unknown
+//!   value, and Alg. 8 chooses on those true rows — no selection from this
+//!   dataset can do better by the requirements.
+//!
+//! Optionally all of it again with D_s restricted to some contexts (the
+//! thesis's reduced dataset). Decisions are recomputed from the stored
+//! trials on every run (they are cheap and deterministic); only trials are
+//! expensive, and each is stored once (see [`super::TrialCache`]).
+
+use std::collections::HashMap;
+
+use analysis::{
+    Approach, ContextKey, DatasetVariant, IdSolution, IdentificationMode, IdentificationOptions,
+    IdentifiedContext, Normalization, Row, SensitivityData, WilcoxonError, identify_context,
+    random_context, select_at_context, select_id_solution, select_solution, summarize, wilcoxon,
+};
+use store::{Decision, IdentificationRow, Store};
+
+use super::{NamedRequirements, TrialCache, analysis_error, observation};
+use crate::error::Error;
+use crate::seeds::derive_seed;
+use crate::sensitivity::dataset::Dataset;
+use crate::solution_trials::TrialsObserver;
+use crate::table::{Table, Value};
+use evaluate::Evaluator;
+
+/// The purpose name of the random baseline's streams (one per unknown value).
+pub const RANDOM: &str = "adapt-eval.random";
+
+/// What to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalPlan {
+    /// θ_new values of D_s's context variable.
+    pub unknown: Vec<f64>,
+    pub requirements: Vec<NamedRequirements>,
+    /// Contexts of the reduced D_s, if the evaluation is to be repeated on it.
+    pub reduced: Option<Vec<f64>>,
+    pub options: IdentificationOptions,
+    pub oracle: bool,
+    /// m/s: the second success rate counts walks at least this fast.
+    pub min_speed: f64,
+    /// The experiment's seed (the random baseline's streams derive from it).
+    pub seed: u64,
+}
+
+/// One approach's final trial at one unknown value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    pub unknown: f64,
+    /// Index in the plan's requirements.
+    pub requirements: usize,
+    pub approach: Approach,
+    /// The context the choice was made at (ID: θ_id; random: the draw).
+    pub theta: Option<f64>,
+    pub solution: usize,
+    /// No fall.
+    pub success: bool,
+    /// m/s, penalized.
+    pub v_mean: Option<f64>,
+    /// The torque objective, penalized.
+    pub torque: Option<f64>,
+}
+
+/// The identification of one unknown value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identification {
+    pub unknown: f64,
+    pub id_solution: usize,
+    pub id_walked: bool,
+    pub theta_id: f64,
+    pub distance: f64,
+    pub random_theta: f64,
+}
+
+/// The results over one dataset (D_s or the reduced one).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasetResults {
+    pub dataset: DatasetVariant,
+    pub identifications: Vec<Identification>,
+    pub runs: Vec<Run>,
+}
+
+impl DatasetResults {
+    /// The final trials of `approach` under the requirements at index `requirements`.
+    pub fn runs_of(
+        &self,
+        requirements: usize,
+        approach: Approach,
+    ) -> impl Iterator<Item = &Run> + '_ {
+        self.runs
+            .iter()
+            .filter(move |run| run.requirements == requirements && run.approach == approach)
+    }
+
+    /// The Wilcoxon test's pairs of ID against `other`: per unknown value
+    /// where both are defined, `value` of ID's final trial and of `other`'s.
+    pub fn pairs(
+        &self,
+        requirements: usize,
+        other: Approach,
+        value: fn(&Run) -> Option<f64>,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let pick = |unknown: f64, approach: Approach| {
+            self.runs.iter().find(|run| {
+                run.requirements == requirements
+                    && run.approach == approach
+                    && run.unknown == unknown
+            })
+        };
+        self.identifications
+            .iter()
+            .filter_map(|i| {
+                Some((value(pick(i.unknown, Approach::Id)?)?, value(pick(i.unknown, other)?)?))
+            })
+            .unzip()
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    pub variable: String,
+    pub requirements: Vec<String>,
+    /// The torque objective's feature, if the exploration had one.
+    pub torque: Option<String>,
+    pub min_speed: f64,
+    pub oracle: bool,
+    pub results: Vec<DatasetResults>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum EvalEnd {
+    Complete(Evaluation),
+    /// The observer stopped it; the trials run so far are stored.
+    Stopped,
+}
+
+/// The identification settings as stored with each decision.
+pub fn settings_key(options: &IdentificationOptions) -> String {
+    let mode = match options.mode {
+        IdentificationMode::Thesis => "thesis",
+        IdentificationMode::Normalized => "normalized",
+    };
+    format!("c_s={},c_d={},mode={mode}", options.min_successes, options.dispersion_ratio)
+}
+
+/// One approach's choice at one unknown value.
+#[derive(Debug, Clone, Copy)]
+struct Choice {
+    requirements: usize,
+    approach: Approach,
+    theta: Option<f64>,
+    solution: usize,
+}
+
+/// Runs the evaluation, resuming from the stored trials.
+pub fn evaluate(
+    store: &mut Store,
+    dataset: &Dataset,
+    plan: &EvalPlan,
+    evaluator: &dyn Evaluator,
+    observer: &mut dyn TrialsObserver,
+) -> Result<EvalEnd, Error> {
+    plan.options.validate().map_err(analysis_error)?;
+    let mut variants: Vec<(DatasetVariant, SensitivityData)> =
+        vec![(DatasetVariant::Full, dataset.data.clone())];
+    if let Some(values) = &plan.reduced {
+        variants.push((DatasetVariant::Reduced(values.clone()), dataset.restricted(values)?));
+    }
+    let torque = crate::sensitivity::torque_objective(store)?;
+    let session = store.begin_session("adapt-eval", evaluator.workers())?;
+    let mut cache = TrialCache::open(store, &dataset.variable, &plan.unknown, evaluator)?;
+    let params = |solution: usize| dataset.solutions[solution].params.clone();
+
+    // Stage 1: the identification trials (and, for the oracle, every solution).
+    let mut prepared = Vec::with_capacity(variants.len());
+    let mut pairs = Vec::new();
+    for (name, data) in &variants {
+        let norm = Normalization::of(data);
+        let id = select_id_solution(data, &norm, &plan.options).map_err(analysis_error)?;
+        pairs.extend(plan.unknown.iter().map(|&u| (id.solution, u)));
+        prepared.push((name.clone(), data, norm, id));
+    }
+    if plan.oracle {
+        for &u in &plan.unknown {
+            pairs.extend(dataset.solutions.iter().map(|s| (s.solution_id, u)));
+        }
+    }
+    if !cache.run(store, &params, &pairs, evaluator, observer)? {
+        store.end_session(session)?;
+        return Ok(EvalEnd::Stopped);
+    }
+
+    // Stage 2: every decision, then the final trials they need.
+    let truth: HashMap<u64, SensitivityData> = if plan.oracle {
+        plan.unknown
+            .iter()
+            .map(|&u| Ok((u.to_bits(), truth_at(&cache, dataset, u)?)))
+            .collect::<Result<_, Error>>()?
+    } else {
+        HashMap::new()
+    };
+    let mut decided: Vec<(usize, Identification, Vec<Choice>)> = Vec::new();
+    let mut decisions = Decisions::default();
+    for (v, (_, data, norm, id)) in prepared.iter().enumerate() {
+        let naive: Vec<usize> = plan
+            .requirements
+            .iter()
+            .map(|r| {
+                let all: Vec<usize> = (0..data.rows().len()).collect();
+                select_solution(data, &all, &r.requirements)
+                    .map(|s| s.solution)
+                    .map_err(analysis_error)
+            })
+            .collect::<Result<_, _>>()?;
+        for &u in &plan.unknown {
+            let trial = cache.get(id.solution, u).expect("stage 1 stored it");
+            let identified =
+                identify_context(data, norm, id, &observation(trial)).map_err(analysis_error)?;
+            let drawn = random_context(data, derive_seed(plan.seed, RANDOM, (u + 0.0).to_bits()));
+            let mut choices = Vec::new();
+            for (r, requirements) in plan.requirements.iter().enumerate() {
+                let at = |context: ContextKey| {
+                    select_at_context(data, context, &requirements.requirements)
+                        .map(|s| s.solution)
+                        .map_err(analysis_error)
+                };
+                choices.push(Choice {
+                    requirements: r,
+                    approach: Approach::Id,
+                    theta: Some(identified.context.value()),
+                    solution: at(identified.context)?,
+                });
+                choices.push(Choice {
+                    requirements: r,
+                    approach: Approach::Random,
+                    theta: Some(drawn.value()),
+                    solution: at(drawn)?,
+                });
+                choices.push(Choice {
+                    requirements: r,
+                    approach: Approach::Naive,
+                    theta: None,
+                    solution: naive[r],
+                });
+                if let Some(truth) = truth.get(&u.to_bits()) {
+                    let best =
+                        select_at_context(truth, ContextKey::new(u), &requirements.requirements)
+                            .map_err(analysis_error)?;
+                    choices.push(Choice {
+                        requirements: r,
+                        approach: Approach::Oracle,
+                        theta: None,
+                        solution: best.solution,
+                    });
+                }
+            }
+            let identification = Identification {
+                unknown: u,
+                id_solution: id.solution,
+                id_walked: trial.success,
+                theta_id: identified.context.value(),
+                distance: identified.distance,
+                random_theta: drawn.value(),
+            };
+            decisions.identification(
+                &prepared[v].0,
+                cache.id(u),
+                id,
+                &identified,
+                Some(drawn.value()),
+            );
+            decided.push((v, identification, choices));
+        }
+    }
+    let finals: Vec<(usize, f64)> = decided
+        .iter()
+        .flat_map(|(_, i, choices)| choices.iter().map(|c| (c.solution, i.unknown)))
+        .collect();
+    if !cache.run(store, &params, &finals, evaluator, observer)? {
+        store.end_session(session)?;
+        return Ok(EvalEnd::Stopped);
+    }
+
+    // Stage 3: results.
+    let mut results: Vec<DatasetResults> = prepared
+        .iter()
+        .map(|(name, ..)| DatasetResults {
+            dataset: name.clone(),
+            identifications: Vec::new(),
+            runs: Vec::new(),
+        })
+        .collect();
+    for (v, identification, choices) in decided {
+        let u = identification.unknown;
+        for &Choice { requirements: r, approach, theta, solution } in &choices {
+            let trial = cache.get(solution, u).expect("stage 2 stored it");
+            results[v].runs.push(Run {
+                unknown: u,
+                requirements: r,
+                approach,
+                theta,
+                solution,
+                success: trial.success,
+                v_mean: trial.penalized.get("v_mean").copied().flatten(),
+                torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
+            });
+            decisions.choice(
+                &results[v].dataset,
+                cache.id(u),
+                &plan.requirements[r].name,
+                approach,
+                theta,
+                solution,
+            );
+        }
+        results[v].identifications.push(identification);
+    }
+    decisions.save(store, &plan.options)?;
+    store.end_session(session)?;
+    Ok(EvalEnd::Complete(Evaluation {
+        variable: dataset.variable.clone(),
+        requirements: plan.requirements.iter().map(|r| r.name.clone()).collect(),
+        torque,
+        min_speed: plan.min_speed,
+        oracle: plan.oracle,
+        results,
+    }))
+}
+
+/// The true rows at `u`: every solution of D_s, as it walked there.
+fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<SensitivityData, Error> {
+    let names = dataset.data.feature_names();
+    let rows = dataset
+        .solutions
+        .iter()
+        .map(|s| {
+            let trial = cache.get(s.solution_id, u).expect("the oracle's trials are stored");
+            Row {
+                solution: s.solution_id,
+                context: ContextKey::new(u),
+                success: trial.success,
+                features: trial
+                    .penalized
+                    .iter()
+                    .filter(|(f, _)| names.contains(f))
+                    .map(|(f, v)| (f.clone(), *v))
+                    .collect(),
+            }
+        })
+        .collect();
+    SensitivityData::new(names.to_vec(), rows).map_err(analysis_error)
+}
+
+/// Decisions to keep in the store, written in one transaction.
+#[derive(Default)]
+pub(crate) struct Decisions {
+    choices: Vec<Decision>,
+    identifications: Vec<IdentificationRow>,
+}
+
+impl Decisions {
+    pub(crate) fn choice(
+        &mut self,
+        dataset: &DatasetVariant,
+        test_context_id: i64,
+        requirements: &str,
+        approach: Approach,
+        theta: Option<f64>,
+        solution: usize,
+    ) {
+        self.choices.push(Decision {
+            settings: String::new(),
+            dataset: dataset.clone(),
+            test_context_id,
+            requirements: requirements.to_owned(),
+            approach,
+            theta,
+            solution_id: solution as i64,
+        });
+    }
+
+    pub(crate) fn identification(
+        &mut self,
+        dataset: &DatasetVariant,
+        test_context_id: i64,
+        id: &IdSolution,
+        identified: &IdentifiedContext,
+        random_theta: Option<f64>,
+    ) {
+        self.identifications.push(IdentificationRow {
+            settings: String::new(),
+            dataset: dataset.clone(),
+            test_context_id,
+            id_solution: id.solution as i64,
+            theta_id: identified.context.value(),
+            distance: identified.distance,
+            outcome_matched: identified.outcome_matched,
+            random_theta,
+        });
+    }
+
+    /// Stores them under the identification settings of `options`,
+    /// replacing earlier decisions of the same settings, dataset, context
+    /// (and requirements and approach).
+    pub(crate) fn save(
+        mut self,
+        store: &mut Store,
+        options: &IdentificationOptions,
+    ) -> Result<(), Error> {
+        let settings = settings_key(options);
+        for choice in &mut self.choices {
+            choice.settings = settings.clone();
+        }
+        for identification in &mut self.identifications {
+            identification.settings = settings.clone();
+        }
+        store.save_decisions(&self.choices, &self.identifications)?;
+        Ok(())
+    }
+}
+
+/// A measure compared: its name, whether higher is better, its value in a run.
+type Measure = (String, bool, fn(&Run) -> Option<f64>);
+
+impl Evaluation {
+    /// Per dataset: the Wilcoxon tests, the summary and the identification
+    /// table (thesis Tables 7.1–7.5, Figs. 7.1–7.3).
+    pub fn tables(&self) -> Vec<Table> {
+        self.results.iter().flat_map(|results| self.dataset_tables(results)).collect()
+    }
+
+    fn dataset_tables(&self, results: &DatasetResults) -> Vec<Table> {
+        let suffix = if results.dataset.is_full() { String::new() } else { "-reduced".to_owned() };
+        let what = if results.dataset.is_full() {
+            "D_s".to_owned()
+        } else {
+            format!("D_s {}", results.dataset)
+        };
+        vec![
+            self.wilcoxon_table(results, &suffix, &what),
+            self.summary_table(results, &suffix, &what),
+            identification_table(results, &self.variable, &suffix, &what),
+        ]
+    }
+
+    /// The measures compared: v_mean (higher is better) and the torque objective (lower).
+    fn measures(&self) -> Vec<Measure> {
+        let mut measures: Vec<Measure> = vec![("v_mean".to_owned(), true, |r| r.v_mean)];
+        if let Some(torque) = &self.torque {
+            measures.push((torque.clone(), false, |r| r.torque));
+        }
+        measures
+    }
+
+    fn wilcoxon_table(&self, results: &DatasetResults, suffix: &str, what: &str) -> Table {
+        let header = [
+            "requirements",
+            "feature",
+            "comparison",
+            "pairs",
+            "equal",
+            "ranks_id_better",
+            "ranks_other_better",
+            "p_value",
+            "method",
+        ];
+        let mut table = Table::new(
+            format!("adapt-eval-wilcoxon{suffix}"),
+            format!(
+                "Wilcoxon signed-rank tests over the unknown contexts ({what}): sums of the ranks where each approach did better, two-sided p"
+            ),
+            header.map(String::from).to_vec(),
+        );
+        for (r, name) in self.requirements.iter().enumerate() {
+            for (feature, higher, value) in self.measures() {
+                for other in [Approach::Random, Approach::Naive] {
+                    let (x, y) = results.pairs(r, other, value);
+                    let mut row = vec![
+                        Value::text(name.clone()),
+                        Value::text(feature.clone()),
+                        Value::text(format!("ID vs {other}")),
+                        Value::Int(x.len() as i64),
+                    ];
+                    match wilcoxon(&x, &y) {
+                        Ok(test) => {
+                            let (id, other) = if higher {
+                                (test.w_plus, test.w_minus)
+                            } else {
+                                (test.w_minus, test.w_plus)
+                            };
+                            row.extend([
+                                Value::Int(test.zeros as i64),
+                                Value::Real(id, 1),
+                                Value::Real(other, 1),
+                                Value::Real(test.p_value, 4),
+                            ]);
+                            row.push(Value::text(format!("{:?}", test.method).to_lowercase()));
+                        }
+                        Err(error) => {
+                            let equal = if let WilcoxonError::AllZero { n } = error {
+                                Value::Int(n as i64)
+                            } else {
+                                Value::Empty
+                            };
+                            row.extend([equal, Value::Empty, Value::Empty, Value::Empty]);
+                            row.push(Value::text(match error {
+                                WilcoxonError::AllZero { .. } => "all pairs equal".to_owned(),
+                                WilcoxonError::Empty => "no pairs".to_owned(),
+                                other => other.to_string(),
+                            }));
+                        }
+                    }
+                    table.rows.push(row);
+                }
+            }
+        }
+        table
+    }
+
+    fn summary_table(&self, results: &DatasetResults, suffix: &str, what: &str) -> Table {
+        let torque = self.torque.clone().unwrap_or_else(|| "torque".to_owned());
+        let mut header: Vec<String> = [
+            "requirements",
+            "approach",
+            "trials",
+            "success_percent",
+            "success_min_speed_percent",
+            "v_mean_all",
+            "v_mean_successful",
+        ]
+        .map(String::from)
+        .to_vec();
+        header.extend([format!("{torque}_all"), format!("{torque}_successful")]);
+        if self.oracle {
+            header.extend(["v_mean_gap_to_oracle".to_owned(), format!("{torque}_gap_to_oracle")]);
+        }
+        let mut table = Table::new(
+            format!("adapt-eval-summary{suffix}"),
+            format!(
+                "Final trials at the unknown contexts ({what}): success = no fall (and v_mean ≥ {} m/s); means over all and over successful trials{}",
+                self.min_speed,
+                if self.oracle {
+                    "; gap = oracle's mean − approach's (v_mean), approach's − oracle's (torque)"
+                } else {
+                    ""
+                }
+            ),
+            header,
+        );
+        for (r, name) in self.requirements.iter().enumerate() {
+            let of = |approach: Approach| results.runs_of(r, approach);
+            let oracle_v = summarize(of(Approach::Oracle).map(|run| (run.success, run.v_mean)));
+            let oracle_t = summarize(of(Approach::Oracle).map(|run| (run.success, run.torque)));
+            for approach in Approach::in_order(self.oracle) {
+                let v = summarize(of(approach).map(|run| (run.success, run.v_mean)));
+                let t = summarize(of(approach).map(|run| (run.success, run.torque)));
+                let fast = analysis::success_rate(
+                    of(approach)
+                        .map(|run| run.success && run.v_mean.is_some_and(|x| x >= self.min_speed)),
+                );
+                let mut row = vec![
+                    Value::text(name.clone()),
+                    Value::text(approach.as_str()),
+                    Value::Int(v.trials as i64),
+                    Value::real(v.success_rate.map(|s| 100.0 * s), 1),
+                    Value::real(fast.map(|s| 100.0 * s), 1),
+                    Value::real(v.mean_all, 4),
+                    Value::real(v.mean_successful, 4),
+                    Value::real(t.mean_all, 3),
+                    Value::real(t.mean_successful, 3),
+                ];
+                if self.oracle {
+                    row.push(Value::real(oracle_v.mean_all.zip(v.mean_all).map(|(o, a)| o - a), 4));
+                    row.push(Value::real(t.mean_all.zip(oracle_t.mean_all).map(|(a, o)| a - o), 3));
+                }
+                table.rows.push(row);
+            }
+        }
+        table
+    }
+}
+
+fn identification_table(
+    results: &DatasetResults,
+    variable: &str,
+    suffix: &str,
+    what: &str,
+) -> Table {
+    let header = [
+        format!("{variable}_real"),
+        format!("{variable}_identified"),
+        "error".to_owned(),
+        "x_id".to_owned(),
+        "x_id_walked".to_owned(),
+        "distance".to_owned(),
+        format!("{variable}_random"),
+    ];
+    let mut table = Table::new(
+        format!("adapt-eval-identification{suffix}"),
+        format!(
+            "Identification ({what}): the real unknown value, the identified θ_id (and its error), x_id and its walk there, the random draw"
+        ),
+        header.to_vec(),
+    );
+    for i in &results.identifications {
+        table.rows.push(vec![
+            Value::Real(i.unknown, 2),
+            Value::Real(i.theta_id, 2),
+            Value::Real(i.theta_id - i.unknown, 2),
+            Value::Int(i.id_solution as i64),
+            Value::text(if i.id_walked { "yes" } else { "no" }),
+            Value::Real(i.distance, 3),
+            Value::Real(i.random_theta, 2),
+        ]);
+    }
+    table
+}

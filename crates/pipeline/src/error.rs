@@ -1,0 +1,36 @@
+//! The error of the commands that work on an existing store (sensitivity,
+//! correlation, adaptation): the store failed, or the user's input (or the
+//! store's state) does not allow the command.
+
+use store::StoreError;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// The evaluator gave up a batch (nothing of it is stored).
+    #[error(transparent)]
+    Stopped(#[from] evaluate::Stopped),
+    /// Bad input: the message names the file, field or value and what is
+    /// allowed (or which command to run first). Nothing was written.
+    #[error("{0}")]
+    Usage(String),
+    /// Something failed while working (e.g. writing an output file).
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl Error {
+    /// Whether the user's input is at fault (exit status 2).
+    pub fn is_usage(&self) -> bool {
+        match self {
+            Error::Store(error) => error.is_usage(),
+            Error::Usage(_) => true,
+            Error::Stopped(_) | Error::Failed(_) => false,
+        }
+    }
+
+    pub fn usage(message: impl Into<String>) -> Self {
+        Error::Usage(message.into())
+    }
+}

@@ -1,0 +1,123 @@
+//! D_s as the adaptation algorithms take it (`analysis::SensitivityData`),
+//! with what the pipeline needs to run its solutions again.
+//!
+//! Features are the penalized values, as the exploration's optimizer saw
+//! them (equal to the measured ones on a success): after a fall, the
+//! time-scaled v_mean says how early it fell, which helps identification,
+//! and the identification trial's b_new is penalized the same way.
+
+use analysis::{ContextKey, Row, SensitivityData};
+
+use store::{Store, TrialSet};
+
+use crate::error::Error;
+
+/// A solution of X_Pf_all.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolutionInfo {
+    pub solution_id: usize,
+    /// Label of the explored context whose front it came from.
+    pub front: String,
+    pub trial_id: i64,
+    /// The full parameter vector.
+    pub params: Vec<f64>,
+}
+
+pub struct Dataset {
+    pub data: SensitivityData,
+    /// The one context variable of Θ_s (e.g. `slope`).
+    pub variable: String,
+    /// By solution id.
+    pub solutions: Vec<SolutionInfo>,
+}
+
+impl Dataset {
+    /// D_s restricted to the rows at `values` (the thesis's reduced
+    /// dataset); each value must be a context of Θ_s.
+    pub fn restricted(&self, values: &[f64]) -> Result<SensitivityData, Error> {
+        let keys: Vec<ContextKey> = values.iter().map(|&v| ContextKey::new(v)).collect();
+        for key in &keys {
+            if !self.data.contexts().contains(key) {
+                let allowed: Vec<String> =
+                    self.data.contexts().iter().map(|c| c.to_string()).collect();
+                return Err(Error::usage(format!(
+                    "--reduced: {}={key} is not a context of D_s; allowed: {}",
+                    self.variable,
+                    allowed.join(", ")
+                )));
+            }
+        }
+        let rows = self.data.rows().iter().filter(|r| keys.contains(&r.context)).cloned().collect();
+        let names = self.data.feature_names().iter().cloned();
+        let features = names.enumerate().map(|(f, name)| (name, self.data.direction(f))).collect();
+        SensitivityData::with_directions(features, rows).map_err(|e| Error::usage(e.to_string()))
+    }
+}
+
+/// D_s of the store; it must be complete and over one context variable.
+pub fn load(store: &Store) -> Result<Dataset, Error> {
+    let path = store.path().display();
+    if store.sensitivity_min_speed()?.is_none() {
+        return Err(super::no_sensitivity(store));
+    }
+    let contexts = store.test_contexts(TrialSet::Sensitivity)?;
+    let solutions = store.sensitivity_solutions()?;
+    let trials = store.solution_trials(TrialSet::Sensitivity)?;
+    if trials.len() < contexts.len() * solutions.len() {
+        return Err(Error::usage(format!(
+            "{path}: D_s is incomplete ({} of {} trials); run `gaitlab sensitivity {path}` to finish it",
+            trials.len(),
+            contexts.len() * solutions.len()
+        )));
+    }
+    let variable = match contexts.first().map(|(_, c)| c.keys().cloned().collect::<Vec<_>>()) {
+        Some(names) if names.len() == 1 => names[0].clone(),
+        Some(names) => {
+            return Err(Error::usage(format!(
+                "{path}: its contexts set {} variables ({}); adaptation identifies one context variable",
+                names.len(),
+                names.join(", ")
+            )));
+        }
+        None => return Err(super::no_sensitivity(store)),
+    };
+    let value_of = |id: i64| contexts.iter().find(|(c, _)| *c == id).map(|(_, c)| c[&variable]);
+    // The backend's features (an external one declares its own), in its order.
+    let catalog = crate::setup::stored_catalog(store)?;
+    let features: Vec<(String, features::Direction)> = catalog
+        .iter()
+        .filter(|f| trials.iter().any(|t| t.penalized.contains_key(f.name)))
+        .map(|f| (f.name.to_owned(), f.direction))
+        .collect();
+    let rows = trials
+        .into_iter()
+        .map(|t| Row {
+            solution: t.solution_id as usize,
+            context: ContextKey::new(
+                value_of(t.test_context_id).expect("every trial's context is stored"),
+            ),
+            success: t.success,
+            features: t
+                .penalized
+                .into_iter()
+                .filter(|(name, _)| features.iter().any(|(f, _)| f == name))
+                .collect(),
+        })
+        .collect();
+    let data = SensitivityData::with_directions(features, rows)
+        .map_err(|e| Error::Failed(format!("{path}: {e}")))?;
+    let labels: std::collections::HashMap<i64, String> =
+        store.contexts()?.into_iter().map(|c| (c.context_id, c.label)).collect();
+    let solutions = solutions
+        .into_iter()
+        .map(|s| {
+            Ok(SolutionInfo {
+                solution_id: s.solution_id as usize,
+                front: labels.get(&s.context_id).cloned().unwrap_or_default(),
+                trial_id: s.trial_id,
+                params: store.trial_params(s.trial_id)?,
+            })
+        })
+        .collect::<Result<_, Error>>()?;
+    Ok(Dataset { data, variable, solutions })
+}

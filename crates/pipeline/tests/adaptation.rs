@@ -1,0 +1,368 @@
+//! Adaptation on the toy world: one online adaptation, the thesis's
+//! evaluation (ID, random, naive, oracle; full and reduced D_s), its
+//! determinism and resumption, and its tables on hand-made runs.
+
+mod common;
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use analysis::{IdentificationOptions, Requirements, select_at_context, wilcoxon};
+use common::*;
+use features::Context;
+use pipeline::Experiment;
+use pipeline::adaptation::evaluation::{
+    self, DatasetResults, EvalEnd, EvalPlan, Evaluation, Identification, Run,
+};
+use pipeline::adaptation::{NamedRequirements, online, requirements};
+use pipeline::sensitivity::{self, Plan, dataset};
+use pipeline::solution_trials::{Quiet, TrialsObserver};
+use pipeline::table::Value;
+use store::Store;
+
+/// A toy exploration with D_s over slopes 0..8 (every degree).
+fn with_sensitivity(name: &str) -> (PathBuf, Experiment, PathBuf) {
+    let dir = scratch(name);
+    let experiment = experiment(&dir, CONFIG);
+    let store = dir.join("store.sqlite");
+    run_silent(&experiment, &store, 2);
+    let contexts = (0..=8).map(|s| Context::from([("slope".to_owned(), s as f64)])).collect();
+    let mut opened = Store::open_existing(&store).unwrap();
+    sensitivity::run(
+        &mut opened,
+        &Plan { min_speed: None, contexts },
+        &evaluator(2, &experiment, toy_trial),
+        &mut Quiet,
+    )
+    .unwrap();
+    (dir, experiment, store)
+}
+
+fn options() -> IdentificationOptions {
+    IdentificationOptions { min_successes: 3, ..IdentificationOptions::slope() }
+}
+
+fn named(name: &str, data: &analysis::SensitivityData) -> NamedRequirements {
+    requirements::parse(name, data).unwrap()
+}
+
+#[test]
+fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-online");
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    assert_eq!((data.variable.as_str(), data.data.contexts().len()), ("slope", 9));
+    let speed = named("speed", &data.data);
+    let evaluator = evaluator(2, &experiment, toy_trial);
+    let result =
+        online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet)
+            .unwrap();
+
+    // b_new is x_id's toy trial at slope 5; x* is Alg. 8 at θ_id; b* its toy trial.
+    let slope5 = Context::from([("slope".to_owned(), 5.0)]);
+    let params = |s: usize| data.solutions[s].params.clone();
+    assert_eq!(
+        Some(result.id_trial.penalized["v_mean"].unwrap()),
+        toy_trial(&params(result.id_solution.solution), &slope5).penalized["v_mean"]
+    );
+    let expected = select_at_context(
+        &data.data,
+        result.identified.context,
+        &Requirements::preset("speed").unwrap(),
+    )
+    .unwrap();
+    assert_eq!(result.selection.solution, expected.solution);
+    assert_eq!(
+        result.final_trial.penalized,
+        toy_trial(&params(expected.solution), &slope5).penalized
+    );
+    assert!(result.naive.is_some());
+    // The toy's features change with the slope, so x_id's walk at 5 looks like D_s's slope 5.
+    assert_eq!(result.identified.context.value(), 5.0);
+    assert!(result.decision.as_secs_f64() < 0.5);
+    let trials = count(&path, "SELECT count(*) FROM adaptation_trials");
+    assert!((2..=3).contains(&trials), "{trials}");
+
+    // Again: the stored trials are reused, the decisions are the same.
+    let again =
+        online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet)
+            .unwrap();
+    assert_eq!(
+        (again.selection.solution, again.final_trial.clone()),
+        (result.selection.solution, result.final_trial)
+    );
+    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_trials"), trials);
+    assert_eq!(
+        count(&path, "SELECT count(*) FROM adaptation_results WHERE approach IN ('id', 'naive')"),
+        2
+    );
+}
+
+fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
+    EvalPlan {
+        unknown: (0..8).map(|i| 0.5 + i as f64).chain([3.0]).collect(),
+        requirements: vec![named("speed", &data.data), named("balanced-slope", &data.data)],
+        reduced: Some(vec![0.0, 4.0, 8.0]),
+        options: options(),
+        oracle,
+        min_speed: 0.0075,
+        seed: 7,
+    }
+}
+
+fn evaluate(
+    path: &Path,
+    experiment: &Experiment,
+    workers: usize,
+    oracle: bool,
+    observer: &mut dyn TrialsObserver,
+) -> EvalEnd {
+    let mut store = Store::open_existing(path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    evaluation::evaluate(
+        &mut store,
+        &data,
+        &plan(&data, oracle),
+        &evaluator(workers, experiment, toy_trial),
+        observer,
+    )
+    .unwrap()
+}
+
+struct StopAfterFirstBatch;
+impl TrialsObserver for StopAfterFirstBatch {
+    fn batch_done(&mut self, _: usize, _: usize) -> ControlFlow<()> {
+        ControlFlow::Break(())
+    }
+}
+
+#[test]
+fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
+    let (dir, experiment, path) = with_sensitivity("adapt-eval");
+    let other = dir.join("other.sqlite");
+    std::fs::copy(&path, &other).unwrap();
+    let stopped = dir.join("stopped.sqlite");
+    std::fs::copy(&path, &stopped).unwrap();
+
+    let EvalEnd::Complete(result) = evaluate(&path, &experiment, 2, true, &mut Quiet) else {
+        panic!("stopped")
+    };
+    assert_eq!(result.results.len(), 2, "full and reduced");
+    assert_eq!(result.results[1].dataset.to_string(), "reduced:0,4,8");
+    let full = &result.results[0];
+    assert_eq!(full.identifications.len(), 9);
+    assert_eq!(full.runs.len(), 9 * 2 * 4, "unknowns × requirements × approaches");
+    // The oracle ran every solution at every unknown value.
+    let solutions = count(&path, "SELECT count(*) FROM sensitivity_solutions");
+    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_trials"), solutions * 9);
+    // An unknown value that is in Θ_s is identified exactly (the toy is deterministic).
+    let at3 = full.identifications.iter().find(|i| i.unknown == 3.0).unwrap();
+    assert_eq!(at3.theta_id, 3.0);
+    // Under `speed`, no approach walks faster among the successes than the oracle.
+    for u in full.identifications.iter().map(|i| i.unknown) {
+        let runs: Vec<&Run> =
+            full.runs.iter().filter(|r| r.unknown == u && r.requirements == 0).collect();
+        let oracle = runs.iter().find(|r| r.approach.as_str() == "oracle").unwrap();
+        for run in runs.iter().filter(|r| r.success) {
+            assert!(oracle.success && run.v_mean <= oracle.v_mean, "{run:?} beats {oracle:?}");
+        }
+    }
+    let tables = result.tables();
+    let names: Vec<&str> = tables.iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "adapt-eval-wilcoxon",
+            "adapt-eval-summary",
+            "adapt-eval-identification",
+            "adapt-eval-wilcoxon-reduced",
+            "adapt-eval-summary-reduced",
+            "adapt-eval-identification-reduced"
+        ]
+    );
+    assert_eq!(tables[1].rows.len(), 2 * 4);
+    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_results"), 2 * 9 * 2 * 4);
+
+    // One worker gives the same store; so does a run stopped after its first batch, resumed.
+    evaluate(&other, &experiment, 1, true, &mut Quiet);
+    assert_eq!(dump(&path), dump(&other));
+    assert_eq!(
+        evaluate(&stopped, &experiment, 2, true, &mut StopAfterFirstBatch),
+        EvalEnd::Stopped
+    );
+    assert!(count(&stopped, "SELECT count(*) FROM adaptation_trials") > 0);
+    evaluate(&stopped, &experiment, 2, true, &mut Quiet);
+    assert_eq!(dump(&path), dump(&stopped));
+
+    // Without the oracle, only the trials the choices need run.
+    let lean = dir.join("lean.sqlite");
+    std::fs::copy(dir.join("other.sqlite"), &lean).unwrap();
+    let conn = store::inspect::Connection::open(&lean).unwrap();
+    conn.execute_batch("DELETE FROM adaptation_features; DELETE FROM adaptation_trials;").unwrap();
+    drop(conn);
+    let EvalEnd::Complete(lean_result) = evaluate(&lean, &experiment, 2, false, &mut Quiet) else {
+        panic!()
+    };
+    assert!(count(&lean, "SELECT count(*) FROM adaptation_trials") < solutions * 9);
+    assert_eq!(lean_result.results[0].runs.len(), 9 * 2 * 3);
+}
+
+fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) -> Run {
+    Run {
+        unknown,
+        requirements: 0,
+        approach: approach.parse().unwrap(),
+        theta: None,
+        solution: 0,
+        success,
+        v_mean: Some(v),
+        torque: Some(tau),
+    }
+}
+
+#[test]
+fn the_tables_of_hand_made_runs() {
+    let ids = [0.5, 1.5, 2.5, 3.5];
+    // ID: 0.10, 0.12, 0.08, 0.11; random: 0.05, 0.13, -0.6 (a fall), 0.02; naive: 0.07 everywhere.
+    let id_v = [0.10, 0.12, 0.08, 0.11];
+    let random_v = [0.05, 0.13, -0.6, 0.02];
+    let mut runs = Vec::new();
+    for (k, &u) in ids.iter().enumerate() {
+        runs.push(run(u, "id", true, id_v[k], 2.0 + k as f64));
+        runs.push(run(u, "random", random_v[k] > 0.0, random_v[k], 3.0));
+        runs.push(run(u, "naive", true, 0.07, 2.0));
+    }
+    let identifications = ids
+        .iter()
+        .map(|&u| Identification {
+            unknown: u,
+            id_solution: 1,
+            id_walked: true,
+            theta_id: u + 0.5,
+            distance: 0.1,
+            random_theta: 0.0,
+        })
+        .collect();
+    let evaluation = Evaluation {
+        variable: "slope".into(),
+        requirements: vec!["speed".into()],
+        torque: Some("tau_mean".into()),
+        min_speed: 0.1,
+        oracle: false,
+        results: vec![DatasetResults { dataset: "full".parse().unwrap(), identifications, runs }],
+    };
+    let tables = evaluation.tables();
+    let [wilcoxon_table, summary, identification] = &tables[..] else { panic!("three tables") };
+    // ID vs random on v_mean, as analysis::wilcoxon computes it; ID better in 3 of 4.
+    let test = wilcoxon(&id_v, &random_v).unwrap();
+    let row = &wilcoxon_table.rows[0];
+    assert_eq!(
+        row[..4],
+        [Value::text("speed"), Value::text("v_mean"), Value::text("ID vs random"), Value::Int(4)]
+    );
+    assert_eq!(
+        row[4..8],
+        [
+            Value::Int(0),
+            Value::Real(test.w_plus, 1),
+            Value::Real(test.w_minus, 1),
+            Value::Real(test.p_value, 4)
+        ]
+    );
+    assert_eq!(test.w_minus, 1.0, "random was better only at 1.5, the smallest difference");
+    // Torque is minimized: ID (2, 3, 4, 5) vs random (3 everywhere): ID better once.
+    let torque_row = wilcoxon_table
+        .rows
+        .iter()
+        .find(|r| r[1] == Value::text("tau_mean") && r[2] == Value::text("ID vs random"))
+        .unwrap();
+    let test = wilcoxon(&[2.0, 3.0, 4.0, 5.0], &[3.0; 4]).unwrap();
+    assert_eq!(
+        torque_row[4..7],
+        [Value::Int(1), Value::Real(test.w_minus, 1), Value::Real(test.w_plus, 1)]
+    );
+    // Summary: success 100 / 75 / 100 %; v ≥ 0.1: 3 of 4 for ID, 1 of 4 random, none naive.
+    let cells = |approach: &str| {
+        summary.rows.iter().find(|r| r[1] == Value::text(approach)).unwrap().clone()
+    };
+    assert_eq!(
+        cells("id")[3..6],
+        [Value::Real(100.0, 1), Value::Real(75.0, 1), Value::Real(0.1025, 4)]
+    );
+    assert_eq!(cells("random")[3..5], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
+    let random = cells("random");
+    let Value::Real(v_all, _) = random[5] else { panic!() };
+    assert!((v_all - (-0.4 / 4.0)).abs() < 1e-12);
+    assert_eq!(random[6], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
+    assert_eq!(cells("naive")[4], Value::Real(0.0, 1));
+    assert_eq!(
+        identification.rows[0][..3],
+        [Value::Real(0.5, 2), Value::Real(1.0, 2), Value::Real(0.5, 2)]
+    );
+}
+
+#[test]
+fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adaptations() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-stored");
+    let EvalEnd::Complete(result) = evaluate(&path, &experiment, 2, true, &mut Quiet) else {
+        panic!("stopped")
+    };
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    let speed = named("speed", &data.data);
+    let evaluator = evaluator(2, &experiment, toy_trial);
+    let adapted =
+        online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet)
+            .unwrap();
+    // At an unknown value adapt-eval evaluated too: the same decision, now also an online one.
+    let at3 =
+        online::adapt(&mut store, &data, 3.0, &options(), &speed, false, &evaluator, &mut Quiet)
+            .unwrap();
+
+    let stored = pipeline::adaptation::stored::read(&store).unwrap().expect("adaptation results");
+    assert_eq!(stored.variable, "slope");
+    let evaluation = stored.evaluation.expect("adapt-eval's results");
+    assert_eq!(evaluation.settings, evaluation::settings_key(&options()));
+    assert!(evaluation.other_settings.is_empty());
+    assert_eq!(
+        (&evaluation.requirements, &evaluation.torque),
+        (&result.requirements, &result.torque)
+    );
+    // The same identifications and final trials, in the store's order (the
+    // plan asks for slope 3 twice; the store holds it once).
+    let ordered = |results: &DatasetResults| {
+        let mut results = results.clone();
+        results.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
+        results.identifications.dedup();
+        results.runs.sort_by(|a, b| {
+            (a.unknown, a.requirements, a.approach)
+                .partial_cmp(&(b.unknown, b.requirements, b.approach))
+                .unwrap()
+        });
+        results.runs.dedup();
+        results
+    };
+    let read: Vec<DatasetResults> = evaluation.datasets.iter().map(|(_, r)| ordered(r)).collect();
+    assert_eq!(read, result.results.iter().map(ordered).collect::<Vec<_>>());
+    let sampled: Vec<&Vec<f64>> = evaluation.datasets.iter().map(|(s, _)| s).collect();
+    assert_eq!(sampled, [&(0..=8).map(f64::from).collect::<Vec<_>>(), &vec![0.0, 4.0, 8.0]]);
+
+    let [first, online] = &stored.online[..] else {
+        panic!("two online adaptations: {:?}", stored.online)
+    };
+    assert_eq!(
+        (first.unknown, first.chosen.solution_id, &first.naive),
+        (3.0, at3.selection.solution as i64, &None)
+    );
+    assert_eq!((online.unknown, online.requirements.as_str()), (5.0, "speed"));
+    assert_eq!(online.identified, adapted.identified.context.value());
+    assert_eq!(
+        (online.chosen.solution_id, &online.chosen.trial),
+        (adapted.selection.solution as i64, &adapted.final_trial)
+    );
+    let (naive, naive_trial) = adapted.naive.unwrap();
+    assert_eq!(
+        online.naive.as_ref().map(|n| (n.solution_id, &n.trial)),
+        Some((naive.solution as i64, &naive_trial))
+    );
+}

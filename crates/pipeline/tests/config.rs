@@ -1,0 +1,245 @@
+//! Experiment configs: what is accepted, and every error listed at once.
+
+mod common;
+
+use std::path::Path;
+
+use common::*;
+use evaluate::RobotChoice;
+use pipeline::config::Vocabulary;
+
+fn problems(dir: &Path, config: &str) -> Vec<String> {
+    let path = write_config(dir, config);
+    match pipeline::config::load(&path, &vocabulary()) {
+        Ok(_) => panic!("accepted:\n{config}"),
+        Err(error) => {
+            let text = error.to_string();
+            assert!(
+                text.starts_with(&format!("{}: {} error", path.display(), error.problems.len())),
+                "{text}"
+            );
+            error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect()
+        }
+    }
+}
+
+fn has(problems: &[String], fragment: &str) {
+    assert!(
+        problems.iter().any(|p| p.contains(fragment)),
+        "no problem contains {fragment:?}:\n{}",
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn a_valid_config_is_resolved() {
+    let dir = scratch("config-valid");
+    let experiment = experiment(&dir, CONFIG);
+    assert_eq!(experiment.robot, RobotChoice::Builtin("toybot".into()));
+    assert_eq!(experiment.controller_name(), "toy");
+    let tuned: Vec<_> =
+        experiment.space.tuned.iter().map(|p| (p.id, p.spec_index, p.min, p.max)).collect();
+    // Genome order is the config's; unranged parameters keep the table range.
+    assert_eq!(
+        tuned,
+        vec![("gain", 0, 0.0, 2.0), ("lean", 2, -25.0, 25.0), ("stiffness", 1, 0.0, 10.0)]
+    );
+    assert_eq!(experiment.space.base, vec![Some(1.0), Some(5.0), Some(0.0), Some(1.0)]);
+    let labels: Vec<_> = experiment.contexts.points.iter().map(features::context_label).collect();
+    assert_eq!(labels, ["slope=0", "slope=4", "slope=8"]);
+    assert_eq!((experiment.nsga2.population, experiment.nsga2.generations), (8, 6));
+    assert_eq!(experiment.trial.control_period, 0.008, "the simulator's default");
+    assert_eq!(experiment.trials_per_context(), 48);
+    assert!(experiment.front.successful_only);
+}
+
+#[test]
+fn every_value_error_is_listed_at_once() {
+    let dir = scratch("config-errors");
+    let config = r#"
+robot = "walker"
+controller = "toy"
+base_params = "base.toml"
+objectives = ["v_mean", "speed", "v_mean"]
+seed = 1
+workers = 0
+[params]
+tune = ["gain", "wings", "gain", "lean"]
+[params.ranges]
+lean = [-40, 0]
+gain = [1.5, 1.5]
+period = [0.3, 1.0]
+[context]
+name = "altitude"
+values = [0, 0]
+[trial]
+duration = -1.0
+[nsga2]
+population = 3
+generations = 0
+crossover_rate = 1.5
+eta_m = -2
+[front]
+min = { speed = 0.1 }
+"#;
+    let found = problems(&dir, config);
+    has(&found, "robot: unknown robot `walker`; allowed: toybot");
+    has(&found, "objectives: unknown feature `speed`; allowed: v_mean, tau_total");
+    has(&found, "objectives: feature `v_mean` is listed twice");
+    has(&found, "workers: must be at least 1");
+    has(
+        &found,
+        "params.tune: unknown parameter `wings` of controller `toy`; allowed: gain, stiffness, lean, period",
+    );
+    has(&found, "params.tune: parameter `gain` is listed twice");
+    has(
+        &found,
+        "params.ranges.lean: [-40.0, 0.0] is outside the controller's range [-30.0, 30.0] deg",
+    );
+    has(&found, "params.ranges.gain: [1.5, 1.5] must be [min, max] with min < max");
+    has(&found, "params.ranges.period: `period` is not tuned");
+    has(&found, "context.name: unknown context variable `altitude`; allowed: slope, friction");
+    has(&found, "context: point altitude=0 appears twice");
+    has(&found, "trial.duration: -1.0 must be a positive number of seconds");
+    has(&found, "trial.control_period:");
+    has(&found, "nsga2.population: 3 must be at least 4");
+    has(&found, "nsga2.generations: must be at least 1");
+    has(&found, "nsga2.crossover_rate: crossover_rate = 1.5 is not a probability in [0, 1]");
+    has(&found, "nsga2.eta_m: eta_m = -2 must be finite and at least 0");
+    has(&found, "front.min.speed: unknown feature `speed`");
+    assert_eq!(found.len(), 18, "{}", found.join("\n"));
+}
+
+#[test]
+fn controller_and_base_file_errors_name_what_is_allowed() {
+    let dir = scratch("config-controller");
+    let found = problems(&dir, &CONFIG.replace("controller = \"toy\"", "controller = \"zmp\""));
+    assert_eq!(found, ["controller: unknown controller `zmp`; allowed: toy"]);
+
+    let found = problems(&dir, &CONFIG.replace("base_params = \"base.toml\"\n", ""));
+    assert_eq!(found.len(), 1);
+    has(
+        &found,
+        "base_params: required: the untuned parameters (period) take their values from a base parameter file",
+    );
+
+    // Tuning everything needs no base file.
+    let all = CONFIG
+        .replace("base_params = \"base.toml\"\n", "")
+        .replace("tune = [\"gain\", \"lean\", \"stiffness\"]\n", "");
+    assert_eq!(experiment(&dir, &all).space.n_var(), 4);
+
+    let found = problems(&dir, &CONFIG.replace("base.toml", "missing.toml"));
+    has(&found, "base_params: cannot read ");
+    std::fs::write(dir.join("other.toml"), "controller = \"cpg\"\n[params]\ngain = 1\n").unwrap();
+    let found = problems(&dir, &CONFIG.replace("base.toml", "other.toml"));
+    has(&found, "is for controller `cpg`, but the config's controller is `toy`");
+    std::fs::write(
+        dir.join("wide.toml"),
+        "controller = \"toy\"\n[params]\ngain = 9\nstiffness = 1\nlean = 0\nperiod = 1\n",
+    )
+    .unwrap();
+    let found = problems(&dir, &CONFIG.replace("base.toml", "wide.toml"));
+    has(&found, "wide.toml: parameter `gain` = 9.0 is outside its range 0.0..=2.0 1");
+}
+
+#[test]
+fn contexts_can_be_multi_variable_points() {
+    let dir = scratch("config-points");
+    let points =
+        "[context]\npoints = [{ slope = 2, friction = 0.5 }, { slope = -3.5, friction = 1 }]\n";
+    let config = CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", points);
+    let experiment = experiment(&dir, &config);
+    assert_eq!(experiment.contexts.variables, ["friction", "slope"]);
+    let labels: Vec<_> = experiment.contexts.points.iter().map(features::context_label).collect();
+    assert_eq!(labels, ["friction=0.5,slope=2", "friction=1,slope=-3.5"]);
+
+    let bad =
+        "[context]\npoints = [{ slope = 2 }, { slope = 30, friction = 1 }]\nname = \"slope\"\n";
+    let found =
+        problems(&dir, &CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", bad));
+    assert_eq!(found.len(), 1, "either form, not both: {found:?}");
+    has(&found, "context: give either `name` and `values`");
+    let bad = "[context]\npoints = [{ slope = 2 }, { slope = 30, friction = 1 }]\n";
+    let found =
+        problems(&dir, &CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", bad));
+    has(&found, "context.points[1]: sets {friction, slope}, but point 0 sets {slope}");
+    has(&found, "context: slope = 30 is outside its range [-20, 20] degrees");
+}
+
+#[test]
+fn shape_errors_give_the_line_and_the_allowed_keys() {
+    let dir = scratch("config-shape");
+    let found = problems(&dir, &CONFIG.replace("generations = 6", "generations = 6\npopsize = 3"));
+    assert_eq!(found.len(), 1);
+    has(&found, "unknown field `popsize`, expected one of `preset`, `population`, `generations`");
+    let line = CONFIG.lines().position(|l| l == "generations = 6").unwrap() + 2;
+    has(&found, &format!("line {line}: "));
+    let found =
+        problems(&dir, &CONFIG.replace("penalty = \"time_scaled\"", "penalty = \"linear\""));
+    has(&found, "unknown variant `linear`, expected `fixed` or `time_scaled`");
+}
+
+#[test]
+fn robot_files_need_their_joint_map() {
+    let dir = scratch("config-robot");
+    std::fs::write(dir.join("bot.xml"), "<mujoco/>").unwrap();
+    let found = problems(&dir, &CONFIG.replace("robot = \"toybot\"", "robot = \"bot.xml\""));
+    assert_eq!(
+        found,
+        ["joint_map: required for an MJCF robot: the file mapping controller roles to its joints"]
+    );
+    std::fs::write(dir.join("bot.joints.toml"), "").unwrap();
+    let config = CONFIG
+        .replace("robot = \"toybot\"", "robot = \"bot.xml\"\njoint_map = \"bot.joints.toml\"");
+    let experiment = experiment(&dir, &config);
+    assert_eq!(
+        experiment.robot,
+        RobotChoice::File {
+            robot: dir.join("bot.xml").canonicalize().unwrap(),
+            joint_map: Some(dir.join("bot.joints.toml").canonicalize().unwrap())
+        }
+    );
+    let found = problems(
+        &dir,
+        &CONFIG.replace("robot = \"toybot\"", "robot = \"gone.xml\"\njoint_map = \"gone.toml\""),
+    );
+    has(&found, "robot: file ");
+    has(&found, "joint_map: file ");
+}
+
+#[test]
+fn the_shipped_configs_are_valid_for_the_builtin_robot_and_controller() {
+    let configs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+    let load = |name: &str| {
+        pipeline::config::load(&configs.join(name), &Vocabulary::builtin())
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let stage1 = load("darwin-stage1.toml");
+    assert_eq!(stage1.space.n_var(), 20);
+    assert_eq!((stage1.nsga2.population, stage1.nsga2.generations), (200, 200));
+    let objectives: Vec<_> = stage1.objectives.iter().map(|o| o.feature).collect();
+    assert_eq!(objectives, ["v_mean", "tau_mean", "duty_factor_diff", "cop_distance"]);
+
+    let slopes = load("darwin-slopes.toml");
+    let ranges: Vec<_> = slopes.space.tuned.iter().map(|p| (p.id, p.min, p.max)).collect();
+    assert_eq!(
+        ranges,
+        [
+            ("period", 0.2, 1.5),
+            ("a_flexion_ankle_k", 23.0, 44.0),
+            ("a_yield_knee", 0.0, 12.0),
+            ("o_hip_yaw", -180.0, 0.0),
+            ("o_hip_pitch", -40.0, -20.0),
+            ("sigma_flexion_hip", 0.01, 1.0),
+            ("sigma_flexion_knee", 0.01, 1.0),
+        ]
+    );
+    assert_eq!(slopes.contexts.points.len(), 13);
+    assert_eq!(slopes.front.min.get("v_mean"), Some(&0.0075));
+
+    let quick = load("quick.toml");
+    // The demo budget: ~300 short trials (under a minute on 2 cores).
+    assert!(quick.trials_per_context() * quick.contexts.points.len() <= 300);
+    assert!(quick.trial.duration <= 5.0);
+}
