@@ -1,6 +1,7 @@
-//! The vocabulary of the adaptation's evaluation (thesis 7.2, 7.3): the
-//! approaches that choose a solution at an unknown context, and the D_s
-//! they choose from. Both are stored by name (see `as_str`).
+//! The adaptation's evaluation (thesis 7.2, 7.3) as data: the approaches
+//! that choose a solution at an unknown context, the D_s they choose from
+//! (both stored by name, see `as_str` and `Display`), and the results over
+//! many unknown contexts that its tables and tests are computed from.
 
 use std::fmt;
 use std::str::FromStr;
@@ -98,6 +99,79 @@ impl FromStr for DatasetVariant {
                 .ok_or_else(|| format!("unreadable adaptation dataset {text:?}")),
             None => Err(format!("unreadable adaptation dataset {text:?}")),
         }
+    }
+}
+
+/// One approach's final trial at one unknown value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    pub unknown: f64,
+    /// Index in the plan's requirements.
+    pub requirements: usize,
+    pub approach: Approach,
+    /// The context the choice was made at (ID: θ_id; random: the draw).
+    pub theta: Option<f64>,
+    pub solution: usize,
+    /// No fall.
+    pub success: bool,
+    /// m/s, penalized.
+    pub v_mean: Option<f64>,
+    /// The torque objective, penalized.
+    pub torque: Option<f64>,
+}
+
+/// The identification of one unknown value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identification {
+    pub unknown: f64,
+    pub id_solution: usize,
+    pub id_walked: bool,
+    pub theta_id: f64,
+    pub distance: f64,
+    pub random_theta: f64,
+}
+
+/// The results over one dataset (D_s or the reduced one).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasetResults {
+    pub dataset: DatasetVariant,
+    pub identifications: Vec<Identification>,
+    pub runs: Vec<Run>,
+}
+
+impl DatasetResults {
+    /// The final trials of `approach` under the requirements at index `requirements`.
+    pub fn runs_of(
+        &self,
+        requirements: usize,
+        approach: Approach,
+    ) -> impl Iterator<Item = &Run> + '_ {
+        self.runs
+            .iter()
+            .filter(move |run| run.requirements == requirements && run.approach == approach)
+    }
+
+    /// The Wilcoxon test's pairs of ID against `other`: per unknown value
+    /// where both are defined, `value` of ID's final trial and of `other`'s.
+    pub fn pairs(
+        &self,
+        requirements: usize,
+        other: Approach,
+        value: fn(&Run) -> Option<f64>,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let pick = |unknown: f64, approach: Approach| {
+            self.runs.iter().find(|run| {
+                run.requirements == requirements
+                    && run.approach == approach
+                    && run.unknown == unknown
+            })
+        };
+        self.identifications
+            .iter()
+            .filter_map(|i| {
+                Some((value(pick(i.unknown, Approach::Id)?)?, value(pick(i.unknown, other)?)?))
+            })
+            .unzip()
     }
 }
 

@@ -1,7 +1,14 @@
-//! The adaptation stage of gaitlab (thesis Chapter 6, Algs. 4–8) and the
-//! statistics of its evaluation, as plain functions over plain data: no
-//! physics, no I/O. The caller (the pipeline) fills the sensitivity dataset D_s from
-//! its store and runs the two trials an adaptation needs.
+//! The pure maths of every analysis of gaitlab, as plain functions over
+//! plain data: no physics, no I/O. The caller (the pipeline) fills the
+//! datasets from its store and runs the trials they need.
+//!
+//! - [`GenerationStats`]: an exploration's per-generation statistics.
+//! - [`sensitivity`]: the statistics of the sensitivity tables over D_s.
+//! - [`correlation`]: Tables 5.13–5.14 of D_t, the automatic choice of
+//!   parameters and their pruned ranges.
+//!
+//! The adaptation stage (thesis Chapter 6, Algs. 4–8) and the statistics of
+//! its evaluation (Chapter 7):
 //!
 //! - [`SensitivityData`] — D_s: every Pareto solution tested in every
 //!   context θ of Θ_s ([`Row`], [`ContextKey`]).
@@ -15,7 +22,8 @@
 //! - [`adapt`] — the above end to end, given the identification trial.
 //! - Baselines: [`id_choice`], [`random_choice`], [`naive_choice`],
 //!   [`oracle_choice`].
-//! - Statistics: [`wilcoxon`] (as `scipy.stats.wilcoxon`), [`summarize`].
+//! - Statistics: [`wilcoxon`] (as `scipy.stats.wilcoxon`), [`summarize`], [`mean`].
+//! - The evaluation's data: [`Approach`], [`DatasetVariant`], [`DatasetResults`].
 //!
 //! Cost: every step is one pass over the rows it reads (O(rows × features)
 //! for SELECT_ID_SOLUTION and the normalization, O(|B_id|) and
@@ -91,6 +99,7 @@
 mod adapt;
 mod baseline;
 mod context;
+pub mod correlation;
 mod dataset;
 mod dispersion;
 mod error;
@@ -102,6 +111,7 @@ mod normal;
 mod normalize;
 mod requirements;
 mod select;
+pub mod sensitivity;
 mod summary;
 mod wilcoxon;
 
@@ -111,7 +121,7 @@ pub use context::ContextKey;
 pub use dataset::{Row, SensitivityData};
 pub use dispersion::{IdentificationMode, SolutionScore, solution_scores};
 pub use error::AnalysisError;
-pub use evaluation::{Approach, DatasetVariant};
+pub use evaluation::{Approach, DatasetResults, DatasetVariant, Identification, Run};
 pub use generation::{FeatureStats, GenerationStats};
 pub use id_solution::{IdSolution, IdentificationOptions, select_id_solution};
 pub use identify::{IdentifiedContext, Observation, identify_context};

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use evaluate::Evaluator;
 use evaluate::external::ManualTrial;
 use pipeline::Store;
-use pipeline::adaptation::{self, online};
+use pipeline::adaptation;
+use pipeline::adaptation::online::{self, AdaptPlan};
 use pipeline::progress::TrialsProgress;
 use pipeline::sensitivity::dataset::{self, Dataset};
 use pipeline::solution_trials::StoredTrial;
@@ -16,8 +17,7 @@ use serde_json::json;
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{IdentificationArgs, pipeline_error, stored_backend, tuned_params, workers};
-use crate::error::usage;
+use crate::common::{IdentificationArgs, pipeline_error, workers};
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]
@@ -54,11 +54,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let workers = workers(args.workers)?;
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(pipeline_error)?;
-    check_variable(&dataset, &name, &args.context, "--context")?;
-    let requirements =
-        adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(pipeline_error)?;
+    dataset.check_variable(&name, &args.context, "--context").map_err(pipeline_error)?;
+    let requirements = adaptation::requirements::parse(&args.requirements, &dataset.data)
+        .map_err(pipeline_error)?;
     let options = args.identification.options(&dataset.variable)?;
-    let backend = stored_backend(&store)?;
+    let backend = pipeline::setup::stored_backend(&store).map_err(pipeline_error)?;
     let evaluator: Box<dyn Evaluator> = if args.manual {
         // Prompts go to stderr, so that stdout holds the report (or JSON) alone.
         Box::new(ManualTrial::for_setup(
@@ -71,17 +71,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         backend.evaluator(&[context], &format!("--context {}", args.context), workers)?
     };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
-    let result = online::adapt(
-        &mut store,
-        &dataset,
-        unknown,
-        &options,
-        &requirements,
-        args.naive,
-        evaluator.as_ref(),
-        &mut progress,
-    )
-    .map_err(pipeline_error)?;
+    let plan = AdaptPlan { dataset, unknown, options, requirements, naive: args.naive };
+    let result = online::run(&plan, &mut store, evaluator.as_ref(), &mut progress)
+        .map_err(pipeline_error)?;
+    let AdaptPlan { dataset, options, requirements, .. } = plan;
     let report = Report {
         store: &store,
         dataset: &dataset,
@@ -92,22 +85,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
         println!("{}", report.json(&requirements, &options)?);
     } else {
         print!("{}", report.text(&requirements, &options)?);
-    }
-    Ok(())
-}
-
-/// The context variable given must be the one D_s varies.
-pub(crate) fn check_variable(
-    dataset: &Dataset,
-    name: &str,
-    given: &str,
-    flag: &str,
-) -> Result<(), CliError> {
-    if name != dataset.variable {
-        return Err(usage(format!(
-            "{flag} {given}: the sensitivity dataset D_s varies `{}`; give {flag} {}=VALUE",
-            dataset.variable, dataset.variable
-        )));
     }
     Ok(())
 }
@@ -134,7 +111,8 @@ impl Report<'_> {
     }
 
     fn params(&self, solution: usize) -> Result<Vec<(String, f64)>, CliError> {
-        tuned_params(self.store, &self.dataset.solutions[solution].params)
+        pipeline::setup::tuned_params(self.store, &self.dataset.solutions[solution].params)
+            .map_err(pipeline_error)
     }
 
     /// The features worth showing: v_mean, the requirements', the torque objective.

@@ -9,13 +9,12 @@ use evaluate::{Evaluator, Prepared};
 use pipeline::Store;
 use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan};
 use pipeline::progress::TrialsProgress;
-use pipeline::sensitivity::dataset::{self, Dataset};
+use pipeline::sensitivity::dataset;
 
 use crate::CliError;
-use crate::adapt::check_variable;
 use crate::common::store_error;
 use crate::common::{
-    IdentificationArgs, RunArgs, context_list, pipeline_error, min_speed, print_and_save, stored_backend,
+    IdentificationArgs, RunArgs, context_list, min_speed, pipeline_error, print_and_save,
 };
 use crate::error::usage;
 
@@ -48,20 +47,19 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     args.run.runner().run(
-        || prepare(&args),
-        |(mut store, dataset, plan), evaluator| {
-            finish(&args, &mut store, &dataset, &plan, evaluator)
-        },
+        || plan(&args),
+        |(mut store, plan), evaluator| finish(&args, &mut store, &plan, evaluator),
     )?;
     Ok(())
 }
 
-/// Everything checked; the store, D_s and the plan, and the trials.
-fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError> {
+/// Everything checked; the store and the plan, and the trials.
+fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
     let unknown_contexts = context_list(&args.unknown, "--unknown")?;
     let reduced = match &args.reduced {
         Some(text) => Some(
-            pipeline::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?,
+            pipeline::context_list::parse_values(text, &format!("--reduced {text}"))
+                .map_err(usage)?,
         ),
         None => None,
     };
@@ -69,44 +67,41 @@ fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError
     let store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(pipeline_error)?;
     let name = unknown_contexts[0].keys().next().expect("one variable").clone();
-    check_variable(&dataset, &name, &args.unknown, "--unknown")?;
+    dataset.check_variable(&name, &args.unknown, "--unknown").map_err(pipeline_error)?;
     let requirements = args
         .requirements
         .iter()
-        .map(|r| pipeline::adaptation::requirements::parse(r, &dataset.data).map_err(pipeline_error))
+        .map(|r| {
+            pipeline::adaptation::requirements::parse(r, &dataset.data).map_err(pipeline_error)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let options = args.identification.options(&dataset.variable)?;
     if let Some(values) = &reduced {
         dataset.restricted(values).map_err(pipeline_error)?;
     }
-    let backend = stored_backend(&store)?;
+    let backend = pipeline::setup::stored_backend(&store).map_err(pipeline_error)?;
+    let seed = backend.setup.seed;
     let plan = EvalPlan {
+        dataset,
         unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
         requirements,
         reduced,
         options,
         oracle: args.oracle,
         min_speed,
-        seed: backend.setup.seed,
+        seed,
     };
     let what = format!("--unknown {}", args.unknown);
-    Ok(Prepared {
-        input: (store, dataset, plan),
-        backend,
-        contexts: unknown_contexts,
-        what,
-        workers: None,
-    })
+    Ok(Prepared { input: (store, plan), backend, contexts: unknown_contexts, what, workers: None })
 }
 
 fn finish(
     args: &Args,
     store: &mut Store,
-    dataset: &Dataset,
     plan: &EvalPlan,
     evaluator: &dyn Evaluator,
 ) -> Result<(), CliError> {
-    let options = &plan.options;
+    let (options, dataset) = (&plan.options, &plan.dataset);
     eprintln!(
         "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
         plan.unknown.len(),
@@ -118,7 +113,7 @@ fn finish(
     );
     let mut progress = TrialsProgress::terminal("adapt-eval");
     let EvalEnd::Complete(result) =
-        evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(pipeline_error)?
+        evaluation::run(plan, store, evaluator, &mut progress).map_err(pipeline_error)?
     else {
         return Err(CliError::Failed(anyhow::anyhow!("the evaluation stopped before its end")));
     };

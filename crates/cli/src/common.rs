@@ -4,10 +4,9 @@
 use std::path::Path;
 
 use anyhow::anyhow;
-use evaluate::{Backend, Runner};
+use evaluate::Runner;
 use features::Context;
 use pipeline::table::Table;
-use pipeline::{Store, Vocabulary};
 
 use crate::CliError;
 use crate::error::usage;
@@ -44,12 +43,6 @@ pub fn min_speed(value: Option<f64>) -> Result<Option<f64>, CliError> {
 pub fn context_list(text: &str, flag: &str) -> Result<Vec<Context>, CliError> {
     let (name, values) = pipeline::context_list::parse_named(text, flag).map_err(usage)?;
     Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
-}
-
-/// What the store's exploration ran, so that later trials are the same trials.
-pub fn stored_backend(store: &Store) -> Result<Backend, CliError> {
-    let setup = pipeline::setup::stored_setup(store, &Vocabulary::builtin()).map_err(pipeline_error)?;
-    Ok(Backend::new(setup, store.path(), store.path()))
 }
 
 /// Who runs a batch command's trials: worker threads or processes here, or
@@ -136,16 +129,4 @@ impl IdentificationArgs {
         };
         Ok(options)
     }
-}
-
-/// The tuned parameters of a full vector, `id = value`, in genome order.
-pub fn tuned_params(store: &Store, params: &[f64]) -> Result<Vec<(String, f64)>, CliError> {
-    let mut tuned: Vec<(i64, i64, String)> = store
-        .parameters()
-        .map_err(store_error)?
-        .into_iter()
-        .filter_map(|p| p.genome_index.map(|g| (g, p.param_index, p.id)))
-        .collect();
-    tuned.sort();
-    Ok(tuned.into_iter().map(|(_, index, id)| (id, params[index as usize])).collect())
 }

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use features::Context;
-use pipeline::correlation::choice::{Rule, Weights};
+use pipeline::analysis::correlation::{REDUNDANCY, Rule, Weights};
 use pipeline::correlation::{self, ChoiceSettings};
 use pipeline::table::rounded;
 use pipeline::{Store, Vocabulary};
@@ -34,7 +34,7 @@ pub struct Args {
     #[arg(long, value_name = "NAME=W,...")]
     pub(crate) weights: Option<String>,
     /// |r| with a kept parameter at which a parameter counts as its repeat.
-    #[arg(long, value_name = "R", default_value_t = correlation::choice::REDUNDANCY)]
+    #[arg(long, value_name = "R", default_value_t = REDUNDANCY)]
     pub(crate) redundancy: f64,
     /// Bins per range for pruning always-failing values.
     #[arg(long, value_name = "N", default_value_t = 10)]
@@ -88,12 +88,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     }
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
-    let explored = correlation::explored(&store, context.as_ref()).map_err(pipeline_error)?;
     let settings = ChoiceSettings { weights, rule, redundancy: args.redundancy, bins: args.bins };
-    let analysis = correlation::analyse(&explored, &settings);
-    analysis.save(&mut store, &explored).map_err(pipeline_error)?;
+    let plan = correlation::Plan { context, settings };
+    let (explored, analysis) = correlation::run(&plan, &mut store).map_err(pipeline_error)?;
 
-    let mut tables = analysis.correlations.tables(&explored.scope, &explored.suffix()).to_vec();
+    let mut tables =
+        correlation::tables(&analysis.correlations, &explored.scope, &explored.suffix()).to_vec();
     tables.push(analysis.choice_table(&explored));
     print_and_save(&tables, &args.store)?;
     println!();

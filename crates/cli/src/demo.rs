@@ -92,7 +92,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let (summary, input) =
         crate::sensitivity::execute(&sensitivity)?.expect("a local run finishes here");
     crate::sensitivity::print_summary(&summary, &store);
-    let tables = input.tables();
+    let tables = pipeline::sensitivity::tables::tables(&input);
     for table in &tables {
         table
             .save_next_to(&store)

@@ -5,14 +5,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use evaluate::{Backend, Evaluator, Prepared};
-use pipeline::explore::ExploreEnd;
+use evaluate::Evaluator;
+use pipeline::Experiment;
+use pipeline::explore::{self, ExploreEnd};
 use pipeline::progress::Progress;
-use pipeline::{Experiment, Store, Vocabulary};
 
 use crate::CliError;
-use crate::common::{RunArgs, pipeline_error, store_error};
-use crate::error::usage;
+use crate::common::{RunArgs, pipeline_error};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -37,38 +36,21 @@ fn store_path(args: &Args) -> PathBuf {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
+    let store = store_path(&args);
     args.run.runner().run(
-        || prepare(&args),
-        |experiment, evaluator| explore_with(&args, &experiment, evaluator),
+        || pipeline::explore::job(&args.config, &store).map_err(pipeline_error),
+        |experiment, evaluator| explore_with(&store, &experiment, evaluator),
     )?;
     Ok(())
 }
 
-/// The config, checked, and its trials (MuJoCo's robot, or the config's
-/// external backend, logging beside the store); nothing is written yet.
-fn prepare(args: &Args) -> Result<Prepared<Experiment>, CliError> {
-    let experiment = pipeline::config::load(&args.config, &Vocabulary::builtin()).map_err(usage)?;
-    let backend = Backend::new(experiment.setup(), &args.config, &store_path(args));
-    let contexts = experiment.contexts.points.clone();
-    let workers = experiment.workers;
-    Ok(Prepared {
-        input: experiment,
-        backend,
-        contexts,
-        what: args.config.display().to_string(),
-        workers,
-    })
-}
-
 /// Opens (or resumes) the store and explores into it with `evaluator`.
 fn explore_with(
-    args: &Args,
+    store_path: &Path,
     experiment: &Experiment,
     evaluator: &dyn Evaluator,
 ) -> Result<(), CliError> {
-    let store_path = store_path(args);
-    let mut store =
-        Store::open_exploration(&store_path, &experiment.description()).map_err(store_error)?;
+    let mut store = explore::open_store(store_path, experiment).map_err(pipeline_error)?;
     eprintln!(
         "exploring {} context(s) × {} generations × {} individuals on {} worker(s) → {}",
         experiment.contexts.points.len(),
@@ -78,7 +60,7 @@ fn explore_with(
         store_path.display()
     );
     let mut progress = Progress::terminal();
-    match pipeline::explore(experiment, &mut store, evaluator, &mut progress).map_err(pipeline_error)? {
+    match explore::run(experiment, &mut store, evaluator, &mut progress).map_err(pipeline_error)? {
         ExploreEnd::Complete(_) => {
             eprintln!(
                 "store: {} (export with `gaitlab export {} --table trials`)",

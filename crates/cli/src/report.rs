@@ -1,11 +1,7 @@
 //! `gaitlab report STORE [--out DIR] [--open]`: figures and one offline
 //! `index.html` of everything a run store holds, with 3D replays of each
-//! front's fastest walk and of the adaptation's choices (re-simulated here:
-//! the report crate never runs trials).
-
-mod adaptation;
-mod gather;
-mod replays;
+//! front's fastest walk and of the adaptation's choices (gathered and
+//! re-simulated by `pipeline::report`, drawn by the report crate).
 
 use std::path::{Path, PathBuf};
 
@@ -42,13 +38,7 @@ fn default_out(store: &Path) -> PathBuf {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let adaptation = pipeline::adaptation::stored::read(&store).map_err(pipeline_error)?;
-    let mut data = gather::report(&store, adaptation.as_ref())?;
-    if !args.no_replay {
-        let (found, notes) = replays::replays(&store, &data, adaptation.as_ref())?;
-        data.replays = found;
-        data.notes.extend(notes);
-    }
+    let data = pipeline::report::gather(&store, !args.no_replay).map_err(pipeline_error)?;
     let out = args.out.unwrap_or_else(|| default_out(&args.store));
     let written = report::write(&data, &out)
         .map_err(|e| if e.is_usage() { usage(e) } else { CliError::Failed(anyhow!(e)) })?;

@@ -5,13 +5,12 @@ use std::path::{Path, PathBuf};
 
 use features::context_label;
 use pipeline::Store;
+use pipeline::analysis::sensitivity::ReportInput;
 use pipeline::progress::TrialsProgress;
-use pipeline::sensitivity::report::ReportInput;
 use pipeline::sensitivity::{self, Plan, Summary};
 
 use crate::CliError;
-use crate::common::store_error;
-use crate::common::{RunArgs, context_list, pipeline_error, min_speed, print_and_save, stored_backend};
+use crate::common::{RunArgs, context_list, min_speed, pipeline_error, print_and_save};
 use evaluate::Prepared;
 
 #[derive(clap::Args)]
@@ -33,7 +32,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     if let Some((summary, input)) = execute(&args)? {
         print_summary(&summary, &args.store);
-        print_and_save(&input.tables(), &args.store)?;
+        print_and_save(&pipeline::sensitivity::tables::tables(&input), &args.store)?;
     }
     Ok(())
 }
@@ -42,33 +41,26 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// input (none on an MPI worker rank).
 pub(crate) fn execute(args: &Args) -> Result<Option<(Summary, ReportInput)>, CliError> {
     args.run.runner().run(
-        || prepare(args),
+        || plan(args),
         |(mut store, plan), evaluator| {
             let mut progress = TrialsProgress::terminal("sensitivity");
-            let summary =
-                sensitivity::run(&mut store, &plan, evaluator, &mut progress).map_err(pipeline_error)?;
+            let summary = sensitivity::run(&plan, &mut store, evaluator, &mut progress)
+                .map_err(pipeline_error)?;
             let input = sensitivity::report_input(&store).map_err(pipeline_error)?;
             Ok((summary, input))
         },
     )
 }
 
-fn prepare(args: &Args) -> Result<Prepared<(Store, Plan)>, CliError> {
+/// The plan from the arguments, and the job of the store.
+fn plan(args: &Args) -> Result<Prepared<(Store, Plan)>, CliError> {
     let contexts = match &args.contexts {
         Some(text) => context_list(text, "--contexts")?,
         None => Vec::new(),
     };
     let plan = Plan { min_speed: min_speed(args.min_speed)?, contexts };
-    let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let backend = stored_backend(&store)?;
     let what = format!("--contexts {}", args.contexts.as_deref().unwrap_or_default());
-    Ok(Prepared {
-        contexts: plan.contexts.clone(),
-        input: (store, plan),
-        backend,
-        what,
-        workers: None,
-    })
+    sensitivity::job(&args.store, plan, what).map_err(pipeline_error)
 }
 
 pub(crate) fn print_summary(summary: &Summary, store: &Path) {

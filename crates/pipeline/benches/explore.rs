@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use evaluate::{ErrorShape, ThreadPoolEvaluator};
-use pipeline::explore::{ExploreEnd, Silent, explore};
+use pipeline::explore::{ExploreEnd, Silent, run as explore};
 use pipeline::{Store, Vocabulary};
 
 fn main() {

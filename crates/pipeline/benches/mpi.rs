@@ -17,7 +17,7 @@ use std::time::Instant;
 use evaluate::mpi::Mpi;
 use evaluate::{ErrorShape, Evaluator, ThreadPoolEvaluator};
 use features::{Context, TrialOutcome};
-use pipeline::explore::{ExploreEnd, Silent, explore};
+use pipeline::explore::{ExploreEnd, Silent, run as explore};
 use pipeline::{Experiment, Store, Vocabulary};
 
 /// Do-nothing trials timed for the messaging cost, in batches of a generation's size.

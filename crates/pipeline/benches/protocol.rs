@@ -70,7 +70,8 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("echo.toml");
     std::fs::write(&path, echo_config(&experiment)).unwrap();
-    let echo = pipeline::config::load(&path, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let echo =
+        pipeline::config::load(&path, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
 
     // gaitlab's own share: writing the request, reading and checking the answer.
     let names: Vec<&str> = echo.space.specs.iter().map(|s| s.id).collect();

@@ -1,6 +1,6 @@
-//! The error of the commands that work on an existing store (sensitivity,
-//! correlation, adaptation): the store failed, or the user's input (or the
-//! store's state) does not allow the command.
+//! The error of every stage: the store failed, the evaluator gave a batch
+//! up, or the user's input (a config, a store's state, a value) does not
+//! allow the stage.
 
 use store::StoreError;
 
@@ -32,5 +32,23 @@ impl Error {
 
     pub fn usage(message: impl Into<String>) -> Self {
         Error::Usage(message.into())
+    }
+}
+
+impl From<crate::ConfigError> for Error {
+    fn from(error: crate::ConfigError) -> Self {
+        Error::Usage(error.to_string())
+    }
+}
+
+impl From<evaluate::SetupError> for Error {
+    fn from(error: evaluate::SetupError) -> Self {
+        if error.usage { Error::Usage(error.message) } else { Error::Failed(error.message) }
+    }
+}
+
+impl evaluate::JobError for Error {
+    fn exit_code(&self) -> i32 {
+        if self.is_usage() { 2 } else { 1 }
     }
 }

@@ -11,16 +11,17 @@
 //! in parallel.
 
 use std::ops::ControlFlow;
+use std::path::Path;
 use std::time::Instant;
 
 use moo::Nsga2;
 
-use crate::config::Experiment;
+use crate::config::{Experiment, Vocabulary};
 use crate::error::Error;
 use crate::objectives::{Objective, objective_vector};
 use crate::seeds::{EXPLORE, derive_seed};
 use analysis::GenerationStats;
-use evaluate::{Evaluator, TrialResult};
+use evaluate::{Backend, Evaluator, Prepared, TrialResult};
 use store::{Candidate, Checkpoint, FrontRequest, GenerationRecord, Store, StoreError};
 
 pub use store::ContextTotals;
@@ -87,9 +88,27 @@ pub enum ExploreEnd {
     Stopped,
 }
 
+/// The exploration of the config at `config` into the store at `store`:
+/// the experiment and its trials (MuJoCo's robot, or the config's external
+/// backend, logging beside the store), checked; nothing is written yet.
+/// Run it with [`evaluate::Runner::run`], then [`open_store`] and [`run`].
+pub fn job(config: &Path, store: &Path) -> Result<Prepared<Experiment>, Error> {
+    let experiment = crate::config::load(config, &Vocabulary::builtin())?;
+    let backend = Backend::new(experiment.setup(), config, store);
+    let contexts = experiment.contexts.points.clone();
+    let workers = experiment.workers;
+    let what = config.display().to_string();
+    Ok(Prepared { input: experiment, backend, contexts, what, workers })
+}
+
+/// Opens (or resumes) the store of `experiment` at `path`.
+pub fn open_store(path: &Path, experiment: &Experiment) -> Result<Store, Error> {
+    Ok(Store::open_exploration(path, &experiment.description())?)
+}
+
 /// Explores every context of `experiment`, resuming from the store's
 /// checkpoints.
-pub fn explore(
+pub fn run(
     experiment: &Experiment,
     store: &mut Store,
     evaluator: &dyn Evaluator,

@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use evaluate::external::ExternalBackend;
-use evaluate::{RobotChoice, TrialSetup};
+use evaluate::{Backend, RobotChoice, TrialSetup};
 use serde::Deserialize;
 use sim::TrialSettings;
 use store::Store;
@@ -87,4 +87,22 @@ pub fn stored_setup(store: &Store, vocabulary: &Vocabulary) -> Result<TrialSetup
         CanonicalRobot::File { file, joint_map } => RobotChoice::File { robot: file, joint_map },
     };
     Ok(TrialSetup { robot, controller, trial: canonical.trial, seed: canonical.seed })
+}
+
+/// The trials the store's exploration ran, for a later command writing to
+/// the store (a MuJoCo controller must be a built-in one).
+pub fn stored_backend(store: &Store) -> Result<Backend, Error> {
+    let setup = stored_setup(store, &Vocabulary::builtin())?;
+    Ok(Backend::new(setup, store.path(), store.path()))
+}
+
+/// The tuned parameters of a full vector, `id = value`, in genome order.
+pub fn tuned_params(store: &Store, params: &[f64]) -> Result<Vec<(String, f64)>, Error> {
+    let mut tuned: Vec<(i64, i64, String)> = store
+        .parameters()?
+        .into_iter()
+        .filter_map(|p| p.genome_index.map(|g| (g, p.param_index, p.id)))
+        .collect();
+    tuned.sort();
+    Ok(tuned.into_iter().map(|(_, index, id)| (id, params[index as usize])).collect())
 }

@@ -7,13 +7,15 @@ mod common;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
-use analysis::{IdentificationOptions, Requirements, select_at_context, wilcoxon};
+use analysis::{
+    DatasetResults, Identification, IdentificationOptions, Requirements, Run, select_at_context,
+    wilcoxon,
+};
 use common::*;
 use features::Context;
 use pipeline::Experiment;
-use pipeline::adaptation::evaluation::{
-    self, DatasetResults, EvalEnd, EvalPlan, Evaluation, Identification, Run,
-};
+use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan, Evaluation};
+use pipeline::adaptation::online::AdaptPlan;
 use pipeline::adaptation::{NamedRequirements, online, requirements};
 use pipeline::sensitivity::{self, Plan, dataset};
 use pipeline::solution_trials::{Quiet, TrialsObserver};
@@ -29,8 +31,8 @@ fn with_sensitivity(name: &str) -> (PathBuf, Experiment, PathBuf) {
     let contexts = (0..=8).map(|s| Context::from([("slope".to_owned(), s as f64)])).collect();
     let mut opened = Store::open_existing(&store).unwrap();
     sensitivity::run(
-        &mut opened,
         &Plan { min_speed: None, contexts },
+        &mut opened,
         &evaluator(2, &experiment, toy_trial),
         &mut Quiet,
     )
@@ -54,9 +56,19 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     assert_eq!((data.variable.as_str(), data.data.contexts().len()), ("slope", 9));
     let speed = named("speed", &data.data);
     let evaluator = evaluator(2, &experiment, toy_trial);
-    let result =
-        online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet)
-            .unwrap();
+    let result = online::run(
+        &AdaptPlan {
+            dataset: data.clone(),
+            unknown: 5.0,
+            options: options(),
+            requirements: speed.clone(),
+            naive: true,
+        },
+        &mut store,
+        &evaluator,
+        &mut Quiet,
+    )
+    .unwrap();
 
     // b_new is x_id's toy trial at slope 5; x* is Alg. 8 at θ_id; b* its toy trial.
     let slope5 = Context::from([("slope".to_owned(), 5.0)]);
@@ -84,9 +96,19 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     assert!((2..=3).contains(&trials), "{trials}");
 
     // Again: the stored trials are reused, the decisions are the same.
-    let again =
-        online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet)
-            .unwrap();
+    let again = online::run(
+        &AdaptPlan {
+            dataset: data.clone(),
+            unknown: 5.0,
+            options: options(),
+            requirements: speed.clone(),
+            naive: true,
+        },
+        &mut store,
+        &evaluator,
+        &mut Quiet,
+    )
+    .unwrap();
     assert_eq!(
         (again.selection.solution, again.final_trial.clone()),
         (result.selection.solution, result.final_trial)
@@ -100,6 +122,7 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
 
 fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
     EvalPlan {
+        dataset: data.clone(),
         unknown: (0..8).map(|i| 0.5 + i as f64).chain([3.0]).collect(),
         requirements: vec![named("speed", &data.data), named("balanced-slope", &data.data)],
         reduced: Some(vec![0.0, 4.0, 8.0]),
@@ -119,10 +142,9 @@ fn evaluate(
 ) -> EvalEnd {
     let mut store = Store::open_existing(path).unwrap();
     let data = dataset::load(&store).unwrap();
-    evaluation::evaluate(
-        &mut store,
-        &data,
+    evaluation::run(
         &plan(&data, oracle),
+        &mut store,
         &evaluator(workers, experiment, toy_trial),
         observer,
     )
@@ -311,13 +333,33 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     let data = dataset::load(&store).unwrap();
     let speed = named("speed", &data.data);
     let evaluator = evaluator(2, &experiment, toy_trial);
-    let adapted =
-        online::adapt(&mut store, &data, 5.0, &options(), &speed, true, &evaluator, &mut Quiet)
-            .unwrap();
+    let adapted = online::run(
+        &AdaptPlan {
+            dataset: data.clone(),
+            unknown: 5.0,
+            options: options(),
+            requirements: speed.clone(),
+            naive: true,
+        },
+        &mut store,
+        &evaluator,
+        &mut Quiet,
+    )
+    .unwrap();
     // At an unknown value adapt-eval evaluated too: the same decision, now also an online one.
-    let at3 =
-        online::adapt(&mut store, &data, 3.0, &options(), &speed, false, &evaluator, &mut Quiet)
-            .unwrap();
+    let at3 = online::run(
+        &AdaptPlan {
+            dataset: data.clone(),
+            unknown: 3.0,
+            options: options(),
+            requirements: speed.clone(),
+            naive: false,
+        },
+        &mut store,
+        &evaluator,
+        &mut Quiet,
+    )
+    .unwrap();
 
     let stored = pipeline::adaptation::stored::read(&store).unwrap().expect("adaptation results");
     assert_eq!(stored.variable, "slope");

@@ -3,9 +3,8 @@
 
 mod common;
 
+use analysis::correlation::{Dataset, Rule, Trial, Weights};
 use common::*;
-use pipeline::correlation::choice::{Rule, Weights};
-use pipeline::correlation::matrix::{Dataset, Trial};
 use pipeline::correlation::{self, ChoiceSettings, Explored};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -9,7 +9,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use common::*;
 use evaluate::{Evaluator, Stopped, TrialResult};
 use features::{Context, TrialOutcome};
-use pipeline::explore::{ExploreEnd, GenerationReport, Observer, Silent, explore};
+use pipeline::explore::{ExploreEnd, GenerationReport, Observer, Silent, run as explore};
 use pipeline::progress::Progress;
 use store::inspect::Connection;
 use store::{Store, StoreError};

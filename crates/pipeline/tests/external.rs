@@ -107,11 +107,11 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
     let setup = pipeline::setup::stored_setup(&store, &pipeline::Vocabulary::builtin()).unwrap();
     assert!(matches!(setup.robot, evaluate::RobotChoice::External(_)));
     let evaluator = setup.evaluator(&plan.contexts, 2, &dir.join("logs")).unwrap();
-    let summary = sensitivity::run(&mut store, &plan, evaluator.as_ref(), &mut Quiet).unwrap();
+    let summary = sensitivity::run(&plan, &mut store, evaluator.as_ref(), &mut Quiet).unwrap();
     assert!(summary.complete && summary.solutions > 0);
 
     let mut store = Store::open_existing(&local).unwrap();
-    sensitivity::run(&mut store, &plan, &common::evaluator(2, &toy, toy_trial), &mut Quiet)
+    sensitivity::run(&plan, &mut store, &common::evaluator(2, &toy, toy_trial), &mut Quiet)
         .unwrap();
     assert_eq!(results(&external), results(&local));
 
@@ -135,6 +135,7 @@ mod later_phases {
     use evaluate::external::ManualTrial;
     use features::{Context, TrialOutcome};
     use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan};
+    use pipeline::adaptation::online::AdaptPlan;
     use pipeline::adaptation::{online, requirements};
     use pipeline::explore::Silent;
     use pipeline::sensitivity::{self, Plan, dataset};
@@ -169,9 +170,9 @@ mod later_phases {
         let plan = Plan { min_speed: None, contexts: slopes((0..=8).map(f64::from)) };
         let mut store = Store::open_existing(&external).unwrap();
         let evaluator = stored_evaluator(&store, &plan.contexts, &dir);
-        sensitivity::run(&mut store, &plan, evaluator.as_ref(), &mut Quiet).unwrap();
+        sensitivity::run(&plan, &mut store, evaluator.as_ref(), &mut Quiet).unwrap();
         let mut store = Store::open_existing(&local).unwrap();
-        sensitivity::run(&mut store, &plan, &common::evaluator(2, &toy, toy_trial), &mut Quiet)
+        sensitivity::run(&plan, &mut store, &common::evaluator(2, &toy, toy_trial), &mut Quiet)
             .unwrap();
         (dir, external, local)
     }
@@ -184,6 +185,7 @@ mod later_phases {
             let mut store = Store::open_existing(path).unwrap();
             let data = dataset::load(&store).unwrap();
             let plan = EvalPlan {
+                dataset: data.clone(),
                 unknown: vec![0.5, 3.0, 6.5],
                 requirements: vec![requirements::parse("speed", &data.data).unwrap()],
                 reduced: Some(vec![0.0, 4.0, 8.0]),
@@ -193,7 +195,7 @@ mod later_phases {
                 seed: 7,
             };
             let EvalEnd::Complete(result) =
-                evaluation::evaluate(&mut store, &data, &plan, evaluator, &mut Quiet).unwrap()
+                evaluation::run(&plan, &mut store, evaluator, &mut Quiet).unwrap()
             else {
                 panic!("stopped")
             };
@@ -239,13 +241,15 @@ mod later_phases {
         let data = dataset::load(&store).unwrap();
         let speed = requirements::parse("speed", &data.data).unwrap();
         let evaluator = stored_evaluator(&store, &slope5, &dir);
-        let automatic = online::adapt(
+        let automatic = online::run(
+            &AdaptPlan {
+                dataset: data.clone(),
+                unknown: 5.0,
+                options: options(),
+                requirements: speed.clone(),
+                naive: false,
+            },
             &mut store,
-            &data,
-            5.0,
-            &options(),
-            &speed,
-            false,
             evaluator.as_ref(),
             &mut Quiet,
         )
@@ -265,11 +269,22 @@ mod later_phases {
         );
         let input = format!("{}\n{}\n", id.display(), last.display());
         let mut store = Store::open_existing(&manual_store).unwrap();
-        let setup = pipeline::setup::stored_setup(&store, &pipeline::Vocabulary::builtin()).unwrap();
+        let setup =
+            pipeline::setup::stored_setup(&store, &pipeline::Vocabulary::builtin()).unwrap();
         let operator = ManualTrial::for_setup(&setup, input.as_bytes(), Vec::new());
-        let manual =
-            online::adapt(&mut store, &data, 5.0, &options(), &speed, false, &operator, &mut Quiet)
-                .unwrap();
+        let manual = online::run(
+            &AdaptPlan {
+                dataset: data.clone(),
+                unknown: 5.0,
+                options: options(),
+                requirements: speed.clone(),
+                naive: false,
+            },
+            &mut store,
+            &operator,
+            &mut Quiet,
+        )
+        .unwrap();
         assert_eq!(
             (manual.identified.clone(), manual.selection.clone()),
             (automatic.identified.clone(), automatic.selection.clone())

@@ -34,8 +34,8 @@ fn an_external_config_is_resolved_against_its_declarations() {
     let dir = scratch("external-config-valid");
     // The built-in vocabulary knows neither the toy controller nor its features' owner.
     let path = write_config(&dir, &config("analytic.py"));
-    let experiment =
-        pipeline::config::load(&path, &pipeline::Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let experiment = pipeline::config::load(&path, &pipeline::Vocabulary::builtin())
+        .unwrap_or_else(|e| panic!("{e}"));
     let RobotChoice::External(backend) = &experiment.robot else { panic!("not external") };
     assert_eq!((backend.robot.as_str(), backend.controller.as_str()), ("analytic", "toy"));
     assert_eq!(backend.command, ["python3", "analytic.py"]);
@@ -162,7 +162,9 @@ fn the_mujoco_backend_takes_no_external_fields_and_needs_a_robot() {
     let config = common::CONFIG.replace("robot = \"toybot\"\n", "")
         + "[backend]\nkind = \"mujoco\"\ncommand = [\"python3\"]\nretries = 1\n";
     let path = write_config(&dir, &config);
-    let Err(error) = pipeline::config::load(&path, &common::vocabulary()) else { panic!("accepted") };
+    let Err(error) = pipeline::config::load(&path, &common::vocabulary()) else {
+        panic!("accepted")
+    };
     let problems: Vec<String> =
         error.problems.iter().map(|p| format!("{}: {}", p.field, p.message)).collect();
     has(

@@ -23,8 +23,8 @@ fn the_mujoco_worker_runs_darwin_trials_that_depend_on_the_request_only() {
         return;
     }
     let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/external/mujoco.toml");
-    let experiment =
-        pipeline::config::load(&config, &pipeline::Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let experiment = pipeline::config::load(&config, &pipeline::Vocabulary::builtin())
+        .unwrap_or_else(|e| panic!("{e}"));
     let logs = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("external-mujoco-{}", std::process::id()));
     let evaluator = experiment.setup().evaluator(&[], 2, &logs).unwrap_or_else(|e| panic!("{e}"));

@@ -26,7 +26,8 @@ fn a_sigkilled_exploration_resumes_to_the_uninterrupted_store() {
     if let Some(dir) = std::env::var_os(CHILD) {
         // Child mode: explore until killed.
         let dir = Path::new(&dir);
-        let experiment = pipeline::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
+        let experiment =
+            pipeline::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
         run(&experiment, &dir.join("killed.sqlite"), 2, slow_trial, &mut Silent);
         return;
     }

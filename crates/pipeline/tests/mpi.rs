@@ -21,7 +21,7 @@ use evaluate::mpi::Mpi;
 use evaluate::{ErrorShape, Evaluator};
 use features::{Context, TrialOutcome};
 use pipeline::Experiment;
-use pipeline::explore::{ExploreEnd, GenerationReport, Observer, Silent, explore};
+use pipeline::explore::{ExploreEnd, GenerationReport, Observer, Silent, run as explore};
 use pipeline::sensitivity::{self, Plan};
 use pipeline::solution_trials::Quiet;
 use store::Store;
@@ -62,7 +62,8 @@ fn finished(output: &Output) -> String {
 fn rank_main(dir: &Path, root: impl FnOnce(&Experiment, &dyn Evaluator)) {
     let mpi = Mpi::init().unwrap();
     mpi.abort_on_panic(|| {
-        let experiment = pipeline::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
+        let experiment =
+            pipeline::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
         if mpi.is_root() {
             root(&experiment, &mpi.evaluator().unwrap());
         } else {
@@ -228,7 +229,7 @@ fn mpi_sensitivity_stores_what_a_local_run_stores() {
         return rank_main(&dir, |_, evaluator| {
             let mut store = Store::open_existing(&dir.join("mpi.sqlite")).unwrap();
             assert!(
-                sensitivity::run(&mut store, &sensitivity_plan(), evaluator, &mut Quiet)
+                sensitivity::run(&sensitivity_plan(), &mut store, evaluator, &mut Quiet)
                     .unwrap()
                     .complete
             );
@@ -243,7 +244,7 @@ fn mpi_sensitivity_stores_what_a_local_run_stores() {
     std::fs::copy(&explored, &mpi).unwrap();
     let mut store = Store::open_existing(&local).unwrap();
     let pool = evaluator(2, &experiment, uneven_trial);
-    let summary = sensitivity::run(&mut store, &sensitivity_plan(), &pool, &mut Quiet).unwrap();
+    let summary = sensitivity::run(&sensitivity_plan(), &mut store, &pool, &mut Quiet).unwrap();
     assert!(summary.trials > 0);
     let output = mpi_job(&dir, TEST).output().unwrap();
     assert!(output.status.success(), "{}", finished(&output));

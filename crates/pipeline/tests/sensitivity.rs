@@ -11,9 +11,9 @@ use std::time::{Duration, Instant};
 
 use common::*;
 use features::{Context, TrialOutcome};
+use pipeline::Experiment;
 use pipeline::sensitivity::{self, Plan, Summary};
 use pipeline::solution_trials::{Quiet, TrialsObserver};
-use pipeline::Experiment;
 use store::Store;
 use store::inspect::Connection;
 
@@ -44,7 +44,7 @@ where
     F: Fn(&[f64], &Context) -> TrialOutcome + Sync,
 {
     let mut store = Store::open_existing(store).unwrap();
-    sensitivity::run(&mut store, plan, &evaluator(workers, experiment, trial), observer)
+    sensitivity::run(plan, &mut store, &evaluator(workers, experiment, trial), observer)
 }
 
 fn copy(from: &Path, to: &Path) -> std::path::PathBuf {
@@ -185,7 +185,8 @@ fn a_sigkilled_sensitivity_run_resumes_to_the_uninterrupted_d_s() {
     let wide = plan(&[1.0, 2.0, 3.0, 5.0, 6.0, 7.0]);
     if let Some(dir) = std::env::var_os(CHILD) {
         let dir = Path::new(&dir);
-        let experiment = pipeline::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
+        let experiment =
+            pipeline::config::load(&dir.join("experiment.toml"), &vocabulary()).unwrap();
         sensitivity(&dir.join("killed.sqlite"), &experiment, &wide, 2, slow_trial, &mut Quiet)
             .unwrap();
         return;
@@ -295,7 +296,7 @@ fn the_report_covers_every_front_and_tested_context() {
     let store = Store::open_existing(&explored).unwrap();
     let input = sensitivity::report_input(&store).unwrap();
     assert_eq!(input.torque.as_deref(), Some("tau_mean"));
-    let tables = input.tables();
+    let tables = sensitivity::tables::tables(&input);
     assert_eq!(tables.len(), 4);
     let sizes = &tables[0];
     assert_eq!(sizes.header, ["front", "solutions", "slope=0", "slope=4", "slope=8", "average"]);

@@ -18,9 +18,10 @@
 use std::collections::HashMap;
 
 use analysis::{
-    Approach, ContextKey, DatasetVariant, IdSolution, IdentificationMode, IdentificationOptions,
-    IdentifiedContext, Normalization, Row, SensitivityData, WilcoxonError, identify_context,
-    random_context, select_at_context, select_id_solution, select_solution, summarize, wilcoxon,
+    Approach, ContextKey, DatasetResults, DatasetVariant, IdSolution, Identification,
+    IdentificationMode, IdentificationOptions, IdentifiedContext, Normalization, Row, Run,
+    SensitivityData, WilcoxonError, identify_context, random_context, select_at_context,
+    select_id_solution, select_solution, summarize, wilcoxon,
 };
 use store::{Decision, IdentificationRow, Store};
 
@@ -36,8 +37,10 @@ use evaluate::Evaluator;
 pub const RANDOM: &str = "adapt-eval.random";
 
 /// What to evaluate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct EvalPlan {
+    /// D_s, read from the store.
+    pub dataset: Dataset,
     /// θ_new values of D_s's context variable.
     pub unknown: Vec<f64>,
     pub requirements: Vec<NamedRequirements>,
@@ -49,79 +52,6 @@ pub struct EvalPlan {
     pub min_speed: f64,
     /// The experiment's seed (the random baseline's streams derive from it).
     pub seed: u64,
-}
-
-/// One approach's final trial at one unknown value.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Run {
-    pub unknown: f64,
-    /// Index in the plan's requirements.
-    pub requirements: usize,
-    pub approach: Approach,
-    /// The context the choice was made at (ID: θ_id; random: the draw).
-    pub theta: Option<f64>,
-    pub solution: usize,
-    /// No fall.
-    pub success: bool,
-    /// m/s, penalized.
-    pub v_mean: Option<f64>,
-    /// The torque objective, penalized.
-    pub torque: Option<f64>,
-}
-
-/// The identification of one unknown value.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Identification {
-    pub unknown: f64,
-    pub id_solution: usize,
-    pub id_walked: bool,
-    pub theta_id: f64,
-    pub distance: f64,
-    pub random_theta: f64,
-}
-
-/// The results over one dataset (D_s or the reduced one).
-#[derive(Debug, Clone, PartialEq)]
-pub struct DatasetResults {
-    pub dataset: DatasetVariant,
-    pub identifications: Vec<Identification>,
-    pub runs: Vec<Run>,
-}
-
-impl DatasetResults {
-    /// The final trials of `approach` under the requirements at index `requirements`.
-    pub fn runs_of(
-        &self,
-        requirements: usize,
-        approach: Approach,
-    ) -> impl Iterator<Item = &Run> + '_ {
-        self.runs
-            .iter()
-            .filter(move |run| run.requirements == requirements && run.approach == approach)
-    }
-
-    /// The Wilcoxon test's pairs of ID against `other`: per unknown value
-    /// where both are defined, `value` of ID's final trial and of `other`'s.
-    pub fn pairs(
-        &self,
-        requirements: usize,
-        other: Approach,
-        value: fn(&Run) -> Option<f64>,
-    ) -> (Vec<f64>, Vec<f64>) {
-        let pick = |unknown: f64, approach: Approach| {
-            self.runs.iter().find(|run| {
-                run.requirements == requirements
-                    && run.approach == approach
-                    && run.unknown == unknown
-            })
-        };
-        self.identifications
-            .iter()
-            .filter_map(|i| {
-                Some((value(pick(i.unknown, Approach::Id)?)?, value(pick(i.unknown, other)?)?))
-            })
-            .unzip()
-    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -161,13 +91,13 @@ struct Choice {
 }
 
 /// Runs the evaluation, resuming from the stored trials.
-pub fn evaluate(
-    store: &mut Store,
-    dataset: &Dataset,
+pub fn run(
     plan: &EvalPlan,
+    store: &mut Store,
     evaluator: &dyn Evaluator,
     observer: &mut dyn TrialsObserver,
 ) -> Result<EvalEnd, Error> {
+    let dataset = &plan.dataset;
     plan.options.validate().map_err(analysis_error)?;
     let mut variants: Vec<(DatasetVariant, SensitivityData)> =
         vec![(DatasetVariant::Full, dataset.data.clone())];

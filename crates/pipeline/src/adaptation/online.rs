@@ -38,24 +38,32 @@ pub struct Online {
     pub decision: Duration,
 }
 
-/// Adapts to `unknown` (a value of D_s's context variable).
-#[allow(clippy::too_many_arguments)]
-pub fn adapt(
+/// What to adapt to, and how.
+#[derive(Debug, Clone)]
+pub struct AdaptPlan {
+    /// D_s, read from the store.
+    pub dataset: Dataset,
+    /// θ_new: a value of D_s's context variable.
+    pub unknown: f64,
+    pub options: IdentificationOptions,
+    pub requirements: NamedRequirements,
+    /// Also walk the naive choice there, for comparison.
+    pub naive: bool,
+}
+
+/// Adapts to the plan's unknown context.
+pub fn run(
+    plan: &AdaptPlan,
     store: &mut Store,
-    dataset: &Dataset,
-    unknown: f64,
-    options: &IdentificationOptions,
-    requirements: &NamedRequirements,
-    naive: bool,
     evaluator: &dyn Evaluator,
     observer: &mut dyn TrialsObserver,
 ) -> Result<Online, Error> {
+    let AdaptPlan { ref dataset, unknown, ref options, ref requirements, naive } = *plan;
     options.validate().map_err(analysis_error)?;
     let data = &dataset.data;
     let mut cache = TrialCache::open(store, &dataset.variable, &[unknown], evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
-    let stopped =
-        || Error::Failed("the adaptation was stopped before its trials ran".to_owned());
+    let stopped = || Error::Failed("the adaptation was stopped before its trials ran".to_owned());
 
     let start = Instant::now();
     let norm = Normalization::of(data);

@@ -90,7 +90,8 @@ mod tests {
             "{unknown}"
         );
 
-        let dir = std::env::temp_dir().join(format!("pipeline-requirements-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("pipeline-requirements-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let write = |name: &str, text: &str| {
             let path = dir.join(name);

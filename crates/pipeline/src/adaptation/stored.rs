@@ -15,10 +15,10 @@ use features::Context;
 use store::{Decision, IdentificationRow, OnlineRow, Store, TrialSet};
 
 use super::TRIALS;
-use super::evaluation::{DatasetResults, Identification, Run};
 use crate::error::Error;
 use crate::sensitivity::torque_objective;
 use crate::solution_trials::StoredTrial;
+use analysis::{DatasetResults, Identification, Run};
 
 /// Everything adaptation stored.
 #[derive(Debug, Clone, PartialEq)]

@@ -3,27 +3,22 @@
 //! next experiment with only those, over pruned ranges (the thesis's stage
 //! 1 → stage 2 step).
 //!
-//! - [`stats`]: mean, σ, cv, Pearson's r;
-//! - [`matrix`]: Table 5.13 and its centred form;
-//! - [`choice`]: weighted scores, top K or threshold, no redundant twins;
-//! - [`prune`]: dropping always-failing outer bins of a range;
-//! - [`next_config`]: the new experiment config;
-//! - here: reading D_t from the store, the whole analysis, its tables.
+//! The statistics, the choice and the pruning are
+//! [`analysis::correlation`]'s; here:
+//!
+//! - reading D_t from the store, the whole analysis, its tables;
+//! - [`next_config`]: the new experiment config.
 
-pub mod choice;
-pub mod matrix;
 pub mod next_config;
-pub mod prune;
-pub mod stats;
 
+use analysis::correlation::{
+    self, Choice, Correlations, Dataset, Pruned, Rule, Trial, Weights, choose, correlate, prune,
+};
 use features::Context;
 use store::{CorrelationRow, Store, Trials};
 
 use crate::error::Error;
 use crate::table::{Table, Value, file_safe};
-use choice::{Choice, Rule, Weights, choose};
-use matrix::{Correlations, Dataset, Trial, correlate};
-use prune::{Pruned, prune};
 
 /// D_t of one context (or all), with what the analysis needs beside it.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +44,23 @@ impl Explored {
             String::new()
         }
     }
+}
+
+/// What to correlate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The explored context whose trials are analysed; None: every trial.
+    pub context: Option<Context>,
+    pub settings: ChoiceSettings,
+}
+
+/// The correlation analysis of the store's D_t, stored as Table 5.13 of
+/// its scope. It runs no trials.
+pub fn run(plan: &Plan, store: &mut Store) -> Result<(Explored, Analysis), Error> {
+    let explored = explored(store, plan.context.as_ref())?;
+    let analysis = analyse(&explored, &plan.settings);
+    analysis.save(store, &explored)?;
+    Ok((explored, analysis))
 }
 
 /// Reads D_t: every trial of the store, or of the context `context` sets.
@@ -103,7 +115,7 @@ pub fn explored(store: &Store, context: Option<&Context>) -> Result<Explored, Er
 pub struct ChoiceSettings {
     pub weights: Weights,
     pub rule: Rule,
-    /// See [`choice::REDUNDANCY`].
+    /// See [`correlation::REDUNDANCY`].
     pub redundancy: f64,
     /// Bins per range for pruning.
     pub bins: usize,
@@ -114,7 +126,7 @@ impl Default for ChoiceSettings {
         ChoiceSettings {
             weights: Weights::default(),
             rule: Rule::default(),
-            redundancy: choice::REDUNDANCY,
+            redundancy: correlation::REDUNDANCY,
             bins: 10,
         }
     }
@@ -210,5 +222,76 @@ impl Analysis {
             .collect();
         store.save_correlations(&explored.scope, &rows)?;
         Ok(())
+    }
+}
+
+/// Tables 5.13 and 5.14 of `correlations` for people (`scope` says which trials).
+pub fn tables(correlations: &Correlations, scope: &str, suffix: &str) -> [Table; 2] {
+    let c = correlations;
+    let make = |name: String, title: String, columns: Vec<(String, Vec<Option<f64>>)>| {
+        let mut header = vec!["parameter".to_owned()];
+        header.extend(columns.iter().map(|(c, _)| c.clone()));
+        let mut table = Table::new(name, title, header);
+        for (p, param) in c.params.iter().enumerate() {
+            let mut row = vec![Value::text(param.clone())];
+            row.extend(
+                columns
+                    .iter()
+                    .map(|(c, v)| Value::real(v[p], if c == "cv_percent" { 1 } else { 3 })),
+            );
+            table.rows.push(row);
+        }
+        table
+    };
+    let counts = format!("{} trials, {} successful", c.trials, c.successful);
+    [
+        make(
+            format!("correlation{suffix}"),
+            format!("Correlation of the tuned parameters over {scope} ({counts}); success over all trials, the rest over the successful ones"),
+            c.columns(),
+        ),
+        make(
+            format!("correlation-centered{suffix}"),
+            "Each cell minus its column's mean of absolute values (positive: stronger than the average parameter)".to_owned(),
+            c.centered(),
+        ),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tables_name_their_columns_and_scope() {
+        let trial = |success, a: f64, b: f64, v: f64| Trial {
+            success,
+            params: vec![a, b],
+            objectives: vec![Some(v)],
+        };
+        let data = Dataset {
+            params: vec!["a".into(), "b".into()],
+            objectives: vec!["v_mean".into()],
+            trials: vec![
+                trial(true, 1.0, 2.0, 0.1),
+                trial(true, 2.0, 1.0, 0.2),
+                trial(true, 3.0, 3.0, 0.3),
+                trial(false, 10.0, 0.0, -5.0),
+            ],
+        };
+        let c = correlate(&data);
+        let [table, centered] = tables(&c, "every trial", "");
+        assert_eq!(
+            table.header,
+            [
+                "parameter",
+                "cv_percent",
+                "mean_abs_r_params",
+                "r_v_mean",
+                "r_success",
+                "mean_abs_r_objectives"
+            ]
+        );
+        assert_eq!(centered.name, "correlation-centered");
     }
 }

@@ -124,10 +124,7 @@ pub fn write(
         .ok_or_else(|| Error::usage(format!("{} holds no experiment", store.path().display())))?
         .config_text;
     let mut config: toml::Table = toml::from_str(&config_text).map_err(|e| {
-        Error::Failed(format!(
-            "{}: the stored config does not parse: {e}",
-            store.path().display()
-        ))
+        Error::Failed(format!("{}: the stored config does not parse: {e}", store.path().display()))
     })?;
     match &setup.robot {
         RobotChoice::Builtin(name) => {
@@ -187,9 +184,8 @@ pub fn write(
         .map_err(|e| Error::Failed(format!("writing the new config: {e}")))?;
     let text = format!("{header}{body}");
 
-    let io = |path: &Path, e: std::io::Error| {
-        Error::Failed(format!("writing {}: {e}", path.display()))
-    };
+    let io =
+        |path: &Path, e: std::io::Error| Error::Failed(format!("writing {}: {e}", path.display()));
     write_atomic(&params_path, params_text.as_bytes()).map_err(|e| io(&params_path, e))?;
     if let Err(error) = crate::config::parse(out, text.clone(), vocabulary) {
         let _ = std::fs::remove_file(&params_path);

@@ -23,6 +23,7 @@ pub struct SolutionInfo {
     pub params: Vec<f64>,
 }
 
+#[derive(Debug, Clone)]
 pub struct Dataset {
     pub data: SensitivityData,
     /// The one context variable of Θ_s (e.g. `slope`).
@@ -32,6 +33,17 @@ pub struct Dataset {
 }
 
 impl Dataset {
+    /// A context variable given (by `flag`, as `given`) must be the one D_s varies.
+    pub fn check_variable(&self, name: &str, given: &str, flag: &str) -> Result<(), Error> {
+        if name != self.variable {
+            return Err(Error::usage(format!(
+                "{flag} {given}: the sensitivity dataset D_s varies `{}`; give {flag} {}=VALUE",
+                self.variable, self.variable
+            )));
+        }
+        Ok(())
+    }
+
     /// D_s restricted to the rows at `values` (the thesis's reduced
     /// dataset); each value must be a context of Θ_s.
     pub fn restricted(&self, values: &[f64]) -> Result<SensitivityData, Error> {

@@ -3,7 +3,8 @@
 //! dataset D_s that the adaptation phase selects from.
 //!
 //! - [`solutions`]: X_Pf_all from the fronts (minimum speed, no repeats);
-//! - [`report`]: the thesis's tables over D_s (a plain function);
+//! - [`tables`]: the thesis's tables over D_s (their statistics:
+//!   [`analysis::sensitivity`]);
 //! - [`dataset`]: D_s as `analysis::SensitivityData`, for adaptation.
 //!
 //! Θ_s is the store's Θ_t plus any contexts asked for; a later run may add
@@ -13,18 +14,19 @@
 //! number of workers or on interruptions.
 
 pub mod dataset;
-pub mod report;
 pub mod solutions;
+pub mod tables;
 
 use std::cmp::Ordering;
+use std::path::Path;
 
 use features::{Context, context_label};
 use store::{SensitivityStart, SolutionRow, Store, TrialSet};
 
 use crate::error::Error;
 use crate::solution_trials::{Pending, TrialsObserver, batch_size, run_pending};
-use evaluate::Evaluator;
-use report::{DsRow, Front, ReportInput, Tested};
+use analysis::sensitivity::{DsRow, Front, ReportInput, Tested};
+use evaluate::{Evaluator, Prepared};
 
 /// D_s: X_Pf_all × Θ_s.
 const TRIALS: TrialSet = TrialSet::Sensitivity;
@@ -64,10 +66,26 @@ pub fn context_order(a: &Context, b: &Context) -> Ordering {
         .unwrap_or(a.len().cmp(&b.len()))
 }
 
+/// The sensitivity analysis of the store at `path`: the store and the
+/// trials its exploration ran, for `plan`'s contexts (checked as given in
+/// `what`, e.g. `--contexts slope=0:12:1`). Run it with
+/// [`evaluate::Runner::run`], then [`run`].
+pub fn job(path: &Path, plan: Plan, what: String) -> Result<Prepared<(Store, Plan)>, Error> {
+    let store = Store::open_existing(path)?;
+    let backend = crate::setup::stored_backend(&store)?;
+    Ok(Prepared {
+        contexts: plan.contexts.clone(),
+        input: (store, plan),
+        backend,
+        what,
+        workers: None,
+    })
+}
+
 /// Tests X_Pf_all in every context of Θ_s, resuming what the store holds.
 pub fn run(
-    store: &mut Store,
     plan: &Plan,
+    store: &mut Store,
     evaluator: &dyn Evaluator,
     observer: &mut dyn TrialsObserver,
 ) -> Result<Summary, Error> {

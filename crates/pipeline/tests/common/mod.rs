@@ -11,7 +11,7 @@ use control::{Body, Controller, ControllerKind, ParamSpec, Role};
 use evaluate::{ErrorShape, ThreadPoolEvaluator};
 use features::{Context, Failure, FeatureValues, PenaltyMode, TrialOutcome};
 use pipeline::config::{ContextVariable, Experiment, Vocabulary};
-use pipeline::explore::{ExploreEnd, Observer, Silent, explore};
+use pipeline::explore::{ExploreEnd, Observer, Silent, run as explore};
 use store::Store;
 
 pub struct Toy;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use evaluate::Evaluator;
 use pipeline::Experiment;
-use pipeline::explore::{ExploreEnd, Observer, explore};
+use pipeline::explore::{ExploreEnd, Observer, run as explore};
 use store::Store;
 
 use crate::common;

@@ -1,14 +1,11 @@
-//! The statistics of the correlation analysis, over plain slices.
+//! The statistics of the correlation analysis, over plain slices (means: [`crate::mean`]).
 
-/// The arithmetic mean; `None` for no values.
-pub fn mean(values: &[f64]) -> Option<f64> {
-    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
-}
+use crate::mean;
 
 /// The population standard deviation σ (divided by n, as the thesis's
 /// σ of the explored values); `None` for no values.
 pub fn std_dev(values: &[f64]) -> Option<f64> {
-    let mu = mean(values)?;
+    let mu = mean(values.iter().copied())?;
     Some((values.iter().map(|v| (v - mu) * (v - mu)).sum::<f64>() / values.len() as f64).sqrt())
 }
 
@@ -26,7 +23,7 @@ pub fn cv(values: &[f64]) -> Option<f64> {
     }
     let (low, high) =
         values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
-    let mu = mean(values)?;
+    let mu = mean(values.iter().copied())?;
     if (low < 0.0 && high > 0.0) || mu == 0.0 {
         return None;
     }
@@ -40,7 +37,7 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Option<f64> {
     if x.len() < 2 {
         return None;
     }
-    let (mx, my) = (mean(x)?, mean(y)?);
+    let (mx, my) = (mean(x.iter().copied())?, mean(y.iter().copied())?);
     let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
     for (a, b) in x.iter().zip(y) {
         sxy += (a - mx) * (b - my);

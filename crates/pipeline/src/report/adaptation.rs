@@ -4,10 +4,10 @@
 //! speed; the Wilcoxon tests of ID against random and naive, as adapt-eval
 //! prints them.
 
-use pipeline::adaptation::evaluation::{DatasetResults, Run};
-use pipeline::adaptation::stored::{StoredAdaptation, StoredEvaluation};
-use pipeline::analysis::{Approach, DatasetVariant, summarize, wilcoxon};
+use analysis::{Approach, DatasetResults, DatasetVariant, Run, summarize, wilcoxon};
 use report::{Adaptation, EvaluationCell, IdentifiedVariable, WilcoxonTest};
+
+use crate::adaptation::stored::{StoredAdaptation, StoredEvaluation};
 
 pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> Option<Adaptation> {
     let evaluation = stored.evaluation.as_ref()?;

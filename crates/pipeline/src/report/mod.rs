@@ -1,30 +1,42 @@
-//! A run store → the report's plain data: the header, convergence, fronts,
-//! and the later phases' results where the store has them.
+//! A run store → the report's plain data (the `report` crate draws it): the
+//! header, convergence, fronts, the later phases' results where the store
+//! has them, and replays of chosen walks, re-simulated here (the report
+//! crate never runs trials).
+
+mod adaptation;
+mod replays;
 
 use std::collections::BTreeMap;
 
-use pipeline::Store;
-use pipeline::adaptation::stored::StoredAdaptation;
 use report::{
     ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity,
     Spread, Totals,
 };
-use store::{FrontValues, GenerationRow, GenerationStat};
+use store::{FrontValues, GenerationRow, GenerationStat, Store};
 
-use crate::CliError;
-use crate::common::pipeline_error;
-use crate::common::store_error;
+use crate::adaptation::stored::StoredAdaptation;
+use crate::error::Error;
 
-pub(crate) fn report(
-    store: &Store,
-    adaptation: Option<&StoredAdaptation>,
-) -> Result<Report, CliError> {
+/// Everything the report of `store` shows; with the walks replayed (they
+/// take a few seconds of simulation) when `replay`.
+pub fn gather(store: &Store, replay: bool) -> Result<Report, Error> {
+    let adaptation = crate::adaptation::stored::read(store)?;
+    let mut data = report(store, adaptation.as_ref())?;
+    if replay {
+        let (found, notes) = replays::replays(store, &data, adaptation.as_ref())?;
+        data.replays = found;
+        data.notes.extend(notes);
+    }
+    Ok(data)
+}
+
+fn report(store: &Store, adaptation: Option<&StoredAdaptation>) -> Result<Report, Error> {
     let objectives = objectives(store)?;
     let features: Vec<String> = objectives.iter().map(|o| o.feature.clone()).collect();
-    let contexts = store.contexts().map_err(store_error)?;
-    let generations = store.generation_rows().map_err(store_error)?;
-    let stats = store.generation_stats(&features).map_err(store_error)?;
-    let fronts = store.front_values(&features).map_err(store_error)?;
+    let contexts = store.contexts()?;
+    let generations = store.generation_rows()?;
+    let stats = store.generation_stats(&features)?;
+    let fronts = store.front_values(&features)?;
     let mut notes = Vec::new();
     let report = Report {
         run: run_info(store)?,
@@ -35,7 +47,7 @@ pub(crate) fn report(
         fronts: contexts.iter().map(|c| front(c.context_id, &c.label, &fronts)).collect(),
         sensitivity: sensitivity(store, &objectives)?,
         correlation: correlation(store, &generations, &mut notes),
-        adaptation: adaptation.and_then(|a| super::adaptation::adaptation(a, &mut notes)),
+        adaptation: adaptation.and_then(|a| adaptation::adaptation(a, &mut notes)),
         objectives,
         replays: Vec::new(),
         notes,
@@ -43,10 +55,9 @@ pub(crate) fn report(
     Ok(report)
 }
 
-fn objectives(store: &Store) -> Result<Vec<Objective>, CliError> {
+fn objectives(store: &Store) -> Result<Vec<Objective>, Error> {
     Ok(store
-        .objectives()
-        .map_err(store_error)?
+        .objectives()?
         .into_iter()
         .map(|row| Objective {
             unit: features::feature_info(&row.feature)
@@ -57,14 +68,14 @@ fn objectives(store: &Store) -> Result<Vec<Objective>, CliError> {
         .collect())
 }
 
-fn run_info(store: &Store) -> Result<RunInfo, CliError> {
-    let record = store.run_record().map_err(store_error)?.ok_or_else(|| {
-        crate::error::usage(format!(
+fn run_info(store: &Store) -> Result<RunInfo, Error> {
+    let record = store.run_record()?.ok_or_else(|| {
+        Error::usage(format!(
             "{} holds no experiment; run `gaitlab explore` first",
             store.path().display()
         ))
     })?;
-    let totals = store.run_totals().map_err(store_error)?;
+    let totals = store.run_totals()?;
     let experiment: serde_json::Value =
         serde_json::from_str(&record.experiment).unwrap_or_default();
     Ok(RunInfo {
@@ -147,11 +158,11 @@ fn front(context_id: i64, label: &str, fronts: &[FrontValues]) -> Front {
 }
 
 /// The sensitivity tables' cells as heat maps, when the store has D_s.
-fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensitivity>, CliError> {
-    if !store.has_sensitivity().map_err(store_error)? {
+fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensitivity>, Error> {
+    if !store.has_sensitivity()? {
         return Ok(None);
     }
-    let input = pipeline::sensitivity::report_input(store).map_err(pipeline_error)?;
+    let input = crate::sensitivity::report_input(store)?;
     let grid = input.grid();
     let find = |name: &str| objectives.iter().find(|o| o.feature == name).cloned();
     let speed = find("v_mean").unwrap_or(Objective {
@@ -164,7 +175,7 @@ fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensiti
         unit: String::new(),
         maximize: false,
     });
-    let matrix = |cell: &dyn Fn(&pipeline::sensitivity::report::CellStats) -> Option<f64>| {
+    let matrix = |cell: &dyn Fn(&analysis::sensitivity::CellStats) -> Option<f64>| {
         grid.iter().map(|(_, _, cells)| cells.iter().map(cell).collect()).collect()
     };
     Ok(Some(Sensitivity {
@@ -200,7 +211,7 @@ fn correlation(
     if generations.is_empty() {
         return None;
     }
-    let explored = match pipeline::correlation::explored(store, None) {
+    let explored = match crate::correlation::explored(store, None) {
         Ok(explored) => explored,
         Err(e) => {
             notes.push(format!("no correlation figure: {e}"));
@@ -208,7 +219,7 @@ fn correlation(
         }
     };
     let analysis =
-        pipeline::correlation::analyse(&explored, &pipeline::correlation::ChoiceSettings::default());
+        crate::correlation::analyse(&explored, &crate::correlation::ChoiceSettings::default());
     let c = &analysis.correlations;
     let kept: BTreeMap<usize, bool> =
         analysis.choices.iter().map(|choice| (choice.param, choice.kept)).collect();

@@ -8,7 +8,6 @@
 //! (what the walks that work look like: a fall's features are cut short).
 
 use super::stats::{cv, pearson, pearson_defined};
-use crate::table::{Table, Value};
 
 /// One trial of D_t.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,8 +49,7 @@ pub struct Correlations {
 }
 
 fn mean_abs(values: impl IntoIterator<Item = Option<f64>>) -> Option<f64> {
-    let defined: Vec<f64> = values.into_iter().flatten().map(f64::abs).collect();
-    super::stats::mean(&defined)
+    crate::mean(values.into_iter().flatten().map(f64::abs))
 }
 
 /// Table 5.13 of `data`.
@@ -126,38 +124,6 @@ impl Correlations {
     pub fn centered(&self) -> Vec<(String, Vec<Option<f64>>)> {
         self.columns().into_iter().map(|(name, values)| (name, center(&values))).collect()
     }
-
-    /// Tables 5.13 and 5.14 for people (`scope` says which trials).
-    pub fn tables(&self, scope: &str, suffix: &str) -> [Table; 2] {
-        let make = |name: String, title: String, columns: Vec<(String, Vec<Option<f64>>)>| {
-            let mut header = vec!["parameter".to_owned()];
-            header.extend(columns.iter().map(|(c, _)| c.clone()));
-            let mut table = Table::new(name, title, header);
-            for (p, param) in self.params.iter().enumerate() {
-                let mut row = vec![Value::text(param.clone())];
-                row.extend(
-                    columns
-                        .iter()
-                        .map(|(c, v)| Value::real(v[p], if c == "cv_percent" { 1 } else { 3 })),
-                );
-                table.rows.push(row);
-            }
-            table
-        };
-        let counts = format!("{} trials, {} successful", self.trials, self.successful);
-        [
-            make(
-                format!("correlation{suffix}"),
-                format!("Correlation of the tuned parameters over {scope} ({counts}); success over all trials, the rest over the successful ones"),
-                self.columns(),
-            ),
-            make(
-                format!("correlation-centered{suffix}"),
-                "Each cell minus its column's mean of absolute values (positive: stronger than the average parameter)".to_owned(),
-                self.centered(),
-            ),
-        ]
-    }
 }
 
 /// `values` minus the mean of their absolute values (undefined stay undefined).
@@ -199,18 +165,5 @@ mod tests {
         let expected = pearson(&[1.0, 2.0, 3.0, 10.0], &[1.0, 1.0, 1.0, 0.0]).unwrap();
         assert_eq!(c.stats[0].r_success, Some(expected));
         assert_eq!(center(&[Some(1.0), Some(-3.0), None]), [Some(-1.0), Some(-5.0), None]);
-        let [table, centered] = c.tables("every trial", "");
-        assert_eq!(
-            table.header,
-            [
-                "parameter",
-                "cv_percent",
-                "mean_abs_r_params",
-                "r_v_mean",
-                "r_success",
-                "mean_abs_r_objectives"
-            ]
-        );
-        assert_eq!(centered.name, "correlation-centered");
     }
 }

@@ -6,15 +6,14 @@
 
 use std::collections::HashMap;
 
+use analysis::Approach;
 use features::{Context, TrialOutcome};
-use pipeline::Store;
-use pipeline::adaptation::stored::{Choice, StoredAdaptation};
-use pipeline::analysis::Approach;
 use report::{Replay, ReplayGeom, Report, Shape};
 use sim::{ReplayRecording, ReplayShape};
+use store::Store;
 
-use crate::CliError;
-use crate::common::store_error;
+use crate::adaptation::stored::{Choice, StoredAdaptation};
+use crate::error::Error;
 
 /// 30 frames per second is smooth enough for a walk; the recorder takes
 /// the first control instant after each frame time.
@@ -43,7 +42,7 @@ pub(crate) fn replays(
     store: &Store,
     data: &Report,
     adaptation: Option<&StoredAdaptation>,
-) -> Result<(Vec<Replay>, Vec<String>), CliError> {
+) -> Result<(Vec<Replay>, Vec<String>), Error> {
     let mut notes = Vec::new();
     let mut walks = fronts_best(store, data, &mut notes)?;
     if let Some(adaptation) = adaptation {
@@ -52,7 +51,7 @@ pub(crate) fn replays(
     if walks.is_empty() {
         return Ok((Vec::new(), notes));
     }
-    let loaded = pipeline::setup::stored_setup(store, &pipeline::Vocabulary::builtin())
+    let loaded = crate::setup::stored_setup(store, &crate::Vocabulary::builtin())
         .map_err(|e| e.to_string())
         .and_then(|setup| {
             setup.load_robot().map(|robot| (setup, robot)).map_err(|e| e.to_string())
@@ -119,18 +118,14 @@ pub(crate) fn replays(
 }
 
 /// The fastest member of each non-empty front, as the optimizer saw it.
-fn fronts_best(
-    store: &Store,
-    data: &Report,
-    notes: &mut Vec<String>,
-) -> Result<Vec<Walk>, CliError> {
+fn fronts_best(store: &Store, data: &Report, notes: &mut Vec<String>) -> Result<Vec<Walk>, Error> {
     if !data.objectives.iter().any(|o| o.feature == "v_mean") {
         notes.push("no replay of the fronts: the exploration has no v_mean objective to pick the fastest walk".into());
         return Ok(Vec::new());
     }
-    let members = store.front_values(&["v_mean".to_string()]).map_err(store_error)?;
+    let members = store.front_values(&["v_mean".to_string()])?;
     let mut walks = Vec::new();
-    for context in store.contexts().map_err(store_error)? {
+    for context in store.contexts()? {
         let fastest = members
             .iter()
             .filter(|m| m.context_id == context.context_id)
@@ -139,7 +134,7 @@ fn fronts_best(
         let Some((trial, speed)) = fastest else { continue };
         walks.push(Walk {
             title: format!("{}: fastest solution of the front (trial {trial})", context.label),
-            trial_params: store.trial_params(trial).map_err(store_error)?,
+            trial_params: store.trial_params(trial)?,
             context: context.values,
             stored: Stored::Speed(Some(speed)),
         });
@@ -150,7 +145,7 @@ fn fronts_best(
 /// Each `gaitlab adapt`'s x* (and naive choice); without one, adapt-eval's
 /// ID and naive choices at its middle unknown value under its first
 /// requirements, as an example of what the evaluation compared.
-fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Vec<Walk>, CliError> {
+fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Vec<Walk>, Error> {
     let label = |value: f64| format!("{}={value}", adaptation.variable);
     // (title, unknown value, solution, what was stored)
     let mut chosen: Vec<(String, f64, i64, Stored)> = Vec::new();
@@ -205,12 +200,8 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
             }
         }
     }
-    let front_trials: HashMap<i64, i64> = store
-        .sensitivity_solutions()
-        .map_err(store_error)?
-        .into_iter()
-        .map(|s| (s.solution_id, s.trial_id))
-        .collect();
+    let front_trials: HashMap<i64, i64> =
+        store.sensitivity_solutions()?.into_iter().map(|s| (s.solution_id, s.trial_id)).collect();
     let mut walks: Vec<(i64, Walk)> = Vec::new();
     for (title, unknown, solution, stored) in chosen {
         let context = Context::from([(adaptation.variable.clone(), unknown)]);
@@ -222,12 +213,9 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
             continue;
         }
         let trial = front_trials.get(&solution).ok_or_else(|| {
-            CliError::Failed(anyhow::anyhow!(
-                "{}: solution {solution} is not in D_s",
-                store.path().display()
-            ))
+            Error::Failed(format!("{}: solution {solution} is not in D_s", store.path().display()))
         })?;
-        let trial_params = store.trial_params(*trial).map_err(store_error)?;
+        let trial_params = store.trial_params(*trial)?;
         walks.push((solution, Walk { title, trial_params, context, stored }));
     }
     Ok(walks.into_iter().map(|(_, walk)| walk).collect())
