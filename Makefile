@@ -11,10 +11,13 @@ demo: setup
 	$(CARGO) build --release -p gaitlab
 	bash scripts/demo.sh
 
-# Every test of the workspace (the report's browser tests need Chromium:
-# installed here when apt-get can, else they skip with a message).
+# Every test of the workspace. The report's browser tests need Chromium and
+# the MuJoCo-Python worker's test its Python bindings: installed here when
+# apt-get and pip can, else those tests skip with a message (under CI=true
+# they fail instead).
 test: setup
 	@bash scripts/setup-browser.sh
+	@bash scripts/setup-python-mujoco.sh
 	$(CARGO) test --workspace
 
 # Benchmarks that print their figures (quoted in the README).

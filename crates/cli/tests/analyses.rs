@@ -7,17 +7,14 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use common::{gaitlab, small_quick, text, usage_error};
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("analyses", name)
-}
+use common::{gaitlab, text, usage_error};
+use testkit::{scratch, small_quick};
 
 /// The tiny exploration, made once per test binary; each test copies it.
 fn explored() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
-        let dir = scratch("explored");
+        let dir = scratch!("explored");
         std::fs::rename(small_quick(&dir), dir.join("tiny.toml")).unwrap();
         common::ok(&gaitlab(
             &dir,
@@ -29,7 +26,7 @@ fn explored() -> &'static Path {
 
 /// A fresh copy of the tiny store in its own folder.
 fn copy_store(name: &str) -> (PathBuf, PathBuf) {
-    let dir = scratch(name);
+    let dir = scratch!(name);
     let store = dir.join("tiny.sqlite");
     std::fs::copy(explored(), &store).unwrap();
     (dir, store)
@@ -329,7 +326,7 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
 
 #[test]
 fn demo_runs_the_pipeline_and_reuses_its_store() {
-    let dir = scratch("demo");
+    let dir = scratch!("demo");
     std::fs::copy(explored().with_file_name("tiny.toml"), dir.join("tiny.toml")).unwrap();
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     std::fs::copy(explored(), dir.join("runs/tiny.sqlite")).unwrap();

@@ -4,19 +4,15 @@
 
 mod common;
 
-use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{committed_generations, dump, gaitlab, small_quick, text};
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("explore", name)
-}
+use common::{committed_generations, gaitlab, text};
+use testkit::{dump, scratch, small_quick};
 
 #[test]
 fn bad_configs_exit_2_with_every_error_and_create_nothing() {
-    let dir = scratch("bad");
+    let dir = scratch!("bad");
     let config = std::fs::read_to_string(small_quick(&dir))
         .unwrap()
         .replace("robot = \"darwin\"", "robot = \"asimo\"")
@@ -41,7 +37,7 @@ fn bad_configs_exit_2_with_every_error_and_create_nothing() {
 
 #[test]
 fn a_sigkilled_explore_resumes_to_the_uninterrupted_store_and_exports_csv() {
-    let dir = scratch("kill");
+    let dir = scratch!("kill");
     small_quick(&dir);
     let killed = dir.join("runs/small.sqlite");
     let mut child = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
@@ -111,7 +107,7 @@ fn a_sigkilled_explore_resumes_to_the_uninterrupted_store_and_exports_csv() {
 
 #[test]
 fn export_of_a_missing_store_exits_2() {
-    let dir = scratch("missing");
+    let dir = scratch!("missing");
     let output = gaitlab(&dir, &["export", "nowhere.sqlite", "--table", "trials"]);
     assert_eq!(output.status.code(), Some(2));
     assert!(

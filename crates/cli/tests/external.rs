@@ -11,14 +11,11 @@ use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-use common::{committed_generations, count, dump, gaitlab, ok, root, text};
+use common::{committed_generations, gaitlab, ok, text};
+use testkit::{count, dump, root, scratch};
 
 fn fixtures() -> PathBuf {
     root().join("crates/pipeline/tests/fixtures/external")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("external", name)
 }
 
 /// The first fenced block of `language` after `marker` in the doc.
@@ -31,7 +28,7 @@ fn doc_block(doc: &str, marker: &str, language: &str) -> String {
 
 #[test]
 fn the_documented_worker_runs_the_documented_config_with_1_and_2_workers() {
-    let dir = scratch("doc");
+    let dir = scratch!("doc");
     let doc = std::fs::read_to_string(root().join("docs/external-trials.md")).unwrap();
     std::fs::write(dir.join("worker.py"), doc_block(&doc, "## A complete worker", "python"))
         .unwrap();
@@ -65,7 +62,7 @@ fn example() -> PathBuf {
 fn explored_example() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
-        let dir = scratch("example");
+        let dir = scratch!("example");
         ok(&gaitlab(
             &dir,
             &[
@@ -84,7 +81,7 @@ fn explored_example() -> &'static Path {
 #[test]
 fn the_example_explores_and_a_bad_backend_exits_2_creating_nothing() {
     assert!(count(explored_example(), "SELECT count(*) FROM fronts") > 0);
-    let dir = scratch("bad");
+    let dir = scratch!("bad");
     let example = example();
     let text = std::fs::read_to_string(&example)
         .unwrap()
@@ -123,7 +120,7 @@ fn processes_with(marker: &str) -> Vec<String> {
 
 #[test]
 fn a_killed_external_run_leaves_no_workers_and_resumes_to_the_uninterrupted_store() {
-    let dir = scratch("kill");
+    let dir = scratch!("kill");
     let marker = format!("gaitlab-kill-test-{}", std::process::id());
     let fixtures = fixtures();
     let config = std::fs::read_to_string(fixtures.join("analytic.toml"))
@@ -178,7 +175,7 @@ fn a_killed_external_run_leaves_no_workers_and_resumes_to_the_uninterrupted_stor
 /// adaptation's trials by hand.
 #[test]
 fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store() {
-    let dir = scratch("later");
+    let dir = scratch!("later");
     std::fs::copy(explored_example(), dir.join("example.sqlite")).unwrap();
     let stdout = ok(&gaitlab(
         &dir,

@@ -7,7 +7,8 @@
 
 mod common;
 
-use common::{count, dump, gaitlab, ok, root, scratch};
+use common::{gaitlab, ok};
+use testkit::{count, dump, root, scratch};
 
 /// `friction=0.25: 3 generations, 36 trials, 0 failed, front of 12, …` → (label, front size).
 fn fronts(explore_stdout: &str) -> Vec<(String, usize)> {
@@ -23,7 +24,7 @@ fn fronts(explore_stdout: &str) -> Vec<(String, usize)> {
 
 #[test]
 fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
-    let dir = scratch("icub", "pipeline");
+    let dir = scratch!("icub", "pipeline");
     let config = root().join("configs/icub-quick.toml");
     let config = config.to_str().unwrap();
 

@@ -13,6 +13,7 @@ use std::path::Path;
 use std::process::Output;
 
 use common::*;
+use testkit::{dump, root, scratch, small_quick};
 
 /// `mpirun -n RANKS gaitlab ARGS` in `dir`.
 fn mpi_gaitlab(ranks: usize, dir: &Path, args: &[&str]) -> Output {
@@ -26,7 +27,7 @@ fn mpi_gaitlab(ranks: usize, dir: &Path, args: &[&str]) -> Output {
 
 #[test]
 fn an_mpi_exploration_stores_what_a_local_exploration_stores() {
-    let dir = scratch("mpi", "same");
+    let dir = scratch!("mpi", "same");
     small_quick(&dir);
     let local =
         gaitlab(&dir, &["explore", "small.toml", "--store", "local.sqlite", "--workers", "2"]);
@@ -45,7 +46,7 @@ fn an_mpi_exploration_stores_what_a_local_exploration_stores() {
 
 #[test]
 fn bad_input_under_mpi_is_reported_once_and_exits_2() {
-    let dir = scratch("mpi", "bad");
+    let dir = scratch!("mpi", "bad");
     let config = std::fs::read_to_string(small_quick(&dir))
         .unwrap()
         .replace("population = 8", "population = 2");
@@ -66,7 +67,7 @@ fn bad_input_under_mpi_is_reported_once_and_exits_2() {
 
 #[test]
 fn sensitivity_and_adapt_eval_over_mpi_store_what_local_runs_store() {
-    let dir = scratch("mpi", "later");
+    let dir = scratch!("mpi", "later");
     small_quick(&dir);
     ok(&gaitlab(&dir, &["explore", "small.toml", "--store", "local.sqlite", "--workers", "2"]));
     std::fs::copy(dir.join("local.sqlite"), dir.join("mpi.sqlite")).unwrap();
@@ -92,7 +93,7 @@ fn sensitivity_and_adapt_eval_over_mpi_store_what_local_runs_store() {
 
 #[test]
 fn an_external_backend_over_mpi_stores_what_a_local_run_stores() {
-    let dir = scratch("mpi", "external");
+    let dir = scratch!("mpi", "external");
     let example = root().join("examples/external/experiment.toml").display().to_string();
     ok(&gaitlab(&dir, &["explore", &example, "--store", "local.sqlite", "--workers", "2"]));
     ok(&mpi_gaitlab(3, &dir, &["explore", &example, "--store", "mpi.sqlite", "--mpi"]));

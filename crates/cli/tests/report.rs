@@ -7,14 +7,14 @@
 //! errors and its replay canvas draws the robot.
 
 mod common;
-#[path = "../../report/tests/webdriver/mod.rs"]
-mod webdriver;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use common::{gaitlab, ok, scratch, small_quick, text, usage_error};
+use common::{gaitlab, ok, text, usage_error};
+use testkit::webdriver;
+use testkit::{scratch, small_quick};
 
 /// `gaitlab ARGS` in `dir`, which must succeed; its stdout.
 fn succeeds(dir: &Path, args: &[&str]) -> String {
@@ -35,7 +35,7 @@ fn fronts(store: &Path) -> Vec<String> {
 fn store() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
-        let dir = scratch("report", "store");
+        let dir = scratch!("report", "store");
         small_quick(&dir);
         succeeds(&dir, &["explore", "small.toml", "--workers", "2"]);
         dir.join("runs/small.sqlite")
@@ -57,7 +57,7 @@ const APPROACHES: usize = 4;
 fn evaluated() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
-        let dir = scratch("report", "evaluated");
+        let dir = scratch!("report", "evaluated");
         std::fs::copy(store(), dir.join("small.sqlite")).unwrap();
         succeeds(&dir, &["sensitivity", "small.sqlite", "--workers", "2"]);
         let requirements = REQUIREMENTS.join(",");
@@ -99,7 +99,7 @@ fn evaluated() -> &'static Path {
 fn adapted() -> &'static Path {
     static STORE: OnceLock<PathBuf> = OnceLock::new();
     STORE.get_or_init(|| {
-        let dir = scratch("report", "adapted");
+        let dir = scratch!("report", "adapted");
         std::fs::copy(evaluated(), dir.join("small.sqlite")).unwrap();
         let online =
             ["--context", "slope=3", "--requirements", "balanced-slope", "--naive", "--c-s", "3"];
@@ -110,7 +110,7 @@ fn adapted() -> &'static Path {
 
 #[test]
 fn bad_input_exits_2_and_writes_nothing() {
-    let dir = scratch("report", "bad");
+    let dir = scratch!("report", "bad");
     let stderr = usage_error(&gaitlab(&dir, &["report", "nowhere.sqlite"]));
     assert!(stderr.contains("nowhere.sqlite does not exist"), "{stderr}");
 
@@ -155,7 +155,7 @@ fn assert_figure(out: &Path, name: &str) {
 #[test]
 fn a_report_of_an_exploration_has_its_figures_and_a_replay_per_front() {
     let store = store();
-    let out = scratch("report", "full").join("report");
+    let out = scratch!("report", "full").join("report");
     let stdout = succeeds(
         store.parent().unwrap(),
         &["report", &store.display().to_string(), "--out", &out.display().to_string()],
@@ -237,7 +237,7 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
     let store = adapted();
     // adapt-eval's tables, to compare with.
     let dir = evaluated().parent().unwrap().join("shown");
-    let out = scratch("report", "adaptation").join("report");
+    let out = scratch!("report", "adaptation").join("report");
     let output = gaitlab(
         &dir,
         &["report", &store.display().to_string(), "--out", &out.display().to_string()],
@@ -386,7 +386,7 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
 
 #[test]
 fn without_an_online_adaptation_adapt_eval_s_middle_choices_are_replayed() {
-    let dir = scratch("report", "eval-only");
+    let dir = scratch!("report", "eval-only");
     std::fs::copy(evaluated(), dir.join("copy.sqlite")).unwrap();
     let stdout = succeeds(&dir, &["report", "copy.sqlite"]);
     let html = std::fs::read_to_string(dir.join("copy-report/index.html")).unwrap();
@@ -405,7 +405,7 @@ fn without_an_online_adaptation_adapt_eval_s_middle_choices_are_replayed() {
 
 #[test]
 fn an_operator_s_adaptation_is_replayed_in_simulation_without_a_mismatch_note() {
-    let dir = scratch("report", "operator");
+    let dir = scratch!("report", "operator");
     std::fs::copy(evaluated(), dir.join("copy.sqlite")).unwrap();
     // The robot walked x_id and x* (a JSON file of what was measured, for both).
     let measured: serde_json::Map<String, serde_json::Value> =
@@ -448,7 +448,7 @@ fn an_operator_s_adaptation_is_replayed_in_simulation_without_a_mismatch_note() 
 
 #[test]
 fn the_default_folder_is_beside_the_store() {
-    let dir = scratch("report", "default");
+    let dir = scratch!("report", "default");
     std::fs::copy(store(), dir.join("copy.sqlite")).unwrap();
     succeeds(&dir, &["report", "copy.sqlite", "--no-replay"]);
     assert!(dir.join("copy-report/index.html").is_file());
@@ -457,12 +457,11 @@ fn the_default_folder_is_beside_the_store() {
 #[test]
 fn in_a_browser_the_page_has_no_console_errors_and_the_replay_draws_the_robot() {
     let Some((chromium, chromedriver)) = webdriver::installed() else {
-        eprintln!(
-            "SKIPPED: chromium not installed (apt-get install -y --no-install-recommends chromium chromium-driver)"
+        return testkit::missing(
+            "chromium not installed (apt-get install -y --no-install-recommends chromium chromium-driver)",
         );
-        return;
     };
-    let dir = scratch("report", "browser");
+    let dir = scratch!("report", "browser");
     let out = dir.join("report");
     let stdout = succeeds(&dir, &["report", &adapted().display().to_string(), "--out", "report"]);
     let replays: u64 = stdout

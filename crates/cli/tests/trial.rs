@@ -2,8 +2,9 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
+use testkit::scratch;
 
 /// `gaitlab ARGS` (no file argument is relative).
 fn gaitlab(args: &[&str]) -> Output {
@@ -16,10 +17,6 @@ fn stdout(output: &Output) -> String {
 
 fn stderr(output: &Output) -> String {
     common::text(&output.stderr)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("trial", name)
 }
 
 #[test]
@@ -69,7 +66,7 @@ fn a_fall_is_reported_with_its_time() {
 
 #[test]
 fn record_writes_a_csv_time_series() {
-    let dir = scratch("record");
+    let dir = scratch!("record");
     let csv = dir.join("walk.csv");
     let output = gaitlab(&["trial", "--duration", "1", "--record", csv.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
@@ -117,7 +114,7 @@ fn bad_input_exits_2_and_says_what_is_allowed() {
 
 #[test]
 fn bad_files_exit_2_naming_the_file_and_line() {
-    let dir = scratch("files");
+    let dir = scratch!("files");
     let params = dir.join("p.toml");
     std::fs::write(&params, "controller = \"cpg\"\n[params]\nalpha = \n").unwrap();
     refused(

@@ -68,7 +68,11 @@ pub struct Runner {
 impl Runner {
     /// Worker threads or processes here.
     pub fn local(workers: Option<usize>) -> Runner {
-        Runner { workers, ..Runner::default() }
+        Runner {
+            workers,
+            #[cfg(feature = "mpi")]
+            mpi: false,
+        }
     }
 
     /// `prepare`, then `finish` with the evaluator. Under MPI every rank

@@ -120,6 +120,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn directions_read_back_from_their_words() {
+        for direction in [Direction::Maximize, Direction::Minimize] {
+            assert_eq!(direction.as_str().parse::<Direction>(), Ok(direction));
+            assert_eq!(serde_json::to_value(direction).unwrap(), direction.as_str());
+        }
+        assert!("up".parse::<Direction>().is_err());
+    }
+
+    #[test]
     fn names_are_unique_snake_case_and_found() {
         for f in catalog() {
             assert!(f.name.chars().all(|c| c.is_ascii_lowercase() || c == '_'), "{}", f.name);

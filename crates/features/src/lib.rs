@@ -5,11 +5,13 @@
 //! - [`catalog`]: the built-in features with unit and direction;
 //! - [`FeatureAccumulator`]: streams [`Sample`]s of a walk into features;
 //! - [`TrialOutcome`]: what a trial returns, with the failure penalties;
-//!   [`TrialResult`]: an outcome with the computer time it took.
+//!   [`TrialResult`]: an outcome with the computer time it took;
+//! - [`ReplayGeom`]: what a recorded walk draws (sim records, report draws).
 
 mod accumulator;
 mod catalog;
 mod outcome;
+mod replay;
 mod support;
 
 use std::collections::BTreeMap;
@@ -19,6 +21,7 @@ pub use catalog::{Direction, FeatureInfo, catalog, feature_info};
 pub use outcome::{
     FIXED_TORQUE_PENALTY, Failure, PenaltyMode, TrialOutcome, TrialResult, V_PENALTY,
 };
+pub use replay::{ReplayGeom, ReplayShape};
 
 /// A terrain/robot context θ: named scalars such as `slope` (degrees) or
 /// `friction`. Ordered, so its serialisation is deterministic.
@@ -32,3 +35,13 @@ pub fn context_label(context: &Context) -> String {
 
 /// Feature name → value; `None` where the feature cannot be computed.
 pub type FeatureValues = BTreeMap<String, Option<f64>>;
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn labels_list_the_variables_in_order() {
+        assert_eq!(super::context_label(&[("slope".to_owned(), 4.0)].into()), "slope=4");
+        let point = [("mass".to_owned(), 51.2), ("height".to_owned(), 1.6)].into();
+        assert_eq!(super::context_label(&point), "height=1.6,mass=51.2");
+    }
+}

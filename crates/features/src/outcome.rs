@@ -156,6 +156,17 @@ fn penalize(
 mod tests {
     use super::*;
 
+    #[test]
+    fn failures_read_back_from_their_words() {
+        for failure in Failure::ALL {
+            assert_eq!(failure.as_str().parse::<Failure>(), Ok(failure));
+            assert_eq!(failure.to_string(), failure.as_str());
+            // The stored word is the serialized one.
+            assert_eq!(serde_json::to_value(failure).unwrap(), failure.as_str());
+        }
+        assert!("slip".parse::<Failure>().unwrap_err().contains("allowed: fall, explosion, error"));
+    }
+
     fn measured() -> FeatureValues {
         [
             ("v_mean", Some(0.2)),

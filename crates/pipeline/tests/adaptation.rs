@@ -21,10 +21,11 @@ use pipeline::sensitivity::{self, Plan, dataset};
 use pipeline::solution_trials::{Quiet, TrialsObserver};
 use pipeline::table::Value;
 use store::Store;
+use testkit::{count, dump, scratch};
 
 /// A toy exploration with D_s over slopes 0..8 (every degree).
 fn with_sensitivity(name: &str) -> (PathBuf, Experiment, PathBuf) {
-    let dir = scratch(name);
+    let dir = scratch!(name);
     let experiment = experiment(&dir, CONFIG);
     let store = dir.join("store.sqlite");
     run_silent(&experiment, &store, 2);

@@ -7,6 +7,7 @@ use std::path::Path;
 use common::*;
 use evaluate::RobotChoice;
 use pipeline::config::Vocabulary;
+use testkit::scratch;
 
 fn problems(dir: &Path, config: &str) -> Vec<String> {
     let path = write_config(dir, config);
@@ -33,7 +34,7 @@ fn has(problems: &[String], fragment: &str) {
 
 #[test]
 fn a_valid_config_is_resolved() {
-    let dir = scratch("config-valid");
+    let dir = scratch!("config-valid");
     let experiment = experiment(&dir, CONFIG);
     assert_eq!(experiment.robot, RobotChoice::Builtin("toybot".into()));
     assert_eq!(experiment.controller_name(), "toy");
@@ -55,7 +56,7 @@ fn a_valid_config_is_resolved() {
 
 #[test]
 fn every_value_error_is_listed_at_once() {
-    let dir = scratch("config-errors");
+    let dir = scratch!("config-errors");
     let config = r#"
 robot = "walker"
 controller = "toy"
@@ -112,7 +113,7 @@ min = { speed = 0.1 }
 
 #[test]
 fn controller_and_base_file_errors_name_what_is_allowed() {
-    let dir = scratch("config-controller");
+    let dir = scratch!("config-controller");
     let found = problems(&dir, &CONFIG.replace("controller = \"toy\"", "controller = \"zmp\""));
     assert_eq!(found, ["controller: unknown controller `zmp`; allowed: toy"]);
 
@@ -145,7 +146,7 @@ fn controller_and_base_file_errors_name_what_is_allowed() {
 
 #[test]
 fn contexts_can_be_multi_variable_points() {
-    let dir = scratch("config-points");
+    let dir = scratch!("config-points");
     let points =
         "[context]\npoints = [{ slope = 2, friction = 0.5 }, { slope = -3.5, friction = 1 }]\n";
     let config = CONFIG.replace("[context]\nname = \"slope\"\nvalues = [0, 4, 8]\n", points);
@@ -169,7 +170,7 @@ fn contexts_can_be_multi_variable_points() {
 
 #[test]
 fn shape_errors_give_the_line_and_the_allowed_keys() {
-    let dir = scratch("config-shape");
+    let dir = scratch!("config-shape");
     let found = problems(&dir, &CONFIG.replace("generations = 6", "generations = 6\npopsize = 3"));
     assert_eq!(found.len(), 1);
     has(&found, "unknown field `popsize`, expected one of `preset`, `population`, `generations`");
@@ -182,7 +183,7 @@ fn shape_errors_give_the_line_and_the_allowed_keys() {
 
 #[test]
 fn robot_files_need_their_joint_map() {
-    let dir = scratch("config-robot");
+    let dir = scratch!("config-robot");
     std::fs::write(dir.join("bot.xml"), "<mujoco/>").unwrap();
     let found = problems(&dir, &CONFIG.replace("robot = \"toybot\"", "robot = \"bot.xml\""));
     assert_eq!(

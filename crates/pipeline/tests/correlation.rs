@@ -9,6 +9,7 @@ use pipeline::correlation::{self, ChoiceSettings, Explored};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use store::Store;
+use testkit::scratch;
 
 /// Five parameters sampled uniformly: `speed` drives v_mean linearly,
 /// `copy` is an exact copy of it, `torque` drives tau_mean, `noise` drives
@@ -101,7 +102,7 @@ fn speed_and_torque_drivers_are_kept_once_and_noise_is_dropped() {
 
 #[test]
 fn the_next_config_tunes_the_kept_parameters_over_pruned_ranges_and_explores() {
-    let dir = scratch("correlate-next");
+    let dir = scratch!("correlate-next");
     let experiment = experiment(&dir, CONFIG);
     let store_path = dir.join("stage1.sqlite");
     run_silent(&experiment, &store_path, 2);

@@ -13,10 +13,11 @@ use pipeline::explore::{ExploreEnd, GenerationReport, Observer, Silent, run as e
 use pipeline::progress::Progress;
 use store::inspect::Connection;
 use store::{Store, StoreError};
+use testkit::{count, dump, scratch};
 
 #[test]
 fn a_fixed_seed_gives_identical_stores_with_1_and_2_workers() {
-    let dir = scratch("workers");
+    let dir = scratch!("workers");
     let experiment = experiment(&dir, CONFIG);
     let (one, two) = (dir.join("one.sqlite"), dir.join("two.sqlite"));
     assert!(matches!(run_silent(&experiment, &one, 1), ExploreEnd::Complete(_)));
@@ -51,7 +52,7 @@ impl Observer for StopAfter {
 
 #[test]
 fn a_run_stopped_after_a_commit_resumes_to_the_uninterrupted_store() {
-    let dir = scratch("stop");
+    let dir = scratch!("stop");
     let experiment = experiment(&dir, CONFIG);
     let whole = dir.join("whole.sqlite");
     run_silent(&experiment, &whole, 2);
@@ -102,7 +103,7 @@ impl<E: Evaluator> Evaluator for CrashingEvaluator<E> {
 
 #[test]
 fn a_crash_in_the_middle_of_a_generation_loses_only_that_generation() {
-    let dir = scratch("crash");
+    let dir = scratch!("crash");
     let experiment = experiment(&dir, CONFIG);
     let whole = dir.join("whole.sqlite");
     run_silent(&experiment, &whole, 1);
@@ -129,7 +130,7 @@ fn a_crash_in_the_middle_of_a_generation_loses_only_that_generation() {
 
 #[test]
 fn a_panicking_trial_is_stored_as_an_error_trial_and_the_run_completes() {
-    let dir = scratch("panic");
+    let dir = scratch!("panic");
     let experiment = experiment(&dir, CONFIG);
     let store_path = dir.join("store.sqlite");
     let trial = |params: &[f64], context: &Context| -> TrialOutcome {
@@ -185,7 +186,7 @@ fn a_panicking_trial_is_stored_as_an_error_trial_and_the_run_completes() {
 
 #[test]
 fn a_store_of_another_config_is_refused_and_left_untouched() {
-    let dir = scratch("refuse");
+    let dir = scratch!("refuse");
     let experiment = experiment(&dir, CONFIG);
     let store_path = dir.join("store.sqlite");
     run(&experiment, &store_path, 1, toy_trial, &mut StopAfter { stop_after: 2, seen: 0 });
@@ -230,7 +231,7 @@ fn a_store_of_another_config_is_refused_and_left_untouched() {
 
 #[test]
 fn the_front_is_non_dominated_filtered_and_gives_full_parameter_vectors() {
-    let dir = scratch("front");
+    let dir = scratch!("front");
     let config = CONFIG.replace("min = { v_mean = 0.0 }", "min = { v_mean = 0.3 }");
     let experiment = experiment(&dir, &config);
     let store_path = dir.join("store.sqlite");
@@ -281,7 +282,7 @@ fn the_front_is_non_dominated_filtered_and_gives_full_parameter_vectors() {
 
 #[test]
 fn generation_statistics_summarise_the_successful_trials() {
-    let dir = scratch("stats");
+    let dir = scratch!("stats");
     let experiment = experiment(&dir, CONFIG);
     let store_path = dir.join("store.sqlite");
     run_silent(&experiment, &store_path, 2);
@@ -315,7 +316,7 @@ fn generation_statistics_summarise_the_successful_trials() {
 
 #[test]
 fn progress_prints_one_summary_per_context_without_a_terminal() {
-    let dir = scratch("progress");
+    let dir = scratch!("progress");
     let experiment = experiment(&dir, CONFIG);
     let store_path = dir.join("store.sqlite");
     let mut progress = Progress::new(false, Vec::new());

@@ -7,6 +7,7 @@ use features::{Context, TrialOutcome};
 use pipeline::explore::Silent;
 use pipeline::export::{Table, export};
 use store::Store;
+use testkit::scratch;
 
 /// RFC 4180 records (quoted fields may hold commas, quotes, newlines).
 fn parse_csv(text: &str) -> Vec<Vec<String>> {
@@ -46,7 +47,7 @@ fn column<'a>(header: &[String], row: &'a [String], name: &str) -> &'a str {
 }
 
 fn setup(name: &str) -> Store {
-    let dir = scratch(name);
+    let dir = scratch!(name);
     let experiment = experiment(&dir, CONFIG);
     let store_path = dir.join("store.sqlite");
     let trial = |params: &[f64], context: &Context| -> TrialOutcome {

@@ -7,17 +7,18 @@ mod external_common;
 
 use std::ops::ControlFlow;
 
-use common::{count, scratch, toy_trial};
+use common::toy_trial;
 use external_common::*;
 use features::Context;
 use pipeline::explore::{ExploreEnd, GenerationReport, Observer, Silent};
 use pipeline::sensitivity::{self, Plan};
 use pipeline::solution_trials::Quiet;
 use store::Store;
+use testkit::{count, scratch};
 
 #[test]
 fn exploring_through_the_analytic_worker_gives_the_in_process_store_with_1_and_2_workers() {
-    let dir = scratch("external-explore");
+    let dir = scratch!("external-explore");
     let experiment = experiment(&dir, &config("analytic.py"));
     let (one, two, local) =
         (dir.join("one.sqlite"), dir.join("two.sqlite"), dir.join("local.sqlite"));
@@ -33,7 +34,7 @@ fn exploring_through_the_analytic_worker_gives_the_in_process_store_with_1_and_2
         "falls come back as falls"
     );
     assert!(count(&one, "SELECT count(*) FROM fronts") > 0);
-    assert_eq!(common::dump(&one), common::dump(&two), "1 and 2 workers");
+    assert_eq!(testkit::dump(&one), testkit::dump(&two), "1 and 2 workers");
     assert_eq!(
         results(&one),
         results(&local),
@@ -58,24 +59,24 @@ impl Observer for StopAfter {
 
 #[test]
 fn an_external_run_stopped_between_generations_resumes_to_the_uninterrupted_store() {
-    let dir = scratch("external-resume");
+    let dir = scratch!("external-resume");
     let experiment = experiment(&dir, &config("analytic.py"));
     let (whole, resumed) = (dir.join("whole.sqlite"), dir.join("resumed.sqlite"));
     run(&experiment, &whole, 2, &mut Silent);
     assert_eq!(run(&experiment, &resumed, 2, &mut StopAfter(8)), ExploreEnd::Stopped);
     assert_eq!(count(&resumed, "SELECT count(*) FROM generations"), 8);
-    assert_ne!(common::dump(&whole), common::dump(&resumed));
+    assert_ne!(testkit::dump(&whole), testkit::dump(&resumed));
     // Resumed with another worker count, in fresh worker processes.
     let ExploreEnd::Complete(summaries) = run(&experiment, &resumed, 1, &mut Silent) else {
         panic!("not complete")
     };
     assert_eq!(summaries[1].session_trials, 4 * 8);
-    assert_eq!(common::dump(&whole), common::dump(&resumed));
+    assert_eq!(testkit::dump(&whole), testkit::dump(&resumed));
 }
 
 #[test]
 fn a_store_explored_externally_refuses_another_worker_command() {
-    let dir = scratch("external-other-command");
+    let dir = scratch!("external-other-command");
     let experiment = experiment(&dir, &config("analytic.py"));
     let store = dir.join("store.sqlite");
     run(&experiment, &store, 2, &mut StopAfter(1));
@@ -93,7 +94,7 @@ fn a_store_explored_externally_refuses_another_worker_command() {
 
 #[test]
 fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
-    let dir = scratch("external-sensitivity");
+    let dir = scratch!("external-sensitivity");
     let experiment = experiment(&dir, &config("analytic.py"));
     let (external, local) = (dir.join("external.sqlite"), dir.join("local.sqlite"));
     run(&experiment, &external, 2, &mut Silent);
@@ -142,8 +143,9 @@ mod later_phases {
     use pipeline::solution_trials::Quiet;
     use store::Store;
 
-    use crate::common::{self, scratch, toy_trial};
+    use crate::common::{self, toy_trial};
     use crate::external_common::*;
+    use testkit::scratch;
 
     fn slopes(values: impl IntoIterator<Item = f64>) -> Vec<Context> {
         values.into_iter().map(|s| Context::from([("slope".to_owned(), s)])).collect()
@@ -161,7 +163,7 @@ mod later_phases {
 
     /// Explore, then D_s over slopes 0..8: through the worker, and in process.
     fn explored(name: &str) -> (PathBuf, PathBuf, PathBuf) {
-        let dir = scratch(name);
+        let dir = scratch!(name);
         let experiment = experiment(&dir, &config("analytic.py"));
         let (external, local) = (dir.join("external.sqlite"), dir.join("local.sqlite"));
         run(&experiment, &external, 2, &mut Silent);

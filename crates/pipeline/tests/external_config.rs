@@ -6,10 +6,11 @@ mod external_common;
 
 use std::path::Path;
 
-use common::{scratch, write_config};
+use common::write_config;
 use evaluate::RobotChoice;
 use external_common::*;
 use moo::Direction;
+use testkit::scratch;
 
 fn problems(dir: &Path, config: &str) -> Vec<String> {
     let path = write_config(dir, config);
@@ -31,7 +32,7 @@ fn has(problems: &[String], expected: &str) {
 
 #[test]
 fn an_external_config_is_resolved_against_its_declarations() {
-    let dir = scratch("external-config-valid");
+    let dir = scratch!("external-config-valid");
     // The built-in vocabulary knows neither the toy controller nor its features' owner.
     let path = write_config(&dir, &config("analytic.py"));
     let experiment = pipeline::config::load(&path, &pipeline::Vocabulary::builtin())
@@ -79,7 +80,7 @@ fn an_external_config_is_resolved_against_its_declarations() {
 
 #[test]
 fn every_backend_problem_is_listed_at_once() {
-    let dir = scratch("external-config-errors");
+    let dir = scratch!("external-config-errors");
     let config = config("analytic.py")
         .replace("objectives = [\"v_mean\", \"tau_mean\", \"cop_distance\"]", "objectives = [\"v_mean\", \"fr_global\"]\njoint_map = \"darwin.joints.toml\"")
         .replace("[trial]\n", "[trial]\ncontrol_period = 0.01\n")
@@ -117,7 +118,7 @@ fn every_backend_problem_is_listed_at_once() {
 
 #[test]
 fn undeclared_names_and_missing_declarations_are_problems() {
-    let dir = scratch("external-config-names");
+    let dir = scratch!("external-config-names");
     let config = config("analytic.py")
         .replace("command = [\"python3\", \"analytic.py\"]", "command = [\"no-such-program-gaitlab\"]")
         .replace(&format!("cwd = \"{}\"", fixtures().display()), "cwd = \"nowhere\"")
@@ -158,7 +159,7 @@ fn undeclared_names_and_missing_declarations_are_problems() {
 
 #[test]
 fn the_mujoco_backend_takes_no_external_fields_and_needs_a_robot() {
-    let dir = scratch("external-config-mujoco");
+    let dir = scratch!("external-config-mujoco");
     let config = common::CONFIG.replace("robot = \"toybot\"\n", "")
         + "[backend]\nkind = \"mujoco\"\ncommand = [\"python3\"]\nretries = 1\n";
     let path = write_config(&dir, &config);
@@ -184,7 +185,7 @@ fn the_mujoco_backend_takes_no_external_fields_and_needs_a_robot() {
 
 #[test]
 fn a_misspelt_direction_is_a_shape_error_with_its_line() {
-    let dir = scratch("external-config-shape");
+    let dir = scratch!("external-config-shape");
     let path = write_config(
         &dir,
         &config("analytic.py").replace("direction = \"maximize\"", "direction = \"up\""),

@@ -9,12 +9,13 @@ mod external_common;
 use std::path::Path;
 use std::time::Instant;
 
-use common::{scratch, toy_trial};
+use common::toy_trial;
 use evaluate::TrialResult;
 use external_common::*;
 use features::{Context, Failure};
 use pipeline::explore::{ExploreEnd, Silent};
 use store::inspect::Connection;
+use testkit::scratch;
 
 /// Trial timeout of these tests, s: long enough for a healthy answer on a
 /// loaded machine, short enough for the hung trials.
@@ -64,7 +65,7 @@ fn check(results: &[TrialResult], reason: &str) {
 
 #[test]
 fn a_worker_that_crashes_is_restarted_and_the_trial_retried_then_recorded() {
-    let dir = scratch("fault-crash");
+    let dir = scratch!("fault-crash");
     let results = evaluate("crash.py", 2, &dir);
     check(
         &results,
@@ -83,7 +84,7 @@ fn a_worker_that_crashes_is_restarted_and_the_trial_retried_then_recorded() {
 
 #[test]
 fn a_worker_that_hangs_is_killed_at_the_timeout() {
-    let dir = scratch("fault-hang");
+    let dir = scratch!("fault-hang");
     let started = Instant::now();
     let results = evaluate("hang.py", 1, &dir);
     check(
@@ -97,7 +98,7 @@ fn a_worker_that_hangs_is_killed_at_the_timeout() {
 
 #[test]
 fn a_worker_that_prints_junk_is_restarted() {
-    let dir = scratch("fault-junk");
+    let dir = scratch!("fault-junk");
     check(
         &evaluate("junk.py", 2, &dir),
         "external worker: it printed something that is not a JSON answer (expected value at line 1 column 1: \
@@ -107,7 +108,7 @@ fn a_worker_that_prints_junk_is_restarted() {
 
 #[test]
 fn a_worker_that_answers_another_id_is_restarted() {
-    let dir = scratch("fault-wrong-id");
+    let dir = scratch!("fault-wrong-id");
     check(
         &evaluate("wrong_id.py", 1, &dir),
         "external worker: it answered another request's id (2 attempts, each in a fresh worker; see the worker logs)",
@@ -118,7 +119,7 @@ fn a_worker_that_answers_another_id_is_restarted() {
 
 #[test]
 fn an_answer_without_a_declared_feature_is_an_error_at_once() {
-    let dir = scratch("fault-missing");
+    let dir = scratch!("fault-missing");
     check(
         &evaluate("missing_feature.py", 1, &dir),
         "invalid answer: it lacks feature(s) cop_distance (give null for a feature it cannot measure)",
@@ -131,7 +132,7 @@ fn an_answer_without_a_declared_feature_is_an_error_at_once() {
 #[test]
 fn explorations_with_faulty_workers_complete_with_the_same_store_on_1_and_2_workers() {
     for worker in ["crash.py", "junk.py", "missing_feature.py"] {
-        let dir = scratch(&format!("fault-explore-{}", worker.trim_end_matches(".py")));
+        let dir = scratch!(&format!("fault-explore-{}", worker.trim_end_matches(".py")));
         let config = config_with(worker, TIMEOUT, 1)
             .replace("values = [0, 4, 8]", "values = [4]")
             .replace("generations = 6", "generations = 3");
@@ -139,7 +140,7 @@ fn explorations_with_faulty_workers_complete_with_the_same_store_on_1_and_2_work
         let (one, two) = (dir.join("one.sqlite"), dir.join("two.sqlite"));
         assert!(matches!(run(&experiment, &one, 1, &mut Silent), ExploreEnd::Complete(_)));
         run(&experiment, &two, 2, &mut Silent);
-        assert_eq!(common::dump(&one), common::dump(&two), "{worker}");
+        assert_eq!(testkit::dump(&one), testkit::dump(&two), "{worker}");
         let conn = Connection::open(&one).unwrap();
         let (errors, faulty): (i64, i64) = conn
             .query_row(
@@ -157,7 +158,7 @@ fn explorations_with_faulty_workers_complete_with_the_same_store_on_1_and_2_work
 
 #[test]
 fn a_worker_that_disagrees_with_the_declarations_is_refused_before_any_trial() {
-    let dir = scratch("fault-mismatch");
+    let dir = scratch!("fault-mismatch");
     let experiment = experiment(&dir, &config("mismatch.py"));
     let Err(error) = experiment.setup().evaluator(&[], 2, &dir.join("logs")) else {
         panic!("started")
@@ -170,7 +171,7 @@ fn a_worker_that_disagrees_with_the_declarations_is_refused_before_any_trial() {
 
 #[test]
 fn a_worker_that_dies_at_start_is_reported_with_its_log() {
-    let dir = scratch("fault-start");
+    let dir = scratch!("fault-start");
     let command = r#"["python3", "-c", "import sys; print('no licence for this simulator', file=sys.stderr); sys.exit(1)"]"#;
     let config =
         common::CONFIG.replace("robot = \"toybot\"", "") + &backend_section(command, TIMEOUT, 1);

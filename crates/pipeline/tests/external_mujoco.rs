@@ -1,6 +1,7 @@
 //! The MuJoCo-Python example worker (examples/external/mujoco_worker.py):
-//! real physics behind the protocol. Needs the `mujoco` Python package; the
-//! test says SKIPPED and passes without it.
+//! real physics behind the protocol. Needs the `mujoco` Python package
+//! (scripts/setup-python-mujoco.sh); the test says SKIPPED and passes
+//! without it, but under `CI=true`, where it fails.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -19,8 +20,7 @@ fn has_mujoco_bindings() -> bool {
 #[test]
 fn the_mujoco_worker_runs_darwin_trials_that_depend_on_the_request_only() {
     if !has_mujoco_bindings() {
-        println!("SKIPPED: python3 cannot import mujoco (pip install mujoco)");
-        return;
+        return testkit::missing("python3 cannot import mujoco (pip install mujoco)");
     }
     let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/external/mujoco.toml");
     let experiment = pipeline::config::load(&config, &pipeline::Vocabulary::builtin())

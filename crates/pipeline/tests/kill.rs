@@ -12,6 +12,7 @@ use common::*;
 use features::{Context, TrialOutcome};
 use pipeline::explore::Silent;
 use store::inspect::Connection;
+use testkit::{count_so_far, dump, scratch};
 
 const CHILD: &str = "LAB_KILL_TEST_CHILD_DIR";
 
@@ -31,7 +32,7 @@ fn a_sigkilled_exploration_resumes_to_the_uninterrupted_store() {
         run(&experiment, &dir.join("killed.sqlite"), 2, slow_trial, &mut Silent);
         return;
     }
-    let dir = scratch("kill");
+    let dir = scratch!("kill");
     let experiment = experiment(&dir, CONFIG);
     let killed = dir.join("killed.sqlite");
     let mut child = Command::new(std::env::current_exe().unwrap())

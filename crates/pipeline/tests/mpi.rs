@@ -26,6 +26,7 @@ use pipeline::sensitivity::{self, Plan};
 use pipeline::solution_trials::Quiet;
 use store::Store;
 use store::inspect::Connection;
+use testkit::{count_so_far, dump, scratch};
 
 /// Set in child mode: the test's folder.
 const CHILD: &str = "LAB_MPI_TEST_DIR";
@@ -112,7 +113,7 @@ fn mpi_exploration_stores_what_a_local_run_stores() {
             explore_into(&dir.join("mpi.sqlite"), experiment, evaluator, &mut Silent)
         });
     }
-    let dir = scratch("mpi-same");
+    let dir = scratch!("mpi-same");
     let experiment = experiment(&dir, CONFIG);
     let output = mpi_job(&dir, TEST).output().unwrap();
     assert!(output.status.success(), "{}", finished(&output));
@@ -151,7 +152,7 @@ fn a_killed_worker_ends_the_job_and_a_rerun_resumes_to_the_local_store() {
             explore_into(&dir.join("killed.sqlite"), experiment, evaluator, &mut Silent)
         });
     }
-    let dir = scratch("mpi-kill");
+    let dir = scratch!("mpi-kill");
     let experiment = experiment(&dir, CONFIG);
     let killed = dir.join("killed.sqlite");
     let mut job = mpi_job(&dir, TEST).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
@@ -198,7 +199,7 @@ fn a_panic_outside_a_trial_aborts_the_job_instead_of_hanging_it() {
             explore_into(&dir.join("panic.sqlite"), experiment, evaluator, observer)
         });
     }
-    let dir = scratch("mpi-panic");
+    let dir = scratch!("mpi-panic");
     experiment(&dir, CONFIG);
     let mut job = mpi_job(&dir, TEST).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
     let status = wait_at_most(&mut job, Duration::from_secs(30), "after a panic on rank 0");
@@ -235,7 +236,7 @@ fn mpi_sensitivity_stores_what_a_local_run_stores() {
             );
         });
     }
-    let dir = scratch("mpi-sensitivity");
+    let dir = scratch!("mpi-sensitivity");
     let experiment = experiment(&dir, CONFIG);
     let explored = dir.join("explored.sqlite");
     run_silent(&experiment, &explored, 2);

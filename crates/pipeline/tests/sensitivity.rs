@@ -16,9 +16,10 @@ use pipeline::sensitivity::{self, Plan, Summary};
 use pipeline::solution_trials::{Quiet, TrialsObserver};
 use store::Store;
 use store::inspect::Connection;
+use testkit::{count, count_so_far, dump, scratch};
 
 fn explored(name: &str) -> (std::path::PathBuf, Experiment, std::path::PathBuf) {
-    let dir = scratch(name);
+    let dir = scratch!(name);
     let experiment = experiment(&dir, CONFIG);
     let store = dir.join("explored.sqlite");
     run_silent(&experiment, &store, 2);

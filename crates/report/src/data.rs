@@ -4,6 +4,7 @@
 //! Missing values are `None` (a feature that could not be computed, a
 //! generation without successful trials), never NaN.
 
+pub use features::{ReplayGeom, ReplayShape};
 use serde::Serialize;
 
 /// Everything one report shows. Sections without data are left out of the
@@ -226,30 +227,4 @@ pub struct Replay {
     pub times: Vec<f64>,
     /// Per frame, per body: position (m) then quaternion (w, x, y, z).
     pub poses: Vec<Vec<[f64; 7]>>,
-}
-
-/// A geom drawn on a body (or fixed in the world when `body` is `None`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ReplayGeom {
-    pub body: Option<usize>,
-    pub shape: Shape,
-    /// MuJoCo's size triple for the shape (half-sizes, radius, half-length).
-    pub size: [f64; 3],
-    /// Pose in its body's frame.
-    pub pos: [f64; 3],
-    pub quat: [f64; 4],
-    pub rgba: [f32; 4],
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Shape {
-    /// Drawn as the page's tiled floor.
-    Plane,
-    Sphere,
-    Capsule,
-    Ellipsoid,
-    Cylinder,
-    /// Also used for meshes, by their bounding box.
-    Box,
 }

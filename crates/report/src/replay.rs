@@ -93,7 +93,7 @@ fn rounded(replay: &Replay) -> Replay {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::Shape;
+    use crate::data::ReplayShape;
 
     fn replay() -> Replay {
         Replay {
@@ -104,7 +104,7 @@ mod tests {
             follow: 0,
             geoms: vec![ReplayGeom {
                 body: Some(0),
-                shape: Shape::Box,
+                shape: ReplayShape::Box,
                 size: [0.1, 0.1, 0.1],
                 pos: [0.0; 3],
                 quat: [1.0, 0.0, 0.0, 0.0],

@@ -3,25 +3,25 @@
 //! and the replay canvas draws the robot, plays and switches walks.
 //! Screenshots go to the test's temporary folder for a human to look at.
 //!
-//! Skipped (and says so) where Chromium or chromedriver is not installed.
+//! Skipped (and says so) where Chromium or chromedriver is not installed;
+//! under `CI=true`, it fails there instead.
 
 mod common;
-mod webdriver;
 
 use std::time::Duration;
 
 use common::*;
 use serde_json::Value;
+use testkit::webdriver;
 
 #[test]
 fn the_page_renders_offline_without_console_errors_and_replays_the_walk() {
     let Some((chromium, chromedriver)) = webdriver::installed() else {
-        eprintln!(
-            "SKIPPED: chromium not installed (apt-get install -y --no-install-recommends chromium chromium-driver)"
+        return testkit::missing(
+            "chromium not installed (apt-get install -y --no-install-recommends chromium chromium-driver)",
         );
-        return;
     };
-    let dir = scratch("browser");
+    let dir = scratch!("browser");
     let out = dir.join("report");
     let written = report::write(&full(), &out).unwrap();
     let browser =

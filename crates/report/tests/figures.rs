@@ -15,7 +15,7 @@ fn index(out: &std::path::Path) -> String {
 
 #[test]
 fn a_full_study_draws_every_figure_as_png_and_svg_and_embeds_them() {
-    let out = scratch("full").join("report");
+    let out = scratch!("full").join("report");
     let written = report::write(&full(), &out).unwrap();
     assert_eq!(
         names(&written),
@@ -64,7 +64,7 @@ fn a_full_study_draws_every_figure_as_png_and_svg_and_embeds_them() {
 
 #[test]
 fn two_objectives_give_one_front_plot_and_four_give_six_projections() {
-    let out = scratch("two").join("report");
+    let out = scratch!("two").join("report");
     let written = report::write(&study(2, 2, 3, false), &out).unwrap();
     assert!(names(&written).contains(&"pareto-speed-torque"));
     assert!(
@@ -72,7 +72,7 @@ fn two_objectives_give_one_front_plot_and_four_give_six_projections() {
         "two objectives: the one plot is the whole front"
     );
 
-    let out = scratch("four").join("report");
+    let out = scratch!("four").join("report");
     let written = report::write(&study(4, 2, 3, false), &out).unwrap();
     assert!(names(&written).contains(&"pareto-pairs"));
     assert!(is_png(&out.join("figures/pareto-pairs.png")));
@@ -86,7 +86,7 @@ fn two_objectives_give_one_front_plot_and_four_give_six_projections() {
 fn one_context_still_draws_convergence_fronts_and_one_cell_heat_maps() {
     let mut report = study(3, 1, 1, false);
     report.sensitivity = Some(sensitivity(1));
-    let out = scratch("one").join("report");
+    let out = scratch!("one").join("report");
     let written = report::write(&report, &out).unwrap();
     assert_eq!(
         names(&written),
@@ -97,7 +97,7 @@ fn one_context_still_draws_convergence_fronts_and_one_cell_heat_maps() {
 
 #[test]
 fn when_every_trial_failed_convergence_shows_failures_and_fronts_explain_their_absence() {
-    let out = scratch("failed").join("report");
+    let out = scratch!("failed").join("report");
     let written = report::write(&study(3, 2, 4, true), &out).unwrap();
     assert_eq!(names(&written), ["convergence-0-slope_0", "convergence-1-slope_2"]);
     let svg = std::fs::read_to_string(out.join("figures/convergence-0-slope_0.svg")).unwrap();
@@ -111,7 +111,7 @@ fn when_every_trial_failed_convergence_shows_failures_and_fronts_explain_their_a
 
 #[test]
 fn an_empty_store_gives_a_page_that_says_so() {
-    let out = scratch("empty").join("report");
+    let out = scratch!("empty").join("report");
     let written = report::write(&report::Report::default(), &out).unwrap();
     assert!(written.figures.is_empty());
     let html = index(&out);
@@ -127,7 +127,7 @@ fn an_empty_store_gives_a_page_that_says_so() {
 
 #[test]
 fn missing_values_are_dashes_and_cells_print_their_values() {
-    let out = scratch("cells").join("report");
+    let out = scratch!("cells").join("report");
     let mut report = study(2, 3, 2, false);
     let mut sensitivity = sensitivity(3);
     sensitivity.best_speed[0][2] = None;
@@ -142,7 +142,7 @@ fn missing_values_are_dashes_and_cells_print_their_values() {
 
 #[test]
 fn the_same_report_gives_the_same_bytes() {
-    let dir = scratch("deterministic");
+    let dir = scratch!("deterministic");
     report::write(&full(), &dir.join("a")).unwrap();
     report::write(&full(), &dir.join("b")).unwrap();
     assert_eq!(

@@ -7,7 +7,7 @@ use common::*;
 
 #[test]
 fn an_earlier_report_is_replaced_whole() {
-    let out = scratch("replace").join("report");
+    let out = scratch!("replace").join("report");
     report::write(&full(), &out).unwrap();
     std::fs::write(out.join("figures/stale.png"), b"old").unwrap();
     report::write(&study(2, 1, 2, false), &out).unwrap();
@@ -20,7 +20,7 @@ fn an_earlier_report_is_replaced_whole() {
 
 #[test]
 fn a_folder_that_is_not_a_report_is_refused_and_untouched() {
-    let out = scratch("foreign").join("thesis");
+    let out = scratch!("foreign").join("thesis");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("chapter1.tex"), b"\\chapter{}").unwrap();
     let error = report::write(&full(), &out).unwrap_err();
@@ -29,14 +29,14 @@ fn a_folder_that_is_not_a_report_is_refused_and_untouched() {
     assert_eq!(std::fs::read(out.join("chapter1.tex")).unwrap(), b"\\chapter{}");
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 1);
 
-    let file = scratch("file").join("report.html");
+    let file = scratch!("file").join("report.html");
     std::fs::write(&file, b"x").unwrap();
     assert!(report::write(&full(), &file).unwrap_err().is_usage(), "a file is not a report folder");
 }
 
 #[test]
 fn an_unwritable_place_is_a_usage_error_that_names_it() {
-    let dir = scratch("unwritable");
+    let dir = scratch!("unwritable");
     let blocker = dir.join("plain-file");
     std::fs::write(&blocker, b"x").unwrap();
     let out = blocker.join("report");
@@ -51,7 +51,7 @@ fn an_unwritable_place_is_a_usage_error_that_names_it() {
 
 #[test]
 fn a_failure_while_writing_leaves_no_folder() {
-    let out = scratch("broken").join("report");
+    let out = scratch!("broken").join("report");
     let mut broken = full();
     broken.replays[1].poses.pop();
     let error = report::write(&broken, &out).unwrap_err();

@@ -18,7 +18,7 @@ pub use context::{ContextVariable, check_context, context_names, context_variabl
 pub use error::SimError;
 pub use hooks::panic_text;
 pub use record::Recorder;
-pub use replay::{ReplayGeom, ReplayRecording, ReplayShape, run_trial_replay};
+pub use replay::{ReplayRecording, run_trial_replay};
 pub use robot::{ContextRobot, Robot, robot_names};
 pub use trial::{
     CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, TrialSettings,

@@ -4,38 +4,11 @@
 //! turn it into an interactive 3D replay; nothing here draws.
 
 use control::ControllerKind;
-use features::{Context, TrialOutcome};
+use features::{Context, ReplayGeom, ReplayShape, TrialOutcome};
 use mujoco_rs::prelude::*;
 
 use crate::robot::Robot;
 use crate::trial::{Frame, TrialSettings, run_observed};
-
-/// A geom's shape as the replay draws it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ReplayShape {
-    Plane,
-    Sphere,
-    Capsule,
-    Ellipsoid,
-    Cylinder,
-    /// Boxes, and meshes by their bounding box.
-    Box,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReplayGeom {
-    /// Index into [`ReplayRecording::bodies`]; `None` for the world body
-    /// (the floor).
-    pub body: Option<usize>,
-    pub shape: ReplayShape,
-    /// MuJoCo's size triple (half-sizes for boxes; radius, half-length).
-    pub size: [f64; 3],
-    /// Pose in the body's frame: position (m), quaternion (w, x, y, z).
-    pub pos: [f64; 3],
-    pub quat: [f64; 4],
-    /// The material's colour when the geom has one, else the geom's.
-    pub rgba: [f32; 4],
-}
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplayRecording {

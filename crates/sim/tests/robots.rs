@@ -62,11 +62,10 @@ fn op3_runs_the_cpg_through_its_joint_map() {
     let map = repo().join("models/op3.joints.toml");
     let scene = repo().join("../shared/robots/robotis_op3/scene.xml");
     if !scene.exists() {
-        eprintln!(
-            "SKIPPED: {} is absent (the shared robot models are not beside this checkout)",
+        return testkit::missing(&format!(
+            "{} is absent (the shared robot models are not beside this checkout)",
             scene.display()
-        );
-        return;
+        ));
     }
     let robot = Robot::load(map.to_str().unwrap(), None).expect("OP3 loads through its joint map");
     assert!((robot.mass() - 3.15).abs() < 0.2, "OP3 mass {}", robot.mass());

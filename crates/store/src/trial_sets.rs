@@ -211,7 +211,8 @@ impl Store {
             .enumerate()
             .map(|(i, t)| ((t.solution_id, t.test_context_id), i))
             .collect();
-        let rows: Vec<(i64, i64, String, Option<f64>, Option<f64>)> = self
+        type FeatureRow = (i64, i64, String, Option<f64>, Option<f64>);
+        let rows: Vec<FeatureRow> = self
             .conn
             .prepare(&format!(
                 "SELECT solution_id, test_context_id, feature, measured, penalized FROM {}",

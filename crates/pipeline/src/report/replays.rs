@@ -8,8 +8,8 @@ use std::collections::HashMap;
 
 use analysis::Approach;
 use features::{Context, TrialOutcome};
-use report::{Replay, ReplayGeom, Report, Shape};
-use sim::{ReplayRecording, ReplayShape};
+use report::{Replay, Report};
+use sim::ReplayRecording;
 use store::Store;
 
 use crate::adaptation::stored::{Choice, StoredAdaptation};
@@ -249,20 +249,8 @@ fn replay(
         gravity: recording.gravity,
         bodies: recording.bodies,
         follow: recording.torso,
-        geoms: recording.geoms.into_iter().map(geom).collect(),
+        geoms: recording.geoms,
         times: recording.times,
         poses: recording.poses,
     }
-}
-
-fn geom(g: sim::ReplayGeom) -> ReplayGeom {
-    let shape = match g.shape {
-        ReplayShape::Plane => Shape::Plane,
-        ReplayShape::Sphere => Shape::Sphere,
-        ReplayShape::Capsule => Shape::Capsule,
-        ReplayShape::Ellipsoid => Shape::Ellipsoid,
-        ReplayShape::Cylinder => Shape::Cylinder,
-        ReplayShape::Box => Shape::Box,
-    };
-    ReplayGeom { body: g.body, shape, size: g.size, pos: g.pos, quat: g.quat, rgba: g.rgba }
 }

@@ -108,15 +108,6 @@ pub fn toy_trial(params: &[f64], context: &Context) -> TrialOutcome {
     TrialOutcome::new(features, failure, duration, PenaltyMode::TimeScaled)
 }
 
-/// A fresh folder for one test.
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("pipeline-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 pub const BASE_PARAMS: &str =
     "controller = \"toy\"\n[params]\ngain = 1.0\nstiffness = 5\nlean = 0\nperiod = 1.0\n";
 
@@ -187,21 +178,4 @@ where
 
 pub fn run_silent(experiment: &Experiment, store_path: &Path, workers: usize) -> ExploreEnd {
     run(experiment, store_path, workers, toy_trial, &mut Silent)
-}
-
-/// One number from the store.
-pub fn count(store: &Path, sql: &str) -> i64 {
-    store::inspect::Connection::open(store).unwrap().query_row(sql, [], |r| r.get(0)).unwrap()
-}
-
-/// One number from a store another process is writing: 0 until the store
-/// and its tables exist.
-pub fn count_so_far(store: &Path, sql: &str) -> i64 {
-    let Ok(conn) = store::inspect::Connection::open(store) else { return 0 };
-    conn.busy_timeout(std::time::Duration::from_secs(5)).unwrap();
-    conn.query_row(sql, [], |r| r.get(0)).unwrap_or(0)
-}
-
-pub fn dump(store_path: &Path) -> String {
-    Store::open_existing(store_path).unwrap().dump().unwrap()
 }

@@ -88,7 +88,7 @@ pub fn run(
 /// text and the backend are recorded: what is left must not depend on who
 /// ran the trials.
 pub fn results(store_path: &Path) -> String {
-    let dump = common::dump(store_path);
+    let dump = testkit::dump(store_path);
     let start = dump.find("## run ").expect("a run table");
     let end = dump[start + 3..].find("## ").map_or(dump.len(), |i| start + 3 + i);
     format!("{}{}", &dump[..start], &dump[end..])

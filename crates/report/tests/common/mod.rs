@@ -3,17 +3,11 @@
 
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use report::*;
 
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("report-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+pub use testkit::scratch;
 
 const FEATURES: [(&str, &str, bool); 4] = [
     ("v_mean", "m/s", true),
@@ -247,26 +241,56 @@ pub fn replay(title: &str) -> Replay {
         rgba,
     };
     let geoms = vec![
-        geom(None, Shape::Plane, [0.0, 0.0, 0.05], [0.0; 3], [0.35, 0.45, 0.5, 1.0]),
-        geom(Some(0), Shape::Box, [0.045, 0.06, 0.058], [0.0, 0.0, -0.03], [0.85, 0.85, 0.88, 1.0]),
-        geom(Some(0), Shape::Sphere, [0.04, 0.0, 0.0], [0.0, 0.0, 0.07], [0.15, 0.15, 0.15, 1.0]),
+        geom(None, ReplayShape::Plane, [0.0, 0.0, 0.05], [0.0; 3], [0.35, 0.45, 0.5, 1.0]),
+        geom(
+            Some(0),
+            ReplayShape::Box,
+            [0.045, 0.06, 0.058],
+            [0.0, 0.0, -0.03],
+            [0.85, 0.85, 0.88, 1.0],
+        ),
+        geom(
+            Some(0),
+            ReplayShape::Sphere,
+            [0.04, 0.0, 0.0],
+            [0.0, 0.0, 0.07],
+            [0.15, 0.15, 0.15, 1.0],
+        ),
         geom(
             Some(1),
-            Shape::Capsule,
+            ReplayShape::Capsule,
             [0.019, 0.09, 0.0],
             [0.0, 0.0, -0.09],
             [0.85, 0.85, 0.88, 1.0],
         ),
         geom(
             Some(2),
-            Shape::Capsule,
+            ReplayShape::Capsule,
             [0.019, 0.09, 0.0],
             [0.0, 0.0, -0.09],
             [0.85, 0.85, 0.88, 1.0],
         ),
-        geom(Some(1), Shape::Box, [0.05, 0.033, 0.004], [0.0, 0.0, -0.2], [0.25, 0.25, 0.3, 1.0]),
-        geom(Some(2), Shape::Cylinder, [0.03, 0.01, 0.0], [0.0, 0.0, -0.2], [0.25, 0.25, 0.3, 1.0]),
-        geom(Some(0), Shape::Ellipsoid, [0.02, 0.03, 0.01], [0.05, 0.0, 0.0], [0.1, 0.3, 0.9, 1.0]),
+        geom(
+            Some(1),
+            ReplayShape::Box,
+            [0.05, 0.033, 0.004],
+            [0.0, 0.0, -0.2],
+            [0.25, 0.25, 0.3, 1.0],
+        ),
+        geom(
+            Some(2),
+            ReplayShape::Cylinder,
+            [0.03, 0.01, 0.0],
+            [0.0, 0.0, -0.2],
+            [0.25, 0.25, 0.3, 1.0],
+        ),
+        geom(
+            Some(0),
+            ReplayShape::Ellipsoid,
+            [0.02, 0.03, 0.01],
+            [0.05, 0.0, 0.0],
+            [0.1, 0.3, 0.9, 1.0],
+        ),
     ];
     let frames = 60;
     let times: Vec<f64> = (0..frames).map(|i| i as f64 * 0.032).collect();

@@ -1,9 +1,7 @@
 //! Just enough WebDriver (W3C, as chromedriver speaks it) over a plain TCP
 //! socket to open a page in headless Chromium, run scripts in it, read its
-//! console and take screenshots; no client crate needed. Shared with the
-//! CLI's report test (`#[path]`-included there).
-
-#![allow(dead_code)]
+//! console and take screenshots; no client crate needed. The report's and
+//! the CLI's browser tests use it.
 
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
