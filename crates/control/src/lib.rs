@@ -7,13 +7,20 @@
 //!
 //! Controllers are registered by name ([`controller`]); each declares its open
 //! parameters ([`ParamSpec`]) with the ranges the optimizer searches.
+//!
+//! Model-based controllers may also read the robot's [`Dynamics`] each step
+//! ([`Controller::uses_dynamics`]) and command joint torques instead of
+//! angles ([`ControllerKind::command`]).
 
 mod cpg;
+mod dynamics;
 mod params;
 mod role;
+pub mod wbc;
 mod zmp;
 
 pub use cpg::Cpg;
+pub use dynamics::{DrivenJoint, Dynamics, Frame, Point};
 pub use params::{ParamError, ParamSpec, parse_param_file, resolve_params};
 pub use role::Role;
 
@@ -40,6 +47,27 @@ pub trait Controller: Send {
     /// call has `dt = 0` and sees the initial pose.
     fn step(&mut self, observation: &Observation, dt: f64, targets: &mut [f64]);
 
+    /// Whether this controller reads the robot's [`Dynamics`]: the trial
+    /// then calls [`Controller::step_dynamic`] instead of
+    /// [`Controller::step`] (measuring the dynamics costs time, so
+    /// controllers that do not need it say no).
+    fn uses_dynamics(&self) -> bool {
+        false
+    }
+
+    /// [`Controller::step`] with the robot's dynamics at this instant;
+    /// `output` holds one value per role: an angle or a torque (controller
+    /// convention, radians or N·m), as [`ControllerKind::command`] says.
+    fn step_dynamic(
+        &mut self,
+        observation: &Observation,
+        _dynamics: &Dynamics,
+        dt: f64,
+        output: &mut [f64],
+    ) {
+        self.step(observation, dt, output);
+    }
+
     /// Where the controller intends the torso to be at `time`, as (x, y) in
     /// metres relative to its start, in the walking frame. `None` means a
     /// straight line along +x through the start (controllers without a plan).
@@ -60,6 +88,20 @@ pub trait ControllerKind: Sync {
     /// units, inside the ranges), the control period in seconds, and the body
     /// it will drive.
     fn build(&self, values: &[f64], control_period: f64, body: &Body) -> Box<dyn Controller>;
+    /// What its outputs are.
+    fn command(&self) -> Command {
+        Command::Angles
+    }
+}
+
+/// What a controller's outputs are, one per role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Command {
+    /// Joint target angles, rad: position servos track them.
+    Angles,
+    /// Joint torques, N·m: motors apply them; the trial turns them into
+    /// position servo targets where the actuators are servos.
+    Torques,
 }
 
 /// What a controller may know of the robot it drives, measured from the
@@ -94,7 +136,7 @@ pub struct Leg {
 
 /// All registered controller kinds.
 pub fn controllers() -> &'static [&'static dyn ControllerKind] {
-    &[&cpg::CpgKind, &zmp::ZmpKind]
+    &[&cpg::CpgKind, &zmp::ZmpKind::OPEN_LOOP, &zmp::ZmpKind::STABILIZED, &wbc::WbcKind]
 }
 
 /// The controller kind registered under `name`.

@@ -31,22 +31,25 @@
 //! first step enters the preview horizon; the joint targets blend from the
 //! measured pose to the walking posture over [`BLEND`] s.
 
-mod footsteps;
+pub(crate) mod footsteps;
 mod ik;
 mod matrix;
-mod preview;
-mod reference;
-mod swing;
-mod table;
+pub(crate) mod preview;
+pub(crate) mod reference;
+mod stabilizer;
+pub(crate) mod swing;
+pub(crate) mod table;
 
-use crate::{Body, Controller, ControllerKind, Observation, ParamSpec, Role};
+use crate::{Body, Controller, ControllerKind, Dynamics, Observation, ParamSpec, Role};
 use footsteps::{Footsteps, Gait, LEFT, Phase, RIGHT};
-use ik::{FLAT, LegAngles, LegChain};
+use ik::{FLAT, LegAngles, LegChain, Mat3, rot_x, rot_y};
+use matrix::{mul, transpose};
 use preview::{CartTable, ComPlanner, PreviewGains};
+use stabilizer::{Gains, Measured};
 use table::{PARAMS, ZmpParams};
 
 /// Standard gravity, m/s² (the trial's weight uses the same).
-const GRAVITY: f64 = 9.81;
+pub(crate) const GRAVITY: f64 = 9.81;
 
 /// Standing time before the first step, s.
 pub const STARTUP: f64 = 1.0;
@@ -64,12 +67,32 @@ pub const CROUCH: f64 = 0.9;
 /// [`ik::LegAngles`]. Arms, head and torso are held by the trial.
 const ROLES: [Role; 12] = Role::LEGS;
 
-/// The `zmp` controller kind.
-pub struct ZmpKind;
+/// The `zmp` controller kinds: the open-loop pattern generator (`zmp`,
+/// the thesis's 8 parameters) and the same with the balance feedback of
+/// [`stabilizer`] (`zmp_fb`, 3 gains more).
+pub struct ZmpKind {
+    stabilized: bool,
+}
+
+impl ZmpKind {
+    pub const OPEN_LOOP: ZmpKind = ZmpKind { stabilized: false };
+    pub const STABILIZED: ZmpKind = ZmpKind { stabilized: true };
+}
+
+/// The generator's parameters, then the stabilizer's gains.
+const PARAMS_FB: [ParamSpec; 11] = {
+    let mut all = [PARAMS[0]; 11];
+    let mut k = 0;
+    while k < all.len() {
+        all[k] = if k < PARAMS.len() { PARAMS[k] } else { stabilizer::PARAMS[k - PARAMS.len()] };
+        k += 1;
+    }
+    all
+};
 
 impl ControllerKind for ZmpKind {
     fn name(&self) -> &'static str {
-        "zmp"
+        if self.stabilized { "zmp_fb" } else { "zmp" }
     }
 
     fn roles(&self) -> &'static [Role] {
@@ -77,7 +100,7 @@ impl ControllerKind for ZmpKind {
     }
 
     fn params(&self) -> &'static [ParamSpec] {
-        &PARAMS
+        if self.stabilized { &PARAMS_FB } else { &PARAMS }
     }
 
     /// The plan is sampled at the control period (the preview's dt).
@@ -93,6 +116,8 @@ impl ControllerKind for ZmpKind {
 #[derive(Debug, Clone)]
 pub struct Zmp {
     params: ZmpParams,
+    /// The stabilizer's gains (`zmp_fb`); `None` for the open-loop `zmp`.
+    gains: Option<Gains>,
     legs: [LegChain; 2],
     /// Preview sampling period, s.
     period: f64,
@@ -112,20 +137,35 @@ struct Walk {
     planner: ComPlanner,
     /// Joint angles measured at the first step.
     start_pose: [f64; 12],
+    /// Torso origin (world x, y) at the first step: the walking frame's
+    /// origin.
+    origin: [f64; 2],
     /// Seconds since the first step.
     time: f64,
+    /// The stabilizer's lean of the torso and of the supporting soles
+    /// (about x, about y), rad.
+    lean: Lean,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Lean {
+    torso: [f64; 2],
+    soles: [f64; 2],
 }
 
 impl Zmp {
     /// A generator for one value per `controller("zmp")` parameter (table
-    /// order), sampling its plan every `control_period` seconds, for the
-    /// legs of `body`.
+    /// order), or per `controller("zmp_fb")` parameter (the same, then the
+    /// stabilizer's gains), sampling its plan every `control_period`
+    /// seconds, for the legs of `body`.
     ///
     /// # Panics
     /// If a value is missing or out of range, the period is not positive,
     /// or `body` has no leg geometry.
     pub fn new(values: &[f64], control_period: f64, body: &Body) -> Self {
-        let params = ZmpParams::from_values(values);
+        let (plan, gains) = values.split_at(values.len().min(PARAMS.len()));
+        let params = ZmpParams::from_values(plan);
+        let gains = (!gains.is_empty()).then(|| Gains::from_values(gains));
         assert!(
             control_period > 0.0 && control_period.is_finite(),
             "control period {control_period} s must be positive"
@@ -143,8 +183,15 @@ impl Zmp {
             .map(|leg| CROUCH * leg.reach().1 + leg.ankle_height() - leg.hip()[2])
             .sum::<f64>()
             / 2.0;
-        let zmp =
-            Zmp { params, legs, period: control_period, walk_height, com: body.com, walk: None };
+        let zmp = Zmp {
+            params,
+            gains,
+            legs,
+            period: control_period,
+            walk_height,
+            com: body.com,
+            walk: None,
+        };
         assert!(
             zmp.com_height() > 0.0,
             "the CoM {:?} (torso frame) is not above the soles while walking",
@@ -163,8 +210,9 @@ impl Zmp {
         [self.com[0], self.com[1]]
     }
 
-    /// Sets up the walk from the measured starting pose.
-    fn start(&self, angles: &[f64]) -> Walk {
+    /// Sets up the walk from the measured starting pose, with the walking
+    /// frame's origin at `origin` (world x, y of the torso).
+    fn start(&self, angles: &[f64], origin: [f64; 2]) -> Walk {
         assert_eq!(
             angles.len(),
             ROLES.len(),
@@ -191,7 +239,7 @@ impl Zmp {
         let reference = |t: f64| reference::zmp_reference(&steps, start, t);
         let planner =
             ComPlanner::new(model, gains, p.controller_friction * GRAVITY, start, &reference);
-        Walk { steps, planner, start_pose, time: 0.0 }
+        Walk { steps, planner, start_pose, origin, time: 0.0, lean: Lean::default() }
     }
 
     /// The feet (sole centre x, y, height above the floor) at `time`.
@@ -228,10 +276,19 @@ impl Zmp {
         let torso = self.torso_at(walk.time).expect("the walk has started");
         let feet = self.feet(&walk.steps, walk.time);
         let blend = smoothstep(walk.time / BLEND);
+        let supporting = supporting(&walk.steps, walk.time);
         for side in [LEFT, RIGHT] {
             let [x, y, lift] = feet[side];
-            let sole = [x - torso[0], y - torso[1], lift - self.walk_height];
-            let angles = self.legs[side].solve_nearest(sole, &FLAT);
+            let mut sole = [x - torso[0], y - torso[1], lift - self.walk_height];
+            let mut rotation = FLAT;
+            if walk.lean != Lean::default() {
+                // Soles and their places seen from the leaning torso.
+                let to_torso = transpose(&tilt(walk.lean.torso));
+                let foot = if supporting[side] { tilt(walk.lean.soles) } else { FLAT };
+                sole = std::array::from_fn(|i| (0..3).map(|k| to_torso[i][k] * sole[k]).sum());
+                rotation = mul(&to_torso, &foot);
+            }
+            let angles = self.legs[side].solve_nearest(sole, &rotation);
             for (k, angle) in angles.into_iter().enumerate() {
                 let (index, from) = (6 * side + k, walk.start_pose[6 * side + k]);
                 targets[index] = from + blend * (angle - from);
@@ -248,6 +305,23 @@ impl Zmp {
     }
 }
 
+/// Which feet the plan has on the floor at `time` (left, right).
+fn supporting(steps: &Footsteps, time: f64) -> [bool; 2] {
+    match steps.phase(time) {
+        Phase::Startup | Phase::Double { .. } => [true, true],
+        Phase::Single { step, .. } => {
+            let mut on_floor = [false; 2];
+            on_floor[Footsteps::side(step + 1)] = true;
+            on_floor
+        }
+    }
+}
+
+/// The rotation by `angles` (about x, about y).
+fn tilt([about_x, about_y]: [f64; 2]) -> Mat3 {
+    mul(&rot_y(about_y), &rot_x(about_x))
+}
+
 /// One leg's six role angles out of the 12 of [`ROLES`].
 fn leg_angles(all: &[f64; 12], side: usize) -> LegAngles {
     std::array::from_fn(|k| all[6 * side + k])
@@ -259,25 +333,84 @@ fn smoothstep(s: f64) -> f64 {
     s * s * (3.0 - 2.0 * s)
 }
 
-impl Controller for Zmp {
-    fn step(&mut self, observation: &Observation, dt: f64, targets: &mut [f64]) {
-        assert_eq!(targets.len(), ROLES.len(), "the zmp controller writes one target per leg role");
+impl Zmp {
+    /// Advances the walk by `dt` and writes the joint targets; with a
+    /// measurement, the stabilizer corrects the plan first.
+    fn advance(&mut self, dt: f64, measured: Option<Measured>) {
         assert!(
             dt >= 0.0 && dt.is_finite(),
             "control step dt = {dt} s must be finite and not negative"
         );
-        if self.walk.is_none() {
-            self.walk = Some(self.start(observation.joint_angles));
-        }
         let start = self.com_offset();
-        let walk = self.walk.as_mut().expect("set above");
+        let omega = (GRAVITY / self.com_height()).sqrt();
+        let gains = self.gains.unwrap_or_default();
+        let walk = self.walk.as_mut().expect("started by the caller");
         walk.time += dt;
         // The plan advances in whole samples; a step that is not a whole
         // number of periods reads the plan between samples.
         let reference = |t: f64| reference::zmp_reference(&walk.steps, start, t);
         while walk.planner.time() + walk.planner.dt() / 2.0 <= walk.time {
-            walk.planner.advance(&reference);
+            match measured.filter(|_| gains.com_feedback > 0.0) {
+                Some(measured) => walk.planner.advance_with(&reference, |state| {
+                    stabilizer::blend(state, &measured, gains.com_feedback)
+                }),
+                None => walk.planner.advance(&reference),
+            }
         }
+        if let Some(measured) = measured.filter(|_| gains.ankle != 0.0 || gains.hip != 0.0) {
+            let [plan_x, plan_y] = walk.planner.motion_at(walk.time);
+            let planned = stabilizer::dcm([plan_x[0], plan_y[0]], [plan_x[1], plan_y[1]], omega);
+            let actual = stabilizer::dcm(measured.position, measured.velocity, omega);
+            let error = [actual[0] - planned[0], actual[1] - planned[1]];
+            walk.lean = Lean {
+                torso: stabilizer::lean(error, gains.hip),
+                soles: stabilizer::lean(error, gains.ankle),
+            };
+        }
+    }
+
+    /// The CoM estimate of the plan's model (torso origin plus the CoM's
+    /// initial offset) from the measured torso, in the walking frame.
+    fn measure(&self, dynamics: &Dynamics) -> Measured {
+        let origin = self.walk.as_ref().expect("started by the caller").origin;
+        let torso = &dynamics.torso;
+        let [dx, dy] = self.com_offset();
+        Measured {
+            position: [torso.position[0] - origin[0] + dx, torso.position[1] - origin[1] + dy],
+            velocity: [torso.velocity[0], torso.velocity[1]],
+        }
+    }
+}
+
+impl Controller for Zmp {
+    fn step(&mut self, observation: &Observation, dt: f64, targets: &mut [f64]) {
+        assert_eq!(targets.len(), ROLES.len(), "the zmp controller writes one target per leg role");
+        if self.walk.is_none() {
+            self.walk = Some(self.start(observation.joint_angles, [0.0; 2]));
+        }
+        self.advance(dt, None);
+        self.write_targets(targets);
+    }
+
+    /// `zmp_fb` measures the torso; the open-loop `zmp` does not.
+    fn uses_dynamics(&self) -> bool {
+        self.gains.is_some()
+    }
+
+    fn step_dynamic(
+        &mut self,
+        observation: &Observation,
+        dynamics: &Dynamics,
+        dt: f64,
+        targets: &mut [f64],
+    ) {
+        assert_eq!(targets.len(), ROLES.len(), "the zmp controller writes one target per leg role");
+        if self.walk.is_none() {
+            let [x, y, _] = dynamics.torso.position;
+            self.walk = Some(self.start(observation.joint_angles, [x, y]));
+        }
+        let measured = self.measure(dynamics);
+        self.advance(dt, Some(measured));
         self.write_targets(targets);
     }
 

@@ -2,12 +2,15 @@
 //! the walking trial that turns (robot, controller, parameters, context)
 //! into locomotion features. The only crate that touches the physics engine.
 
+mod actuation;
 mod bench;
 mod context;
+mod dynamics;
 mod error;
 mod hooks;
 mod joint_map;
 mod manikin;
+mod push;
 mod record;
 mod replay;
 mod robot;
@@ -16,6 +19,7 @@ mod trial;
 pub use bench::{StepRates, step_rates};
 pub use context::{ContextVariable, check_context, context_names, context_variables};
 pub use error::SimError;
+pub use push::{Push, run_trial_pushed};
 pub use record::Recorder;
 pub use replay::{ReplayGeom, ReplayRecording, ReplayShape, run_trial_replay};
 pub use robot::{ContextRobot, Robot, robot_names};

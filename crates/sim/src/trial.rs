@@ -1,13 +1,16 @@
 //! One walking trial: a robot, a controller with its parameters and a
 //! context → a simulated forward walk → features and outcome.
 
-use control::{ControllerKind, Observation};
+use control::{Command, ControllerKind, Observation};
 use features::{
     ContactPoint, Context, Failure, FeatureAccumulator, PenaltyMode, Sample, TrialOutcome, catalog,
 };
 use mujoco_rs::mujoco_c::{mj_contactForce, mj_objectVelocity, mjtWarning};
 use mujoco_rs::prelude::*;
 
+use crate::actuation::TorqueDrive;
+use crate::dynamics::Probe;
+use crate::push::Push;
 use crate::record::Recorder;
 use crate::robot::{GeomKind, Robot};
 use crate::{SimError, context, hooks};
@@ -107,6 +110,19 @@ pub(crate) fn run_observed(
     settings: &TrialSettings,
     observe: &mut dyn FnMut(&Frame),
 ) -> TrialOutcome {
+    run_pushed(robot, controller, params, context, settings, None, observe)
+}
+
+/// [`run_observed`], with the torso pushed by `push`.
+pub(crate) fn run_pushed(
+    robot: &Robot,
+    controller: &dyn ControllerKind,
+    params: &[f64],
+    context: &Context,
+    settings: &TrialSettings,
+    push: Option<&Push>,
+    observe: &mut dyn FnMut(&Frame),
+) -> TrialOutcome {
     let names: Vec<&str> = catalog().iter().map(|f| f.name).collect();
     let error =
         |reason: String| TrialOutcome::error(reason, &names, settings.duration, settings.penalty);
@@ -122,18 +138,21 @@ pub(crate) fn run_observed(
         Ok(robot) => robot,
         Err(e) => return error(e.to_string()),
     };
-    hooks::catch_mujoco(|| walk(&robot, controller, params, context, settings, observe))
+    hooks::catch_mujoco(|| walk(&robot, controller, params, context, settings, push, observe))
+        .unwrap_or_else(|reason| Ok(error(reason)))
         .unwrap_or_else(error)
 }
 
+/// The walk, or why it cannot start.
 fn walk(
     robot: &Robot,
     kind: &dyn ControllerKind,
     params: &[f64],
     context: &Context,
     settings: &TrialSettings,
+    push: Option<&Push>,
     observe: &mut dyn FnMut(&Frame),
-) -> TrialOutcome {
+) -> Result<TrialOutcome, String> {
     let mut model = robot.model.clone();
     let masses_changed = context::apply(&mut model, &robot.geoms, context);
     if masses_changed {
@@ -150,6 +169,13 @@ fn walk(
     let mut controller = kind.build(params, settings.control_period, &robot.body);
     let mut angles = vec![0.0; roles.len()];
     let mut targets = vec![0.0; roles.len()];
+    // Model-based controllers read the dynamics; torque commands go
+    // through the actuators' low-level layer.
+    let mut probe = controller.uses_dynamics().then(|| Probe::new(&model, robot, &joints));
+    let mut torque_drive = match kind.command() {
+        Command::Angles => None,
+        Command::Torques => Some(TorqueDrive::new(&model, &joints)?),
+    };
 
     let dt = model.opt().timestep;
     let steps = (settings.duration / dt).round() as u64;
@@ -171,6 +197,7 @@ fn walk(
             for (angle, joint) in angles.iter_mut().zip(&joints) {
                 *angle = joint.sign * (data.qpos()[joint.qpos] - joint.offset);
             }
+            let dynamics = probe.as_mut().map(|probe| probe.update(&model, &mut data));
             let observation = Observation {
                 time: data.time(),
                 joint_angles: &angles,
@@ -179,13 +206,23 @@ fn walk(
                 foot_force,
             };
             let period = if step == 0 { 0.0 } else { settings.control_period };
-            controller.step(&observation, period, &mut targets);
-            for (target, joint) in targets.iter().zip(&joints) {
-                let mut ctrl = joint.offset + joint.sign * target;
-                if let Some([low, high]) = joint.range {
-                    ctrl = ctrl.clamp(low, high);
+            match dynamics {
+                Some(dynamics) => {
+                    controller.step_dynamic(&observation, dynamics, period, &mut targets)
                 }
-                data.ctrl_mut()[joint.actuator] = ctrl;
+                None => controller.step(&observation, period, &mut targets),
+            }
+            match torque_drive.as_mut() {
+                Some(drive) => drive.command(&targets),
+                None => {
+                    for (target, joint) in targets.iter().zip(&joints) {
+                        let mut ctrl = joint.offset + joint.sign * target;
+                        if let Some([low, high]) = joint.range {
+                            ctrl = ctrl.clamp(low, high);
+                        }
+                        data.ctrl_mut()[joint.actuator] = ctrl;
+                    }
+                }
             }
             observe(&Frame {
                 model: &model,
@@ -196,6 +233,12 @@ fn walk(
             });
         }
 
+        if let Some(drive) = &torque_drive {
+            drive.apply(&mut data);
+        }
+        if let Some(push) = push {
+            push.apply(&mut data, robot.torso);
+        }
         data.step();
         let time = data.time();
         if let Some(reason) = instability(&data) {
@@ -232,7 +275,7 @@ fn walk(
             break;
         }
     }
-    TrialOutcome::new(accumulator.features(), failure, settings.duration, settings.penalty)
+    Ok(TrialOutcome::new(accumulator.features(), failure, settings.duration, settings.penalty))
 }
 
 /// The reason the simulation is unstable, if it is.

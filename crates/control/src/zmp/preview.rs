@@ -204,10 +204,21 @@ impl ComPlanner {
 
     /// Moves the plan one sample on.
     pub fn advance(&mut self, reference: &dyn Fn(f64) -> [f64; 2]) {
+        self.advance_with(reference, |_| {});
+    }
+
+    /// [`ComPlanner::advance`], letting `correct` change the new sample's
+    /// state (c, ċ, c̈ per axis) before the control law plans from it.
+    pub fn advance_with(
+        &mut self,
+        reference: &dyn Fn(f64) -> [f64; 2],
+        correct: impl FnOnce(&mut [[f64; 3]; 2]),
+    ) {
         for axis in 0..2 {
             self.state[axis] = self.model.step(self.state[axis], self.jerk[axis]);
         }
         self.sample += 1;
+        correct(&mut self.state);
         self.plan_jerk(reference);
     }
 
@@ -229,6 +240,21 @@ impl ComPlanner {
         std::array::from_fn(|axis| {
             let [c, v, a] = self.state[axis];
             c + v * h + a * h * h / 2.0 + self.jerk[axis] * h * h * h / 6.0
+        })
+    }
+
+    /// Planned CoM position, velocity and acceleration per axis (x, y) at
+    /// `time`, from the same polynomial as [`ComPlanner::position_at`].
+    pub fn motion_at(&self, time: f64) -> [[f64; 3]; 2] {
+        let h = time - self.time();
+        std::array::from_fn(|axis| {
+            let [c, v, a] = self.state[axis];
+            let jerk = self.jerk[axis];
+            [
+                c + v * h + a * h * h / 2.0 + jerk * h * h * h / 6.0,
+                v + a * h + jerk * h * h / 2.0,
+                a + jerk * h,
+            ]
         })
     }
 

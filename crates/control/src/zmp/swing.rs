@@ -11,10 +11,48 @@
 /// The sole centre (x, y, height above the floor) at progress `s` ∈ [0, 1]
 /// of a swing from `from` to `to` with peak height `height`.
 pub(crate) fn swing_position(from: [f64; 2], to: [f64; 2], height: f64, s: f64) -> [f64; 3] {
+    swing_motion(from, to, height, s, 1.0)[0]
+}
+
+/// Position, velocity and acceleration of the sole centre at progress `s`
+/// of a swing that lasts `duration` seconds (zero velocity and acceleration
+/// outside [0, 1]).
+pub(crate) fn swing_motion(
+    from: [f64; 2],
+    to: [f64; 2],
+    height: f64,
+    s: f64,
+    duration: f64,
+) -> [[f64; 3]; 3] {
+    let inside = (0.0..=1.0).contains(&s);
     let s = s.clamp(0.0, 1.0);
-    let along = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-    let lift = 64.0 * (s * (1.0 - s)).powi(3) * height;
-    [from[0] + (to[0] - from[0]) * along, from[1] + (to[1] - from[1]) * along, lift]
+    let u = 1.0 - s;
+    // Derivatives with respect to s, then chained to time.
+    let along = [
+        s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
+        30.0 * s * s * u * u,
+        60.0 * s * u * (1.0 - 2.0 * s),
+    ];
+    let lift = [
+        64.0 * (s * u).powi(3) * height,
+        192.0 * (s * u).powi(2) * (1.0 - 2.0 * s) * height,
+        384.0 * s * u * ((1.0 - 2.0 * s).powi(2) - s * u) * height,
+    ];
+    std::array::from_fn(|order| {
+        let scale = if order == 0 {
+            1.0
+        } else if inside {
+            duration.powi(-(order as i32))
+        } else {
+            0.0
+        };
+        let base = |k: usize| if order == 0 { from[k] } else { 0.0 };
+        [
+            base(0) + (to[0] - from[0]) * along[order] * scale,
+            base(1) + (to[1] - from[1]) * along[order] * scale,
+            lift[order] * scale,
+        ]
+    })
 }
 
 #[cfg(test)]
@@ -37,6 +75,21 @@ mod tests {
             let (a, b) = (swing_position(from, to, 0.03, s), swing_position(from, to, 0.03, s + h));
             let speed = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt() / h;
             assert!(speed < 1e-6, "speed {speed} at s = {s}");
+        }
+        // The velocity and acceleration are the derivatives of the position.
+        let (duration, h) = (0.4, 1e-6);
+        for s in [0.1, 0.3, 0.5, 0.8] {
+            let at = |s: f64| swing_motion(from, to, 0.03, s, duration);
+            let [_, velocity, acceleration] = at(s);
+            for k in 0..3 {
+                let v = (at(s + h)[0][k] - at(s - h)[0][k]) / (2.0 * h * duration);
+                let a = (at(s + h)[1][k] - at(s - h)[1][k]) / (2.0 * h * duration);
+                assert!((v - velocity[k]).abs() < 1e-6, "s = {s}, axis {k}: {v} vs {velocity:?}");
+                assert!(
+                    (a - acceleration[k]).abs() < 1e-5,
+                    "s = {s}, axis {k}: {a} vs {acceleration:?}"
+                );
+            }
         }
         // Never below the floor, never above the step height.
         for i in 0..=100 {

@@ -1,0 +1,1 @@
+//! The controller on a synthetic body: a point mass on two massless feet.

@@ -1,0 +1,289 @@
+//! The robot's dynamics for model-based controllers: fills a
+//! [`control::Dynamics`] from MuJoCo at a control instant.
+//!
+//! The state is brought up to date first (`mj_fwdPosition`,
+//! `mj_fwdVelocity`, `mj_fwdActuation`: after `mj_step` MuJoCo's derived
+//! quantities still describe the state before the step). These only
+//! recompute what the next `mj_step` recomputes anyway, so they do not
+//! change the simulation.
+//!
+//! The equation of motion handed over is the one MuJoCo integrates over
+//! the next step, `M q̈ + h = Sᵀτ + Σ J_cᵀ f_c` ([`control::Dynamics`]):
+//! - `M` is the joint-space inertia (`mj_fullM`, armature included) plus
+//!   `h_t · D` on the diagonal, D the velocity damping MuJoCo integrates
+//!   implicitly (joint damping for every integrator but RK4, the
+//!   actuators' velocity feedback too for `implicit`/`implicitfast`);
+//! - `h = qfrc_bias − qfrc_passive − (actuator forces of every actuator
+//!   the controller does not drive)`: gravity, Coriolis, springs, joint
+//!   damping, and the servos holding the other joints, as they act now.
+
+use control::{DrivenJoint, Dynamics, Frame, Point};
+use mujoco_rs::mujoco_c::{
+    mj_fullM, mj_fwdActuation, mj_fwdPosition, mj_fwdVelocity, mj_jac, mj_jacDot, mj_jacSubtreeCom,
+    mjtIntegrator,
+};
+use mujoco_rs::prelude::*;
+
+use crate::actuation::TorqueActuator;
+use crate::robot::{Robot, RoleJoint};
+
+/// A driven joint as the probe reads it.
+#[derive(Debug, Clone)]
+struct Joint {
+    qpos: usize,
+    dof: usize,
+    sign: f64,
+    range: Option<[f64; 2]>,
+    actuator: usize,
+    /// Its actuator as a torque source, when it can be one.
+    torque: Option<TorqueActuator>,
+}
+
+/// Reads the dynamics of one trial's robot (one per trial).
+#[derive(Debug, Clone)]
+pub(crate) struct Probe {
+    joints: Vec<Joint>,
+    /// Timestep × the damping MuJoCo integrates implicitly, per dof.
+    implicit: Vec<f64>,
+    /// Bodies with mass, for the CoM's J̇q̇.
+    masses: Vec<(usize, f64)>,
+    torso: usize,
+    /// Foot bodies, sole centres and corners in their frames.
+    feet: [(usize, [f64; 3], [[f64; 3]; 4]); 2],
+    dynamics: Dynamics,
+    /// Scratch Jacobians, 3×nv each.
+    jacp: Vec<f64>,
+    jacr: Vec<f64>,
+}
+
+impl Probe {
+    /// A probe for `robot` on `model` (the trial's own copy, context
+    /// applied), with `joints` driven (one per role).
+    pub fn new(model: &MjModel, robot: &Robot, joints: &[&RoleJoint]) -> Probe {
+        let nv = model.ffi().nv as usize;
+        let dt = model.opt().timestep;
+        let joints: Vec<Joint> = joints
+            .iter()
+            .map(|joint| {
+                let id = model.actuator_trnid()[joint.actuator][0] as usize;
+                Joint {
+                    qpos: joint.qpos,
+                    dof: model.jnt_dofadr()[id] as usize,
+                    sign: joint.sign,
+                    range: joint.range,
+                    actuator: joint.actuator,
+                    torque: TorqueActuator::new(model, joint.actuator).ok(),
+                }
+            })
+            .collect();
+        let integrator = model.opt().integrator;
+        let is = |kind: mjtIntegrator| integrator == kind as i32;
+        let mut implicit: Vec<f64> = if is(mjtIntegrator::mjINT_RK4) {
+            vec![0.0; nv]
+        } else {
+            model.dof_damping().iter().map(|d| dt * d).collect()
+        };
+        if is(mjtIntegrator::mjINT_IMPLICIT) || is(mjtIntegrator::mjINT_IMPLICITFAST) {
+            for joint in &joints {
+                if let Some(actuator) = &joint.torque {
+                    implicit[actuator.dof()] -= dt * actuator.damping();
+                }
+            }
+            for a in held_actuators(model, &joints) {
+                if let Ok(actuator) = TorqueActuator::new(model, a) {
+                    implicit[actuator.dof()] -= dt * actuator.damping();
+                }
+            }
+        }
+        let masses = (1..model.ffi().nbody as usize)
+            .map(|b| (b, model.body_mass()[b]))
+            .filter(|&(_, m)| m > 0.0)
+            .collect();
+        let feet = [0, 1].map(|side| {
+            let foot = &robot.feet[side];
+            let centre = std::array::from_fn(|k| foot.sole.iter().map(|c| c[k]).sum::<f64>() / 4.0);
+            (foot.body, centre, foot.sole)
+        });
+        Probe {
+            dynamics: Dynamics::zeroed(nv, joints.len(), [4, 4]),
+            joints,
+            implicit,
+            masses,
+            torso: robot.torso,
+            feet,
+            jacp: vec![0.0; 3 * nv],
+            jacr: vec![0.0; 3 * nv],
+        }
+    }
+
+    /// The dynamics now (see the module docs).
+    pub fn update(&mut self, model: &MjModel, data: &mut MjData<&MjModel>) -> &Dynamics {
+        let nv = self.dynamics.nv;
+        // SAFETY: model and data belong together; the calls write only
+        // into data's own arrays and the buffers sized for them.
+        unsafe {
+            let d = data.ffi_mut() as *mut _;
+            mj_fwdPosition(model.ffi(), d);
+            mj_fwdVelocity(model.ffi(), d);
+            mj_fwdActuation(model.ffi(), d);
+            mj_fullM(model.ffi(), data.ffi(), self.dynamics.mass_matrix.as_mut_ptr());
+        }
+        let dynamics = &mut self.dynamics;
+        for (i, extra) in self.implicit.iter().enumerate() {
+            dynamics.mass_matrix[i * nv + i] += extra;
+        }
+        for i in 0..nv {
+            dynamics.bias[i] =
+                data.qfrc_bias()[i] - data.qfrc_passive()[i] - data.qfrc_actuator()[i];
+        }
+        dynamics.velocity.copy_from_slice(data.qvel());
+        for (joint, out) in self.joints.iter().zip(&mut dynamics.joints) {
+            // The driven actuator's torque is the controller's to choose.
+            let gear = model.actuator_gear()[joint.actuator][0];
+            dynamics.bias[joint.dof] += gear * data.actuator_force()[joint.actuator];
+            let (angle, velocity) = (data.qpos()[joint.qpos], data.qvel()[joint.dof]);
+            *out = DrivenJoint {
+                dof: joint.dof,
+                sign: joint.sign,
+                angle,
+                velocity,
+                range: joint.range,
+                torque: joint.torque.map_or([f64::NEG_INFINITY, f64::INFINITY], |actuator| {
+                    actuator.range(angle, velocity)
+                }),
+            };
+        }
+        dynamics.gravity = model.opt().gravity;
+        dynamics.mass = model.body_mass().iter().sum();
+        dynamics.timestep = model.opt().timestep;
+
+        let (jacp, jacr) = (&mut self.jacp, &mut self.jacr);
+        let torso = self.torso;
+        frame(model, data, torso, data.xpos()[torso], jacp, jacr, &mut dynamics.torso);
+        for (side, (body, centre, corners)) in self.feet.iter().enumerate() {
+            let world = |local: &[f64; 3]| to_world(data, *body, local);
+            frame(model, data, *body, world(centre), jacp, jacr, &mut dynamics.feet[side]);
+            for (corner, point) in corners.iter().zip(&mut dynamics.contacts[side]) {
+                self::point(model, data, *body, world(corner), jacp, point);
+            }
+        }
+        self.com(model, data);
+        &self.dynamics
+    }
+
+    /// The whole-body CoM: its Jacobian from MuJoCo, its J̇q̇ as the
+    /// mass-weighted sum of the bodies' own.
+    fn com(&mut self, model: &MjModel, data: &mut MjData<&MjModel>) {
+        let nv = self.dynamics.nv;
+        let com = &mut self.dynamics.com;
+        com.position = data.subtree_com()[0];
+        // SAFETY: body 0 exists and the buffer holds 3·nv numbers.
+        unsafe {
+            mj_jacSubtreeCom(model.ffi(), data.ffi_mut(), com.jacobian.as_mut_ptr(), 0);
+        }
+        com.velocity = times(&com.jacobian, &self.dynamics.velocity, nv);
+        let total: f64 = self.masses.iter().map(|(_, m)| m).sum();
+        let mut bias = [0.0; 3];
+        for &(body, mass) in &self.masses {
+            let at = data.xipos()[body];
+            // SAFETY: a valid body and a 3·nv buffer; no rotational part.
+            unsafe {
+                mj_jacDot(
+                    model.ffi(),
+                    data.ffi(),
+                    self.jacp.as_mut_ptr(),
+                    std::ptr::null_mut(),
+                    &at,
+                    body as i32,
+                );
+            }
+            let body_bias = times(&self.jacp, &self.dynamics.velocity, nv);
+            for k in 0..3 {
+                bias[k] += mass * body_bias[k] / total;
+            }
+        }
+        self.dynamics.com.bias = bias;
+    }
+}
+
+/// Actuators other than the driven joints'.
+fn held_actuators(model: &MjModel, joints: &[Joint]) -> impl Iterator<Item = usize> {
+    let driven: Vec<usize> = joints.iter().map(|joint| joint.actuator).collect();
+    (0..model.ffi().nu as usize).filter(move |a| !driven.contains(a))
+}
+
+/// Fills `out` for the frame of `body` placed at world point `at`.
+fn frame(
+    model: &MjModel,
+    data: &MjData<&MjModel>,
+    body: usize,
+    at: [f64; 3],
+    jacp: &mut [f64],
+    jacr: &mut [f64],
+    out: &mut Frame,
+) {
+    let nv = model.ffi().nv as usize;
+    let velocity = &data.qvel();
+    out.position = at;
+    let mat = data.xmat()[body];
+    out.rotation = std::array::from_fn(|r| std::array::from_fn(|c| mat[3 * r + c]));
+    // SAFETY: a valid body; the buffers hold 3·nv numbers each.
+    unsafe {
+        mj_jac(model.ffi(), data.ffi(), jacp.as_mut_ptr(), jacr.as_mut_ptr(), &at, body as i32);
+    }
+    out.jacobian[..3 * nv].copy_from_slice(jacp);
+    out.jacobian[3 * nv..].copy_from_slice(jacr);
+    let (linear, angular) = (times(jacp, velocity, nv), times(jacr, velocity, nv));
+    out.velocity = [linear[0], linear[1], linear[2], angular[0], angular[1], angular[2]];
+    // SAFETY: as above.
+    unsafe {
+        mj_jacDot(model.ffi(), data.ffi(), jacp.as_mut_ptr(), jacr.as_mut_ptr(), &at, body as i32);
+    }
+    let (linear, angular) = (times(jacp, velocity, nv), times(jacr, velocity, nv));
+    out.bias = [linear[0], linear[1], linear[2], angular[0], angular[1], angular[2]];
+}
+
+/// Fills `out` for the point `at` (world) on `body`.
+fn point(
+    model: &MjModel,
+    data: &MjData<&MjModel>,
+    body: usize,
+    at: [f64; 3],
+    jacp: &mut [f64],
+    out: &mut Point,
+) {
+    let nv = model.ffi().nv as usize;
+    out.position = at;
+    // SAFETY: a valid body; the buffers hold 3·nv numbers.
+    unsafe {
+        mj_jac(
+            model.ffi(),
+            data.ffi(),
+            out.jacobian.as_mut_ptr(),
+            std::ptr::null_mut(),
+            &at,
+            body as i32,
+        );
+        mj_jacDot(
+            model.ffi(),
+            data.ffi(),
+            jacp.as_mut_ptr(),
+            std::ptr::null_mut(),
+            &at,
+            body as i32,
+        );
+    }
+    out.velocity = times(&out.jacobian, data.qvel(), nv);
+    out.bias = times(jacp, data.qvel(), nv);
+}
+
+/// A 3×n matrix (row-major) times a vector.
+fn times(matrix: &[f64], vector: &[f64], n: usize) -> [f64; 3] {
+    std::array::from_fn(|r| (0..n).map(|k| matrix[r * n + k] * vector[k]).sum())
+}
+
+/// A point of `body`'s frame in the world.
+fn to_world(data: &MjData<&MjModel>, body: usize, local: &[f64; 3]) -> [f64; 3] {
+    let (pos, mat) = (data.xpos()[body], data.xmat()[body]);
+    std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * local[k]).sum::<f64>())
+}
