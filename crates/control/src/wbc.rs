@@ -67,6 +67,7 @@
 //! its roles map to (a leg without an ankle roll has simply one driven
 //! joint fewer) and on any actuator the simulator can turn a torque into.
 
+mod cholesky;
 mod plan;
 mod qp;
 mod table;
@@ -74,12 +75,16 @@ mod table;
 use std::time::Instant;
 
 use crate::{Body, Command, Controller, ControllerKind, Dynamics, Observation, ParamSpec, Role};
+use cholesky::Cholesky;
 use plan::{Foot, Plan};
 use qp::Qp;
 pub use table::{PARAMS, Task, WbcParams};
 
 /// Anticipation h₁ of the joint-limit constraint (B.8), s.
 pub const LIMIT_HORIZON: f64 = 0.05;
+
+/// How close to a limit (at h₁ ahead) a joint gets its B.8 constraint, rad.
+pub const LIMIT_MARGIN: f64 = 0.1;
 
 /// The driven roles of the registered `wbc`: both legs (see
 /// [`Wbc::new`] to drive another set).
@@ -202,8 +207,9 @@ impl Wbc {
         }
     }
 
-    /// The QP of this instant.
-    fn problem(&self, walk: &Walk, d: &Dynamics) -> (Qp, Layout) {
+    /// The QP of this instant, or `None` if the inertia is not positive
+    /// definite.
+    fn problem(&self, walk: &Walk, d: &Dynamics) -> Option<(Qp, Layout, Accelerations)> {
         let p = &self.params;
         let nv = d.nv;
         let feet = walk.plan.feet();
@@ -211,33 +217,14 @@ impl Wbc {
             Foot::Support { .. } => d.contacts[side].len(),
             Foot::Swing { .. } => 0,
         });
-        let layout = Layout::new(nv, d.joints.len(), contacts);
+        let layout = Layout::new(d.joints.len(), contacts);
+        let q = Accelerations::new(d, &layout)?;
         let mut qp = Qp::new(layout.n);
-
-        // Equation of motion: M q̈ − Sᵀτ − Σ J_cᵀ w_c = −h.
-        let mut row = vec![0.0; layout.n];
-        for i in 0..nv {
-            row.fill(0.0);
-            row[..nv].copy_from_slice(&d.mass_matrix[i * nv..(i + 1) * nv]);
-            for (j, joint) in d.joints.iter().enumerate() {
-                if joint.dof == i {
-                    row[layout.torque(j)] = -1.0;
-                }
-            }
-            for (side, points) in d.contacts.iter().enumerate() {
-                for c in 0..layout.contacts[side] {
-                    for axis in 0..3 {
-                        row[layout.force(side, c) + axis] = -points[c].jacobian[axis * nv + i];
-                    }
-                }
-            }
-            qp.equality(&row, -d.bias[i]);
-        }
 
         // Contact forces: friction cones, the load bound of a lifting foot.
         let weight = d.mass * norm(d.gravity);
-        for side in 0..2 {
-            let Foot::Support { load } = feet[side] else { continue };
+        for (side, foot) in feet.iter().enumerate() {
+            let Foot::Support { load } = *foot else { continue };
             for c in 0..layout.contacts[side] {
                 let force = layout.force(side, c);
                 qp.friction_cone(force, p.pattern.controller_friction);
@@ -261,7 +248,7 @@ impl Wbc {
                 a + p.com.kp * (c - x) + p.com.kd * (v - xd) - d.com.bias[axis]
             })
             .collect();
-        qp.task(p.com.weight, nv, &d.com.jacobian[..2 * nv], &target);
+        q.task(&mut qp, p.com.weight, &d.com.jacobian[..2 * nv], &target);
 
         // Waist altitude and rotation.
         let torso = &d.torso;
@@ -269,18 +256,18 @@ impl Wbc {
         let altitude = waist.kp * (walk.waist_height - torso.position[2])
             - waist.kd * torso.velocity[2]
             - torso.bias[2];
-        qp.task(waist.weight, nv, &torso.jacobian[2 * nv..3 * nv], &[altitude]);
+        q.task(&mut qp, waist.weight, &torso.jacobian[2 * nv..3 * nv], &[altitude]);
         let error = rotation_error(&walk.torso_rotation, &torso.rotation);
         let target: Vec<f64> = (0..3)
             .map(|k| waist.kp * error[k] - waist.kd * torso.velocity[3 + k] - torso.bias[3 + k])
             .collect();
-        qp.task(waist.weight, nv, &torso.jacobian[3 * nv..], &target);
+        q.task(&mut qp, waist.weight, &torso.jacobian[3 * nv..], &target);
 
         // Feet: the swing foot's trajectory; the supporting soles' corners
         // at rest.
-        for side in 0..2 {
+        for (side, plan) in feet.iter().enumerate() {
             let foot = &d.feet[side];
-            match feet[side] {
+            match *plan {
                 Foot::Swing { motion: [position, velocity, acceleration] } => {
                     let task = &p.foot;
                     let error = rotation_error(&walk.feet_rotation[side], &foot.rotation);
@@ -296,12 +283,12 @@ impl Wbc {
                             servo - foot.bias[k]
                         })
                         .collect();
-                    qp.task(task.weight, nv, &foot.jacobian, &target);
+                    q.task(&mut qp, task.weight, &foot.jacobian, &target);
                 }
                 Foot::Support { .. } => {
                     for point in &d.contacts[side] {
                         let target = point.bias.map(|b| -b);
-                        qp.task(p.contact_weight, nv, &point.jacobian, &target);
+                        q.task(&mut qp, p.contact_weight, &point.jacobian, &target);
                     }
                 }
             }
@@ -311,30 +298,118 @@ impl Wbc {
         for (j, joint) in d.joints.iter().enumerate() {
             let task = &p.posture;
             let target = task.kp * (walk.posture[j] - joint.angle) - task.kd * joint.velocity;
-            qp.track(task.weight, joint.dof, target);
+            qp.task(task.weight, q.row(joint.dof), &[target - q.offset(joint.dof)]);
         }
 
+        // The action variable: accelerations, torques, forces.
+        q.minimize(&mut qp, p.effort_weight);
         qp.regularize(p.effort_weight);
-        (qp, layout)
+        Some((qp, layout, q))
     }
 
-    /// The joint-limit constraints (B.8) on the driven joints' accelerations.
-    fn limit_joints(qp: &mut Qp, d: &Dynamics) {
+    /// The joint-limit constraints (B.8) on the accelerations of the
+    /// driven joints that are near a limit: within [`LIMIT_MARGIN`] of it
+    /// h₁ ahead at their present velocity. (Farther away, the constraint
+    /// binds only above 2·margin/h₁² = 80 rad/s², and each row, dense in
+    /// the QP's variables, costs.)
+    fn limit_joints(qp: &mut Qp, q: &Accelerations, d: &Dynamics) {
         let h = LIMIT_HORIZON;
         for joint in &d.joints {
-            if let Some([low, high]) = joint.range {
-                let ahead = joint.angle + joint.velocity * h;
-                qp.bound(joint.dof, 1.0, 2.0 * (high - ahead) / (h * h));
-                qp.bound(joint.dof, -1.0, 2.0 * (low - ahead) / (h * h));
+            let ahead = joint.angle + joint.velocity * h;
+            let near =
+                |[low, high]: [f64; 2]| ahead - low < LIMIT_MARGIN || high - ahead < LIMIT_MARGIN;
+            if let Some([low, high]) = joint.range.filter(|&range| near(range)) {
+                let (row, offset) = (q.row(joint.dof), q.offset(joint.dof));
+                qp.inequality(row, 2.0 * (high - ahead) / (h * h) - offset);
+                let negated: Vec<f64> = row.iter().map(|a| -a).collect();
+                qp.inequality(&negated, offset - 2.0 * (low - ahead) / (h * h));
             }
         }
     }
 }
 
-/// Where each variable sits in X.
+/// The accelerations as an affine function of the QP's variables, from the
+/// equation of motion: `q̈ = M⁻¹ (Sᵀτ + Σ J_cᵀ w_c − h) = A x + a₀`.
+#[derive(Debug, Clone)]
+struct Accelerations {
+    nv: usize,
+    nx: usize,
+    /// nv × nx, row-major.
+    a: Vec<f64>,
+    a0: Vec<f64>,
+}
+
+impl Accelerations {
+    fn new(d: &Dynamics, layout: &Layout) -> Option<Accelerations> {
+        let (nv, nx) = (d.nv, layout.n);
+        let m = Cholesky::new(&d.mass_matrix, nv)?;
+        let mut a = vec![0.0; nv * nx];
+        let mut column = vec![0.0; nv];
+        let mut solve_into = |x: usize, column: &mut Vec<f64>| {
+            m.solve(column);
+            for (i, value) in column.iter().enumerate() {
+                a[i * nx + x] = *value;
+            }
+        };
+        for (j, joint) in d.joints.iter().enumerate() {
+            column.fill(0.0);
+            column[joint.dof] = 1.0;
+            solve_into(layout.torque(j), &mut column);
+        }
+        for side in 0..2 {
+            for (c, point) in d.contacts[side].iter().take(layout.contacts[side]).enumerate() {
+                for axis in 0..3 {
+                    column.copy_from_slice(&point.jacobian[axis * nv..(axis + 1) * nv]);
+                    solve_into(layout.force(side, c) + axis, &mut column);
+                }
+            }
+        }
+        let mut a0: Vec<f64> = d.bias.iter().map(|h| -h).collect();
+        m.solve(&mut a0);
+        Some(Accelerations { nv, nx, a, a0 })
+    }
+
+    /// q̈_i's row of A.
+    fn row(&self, i: usize) -> &[f64] {
+        &self.a[i * self.nx..(i + 1) * self.nx]
+    }
+
+    /// q̈_i at x = 0.
+    fn offset(&self, i: usize) -> f64 {
+        self.a0[i]
+    }
+
+    /// Adds the task `weight² ‖E q̈ − target‖²` for the k×nv matrix `e`.
+    fn task(&self, qp: &mut Qp, weight: f64, e: &[f64], target: &[f64]) {
+        let (nv, nx) = (self.nv, self.nx);
+        let rows = target.len();
+        let mut ea = vec![0.0; rows * nx];
+        let mut goal = target.to_vec();
+        for r in 0..rows {
+            let e_row = &e[r * nv..(r + 1) * nv];
+            for (i, &eri) in e_row.iter().enumerate() {
+                if eri == 0.0 {
+                    continue;
+                }
+                goal[r] -= eri * self.a0[i];
+                for (out, &aij) in ea[r * nx..(r + 1) * nx].iter_mut().zip(self.row(i)) {
+                    *out += eri * aij;
+                }
+            }
+        }
+        qp.task(weight, &ea, &goal);
+    }
+
+    /// Adds `weight² ‖q̈‖²`.
+    fn minimize(&self, qp: &mut Qp, weight: f64) {
+        let goal: Vec<f64> = self.a0.iter().map(|a| -a).collect();
+        qp.task(weight, &self.a, &goal);
+    }
+}
+
+/// Where each variable sits in the QP's x = (τ, w_c).
 #[derive(Debug, Clone, Copy)]
 struct Layout {
-    nv: usize,
     joints: usize,
     /// Contact points with a force variable, per foot.
     contacts: [usize; 2],
@@ -342,19 +417,19 @@ struct Layout {
 }
 
 impl Layout {
-    fn new(nv: usize, joints: usize, contacts: [usize; 2]) -> Layout {
-        Layout { nv, joints, contacts, n: nv + joints + 3 * (contacts[0] + contacts[1]) }
+    fn new(joints: usize, contacts: [usize; 2]) -> Layout {
+        Layout { joints, contacts, n: joints + 3 * (contacts[0] + contacts[1]) }
     }
 
     fn torque(&self, j: usize) -> usize {
-        self.nv + j
+        j
     }
 
-    /// The first of the three force components of contact point `c` of
-    /// foot `side`.
+    /// The first of the three force components (world x, y, z) of contact
+    /// point `c` of foot `side`.
     fn force(&self, side: usize, c: usize) -> usize {
         let before = if side == 0 { 0 } else { self.contacts[0] };
-        self.nv + self.joints + 3 * (before + c)
+        self.joints + 3 * (before + c)
     }
 }
 
@@ -389,26 +464,27 @@ impl Controller for Wbc {
             None => self.start(dynamics),
         };
         walk.plan.advance(dt);
-        let (mut qp, layout) = self.problem(&walk, dynamics);
-        let unlimited = qp.clone();
-        Wbc::limit_joints(&mut qp, dynamics);
-        self.stats.variables = self.stats.variables.max(qp.variables());
-        self.stats.constraints = self.stats.constraints.max(qp.constraints());
-        self.stats.solves += 1;
-        let mut solved = qp.solve();
-        if solved.is_none() {
+        let joints = dynamics.joints.len();
+        let solved = self.problem(&walk, dynamics).and_then(|(mut qp, layout, q)| {
+            let unlimited = qp.clone();
+            Wbc::limit_joints(&mut qp, &q, dynamics);
+            self.stats.variables = self.stats.variables.max(qp.variables());
+            self.stats.constraints = self.stats.constraints.max(qp.constraints());
             self.stats.solves += 1;
-            solved = unlimited.solve();
-            self.stats.relaxed += usize::from(solved.is_some());
-        }
+            let solved = qp.solve().or_else(|| {
+                self.stats.solves += 1;
+                let solved = unlimited.solve();
+                self.stats.relaxed += usize::from(solved.is_some());
+                solved
+            })?;
+            self.stats.iterations += u64::from(solved.iterations);
+            Some((0..joints).map(|j| solved.x[layout.torque(j)]).collect())
+        });
         match solved {
-            Some(solution) => {
-                self.stats.iterations += u64::from(solution.iterations);
-                self.torques = (0..layout.joints).map(|j| solution.x[layout.torque(j)]).collect();
-            }
+            Some(torques) => self.torques = torques,
             None => {
                 self.stats.failures += 1;
-                self.torques.resize(layout.joints, 0.0);
+                self.torques.resize(joints, 0.0);
             }
         }
         for ((out, tau), joint) in torques.iter_mut().zip(&self.torques).zip(&dynamics.joints) {

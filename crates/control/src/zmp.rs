@@ -145,6 +145,8 @@ struct Walk {
     /// The stabilizer's lean of the torso and of the supporting soles
     /// (about x, about y), rad.
     lean: Lean,
+    /// The stabilizer's offset of the ZMP reference (x, y), m.
+    zmp_shift: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -239,7 +241,15 @@ impl Zmp {
         let reference = |t: f64| reference::zmp_reference(&steps, start, t);
         let planner =
             ComPlanner::new(model, gains, p.controller_friction * GRAVITY, start, &reference);
-        Walk { steps, planner, start_pose, origin, time: 0.0, lean: Lean::default() }
+        Walk {
+            steps,
+            planner,
+            start_pose,
+            origin,
+            time: 0.0,
+            lean: Lean::default(),
+            zmp_shift: None,
+        }
     }
 
     /// The feet (sole centre x, y, height above the floor) at `time`.
@@ -348,16 +358,18 @@ impl Zmp {
         walk.time += dt;
         // The plan advances in whole samples; a step that is not a whole
         // number of periods reads the plan between samples.
-        let reference = |t: f64| reference::zmp_reference(&walk.steps, start, t);
         while walk.planner.time() + walk.planner.dt() / 2.0 <= walk.time {
-            match measured.filter(|_| gains.com_feedback > 0.0) {
-                Some(measured) => walk.planner.advance_with(&reference, |state| {
-                    stabilizer::blend(state, &measured, gains.com_feedback)
+            match walk.zmp_shift {
+                None => {
+                    walk.planner.advance(&|t: f64| reference::zmp_reference(&walk.steps, start, t))
+                }
+                Some([dx, dy]) => walk.planner.advance(&|t: f64| {
+                    let [x, y] = reference::zmp_reference(&walk.steps, start, t);
+                    [x + dx, y + dy]
                 }),
-                None => walk.planner.advance(&reference),
             }
         }
-        if let Some(measured) = measured.filter(|_| gains.ankle != 0.0 || gains.hip != 0.0) {
+        if let Some(measured) = measured {
             let [plan_x, plan_y] = walk.planner.motion_at(walk.time);
             let planned = stabilizer::dcm([plan_x[0], plan_y[0]], [plan_x[1], plan_y[1]], omega);
             let actual = stabilizer::dcm(measured.position, measured.velocity, omega);
@@ -366,6 +378,8 @@ impl Zmp {
                 torso: stabilizer::lean(error, gains.hip),
                 soles: stabilizer::lean(error, gains.ankle),
             };
+            walk.zmp_shift =
+                (gains.dcm_feedback != 0.0).then(|| error.map(|e| gains.dcm_feedback * e));
         }
     }
 

@@ -204,21 +204,10 @@ impl ComPlanner {
 
     /// Moves the plan one sample on.
     pub fn advance(&mut self, reference: &dyn Fn(f64) -> [f64; 2]) {
-        self.advance_with(reference, |_| {});
-    }
-
-    /// [`ComPlanner::advance`], letting `correct` change the new sample's
-    /// state (c, ċ, c̈ per axis) before the control law plans from it.
-    pub fn advance_with(
-        &mut self,
-        reference: &dyn Fn(f64) -> [f64; 2],
-        correct: impl FnOnce(&mut [[f64; 3]; 2]),
-    ) {
         for axis in 0..2 {
             self.state[axis] = self.model.step(self.state[axis], self.jerk[axis]);
         }
         self.sample += 1;
-        correct(&mut self.state);
         self.plan_jerk(reference);
     }
 

@@ -11,14 +11,15 @@
 //! as an open parameter (0 turns it off; all three 0 is the open-loop
 //! `zmp` controller, bit for bit):
 //!
-//! - **CoM feedback** (`com_feedback` = α ∈ [0, 1]): each preview sample
-//!   starts from `(1 − α)·planned + α·measured` CoM position and velocity,
-//!   so the preview control law — integral, state and preview gains —
-//!   re-plans from where the robot is, as a model-predictive walking
-//!   controller does (Wieber 2006, the family of the thesis's controller;
-//!   Kajita et al. 2010 feed the state back into the ZMP reference the same
-//!   way). A push that speeds the CoM up makes the plan brake it, which
-//!   moves the ZMP towards the push.
+//! - **DCM feedback into the ZMP reference** (`dcm_feedback` = k): the
+//!   whole previewed ZMP reference is shifted by k·(ξ − ξ_plan), so the
+//!   preview plan moves the CoM (and with it the ZMP it commands) towards
+//!   the error: the DCM control law p = p_ref + k(ξ − ξ_ref) of
+//!   Englsberger et al. 2015 and Kajita et al. 2010, realised through the
+//!   pattern generator because the joints are position-controlled. (Blending
+//!   the measured state into the preview's own state, as a model-predictive
+//!   generator does, was tried and made icub fall unpushed: the torso's
+//!   measured velocity swings by ±0.1 m/s within each step.)
 //! - **Ankle strategy** (`ankle_gain`, rad per m of DCM error): the feet on
 //!   the floor are tilted so that the stiff ankle servos press the sole's
 //!   edge in the direction of the error, moving the centre of pressure
@@ -38,13 +39,13 @@ use crate::ParamSpec;
 /// controller `zmp_fb`.
 pub(crate) const PARAMS: [ParamSpec; 3] = [
     ParamSpec::new(
-        "com_feedback",
+        "dcm_feedback",
         9,
-        "α_c",
+        "k_ξ",
         "1",
         0.0,
-        1.0,
-        "share of the measured CoM position and velocity in each preview sample's state (0 = open loop, 1 = re-plan from the measured state)",
+        3.0,
+        "shift of the ZMP reference per unit of DCM error (the preview re-plans the CoM towards the shifted reference)",
     ),
     ParamSpec::new(
         "ankle_gain",
@@ -69,7 +70,7 @@ pub(crate) const PARAMS: [ParamSpec; 3] = [
 /// The stabilizer's gains by name.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct Gains {
-    pub com_feedback: f64,
+    pub dcm_feedback: f64,
     pub ankle: f64,
     pub hip: f64,
 }
@@ -81,7 +82,7 @@ impl Gains {
     /// # Panics
     /// If `values` does not hold one value per gain or one is out of range.
     pub fn from_values(values: &[f64]) -> Gains {
-        let Ok([com_feedback, ankle, hip]) = <[f64; 3]>::try_from(values) else {
+        let Ok([dcm_feedback, ankle, hip]) = <[f64; 3]>::try_from(values) else {
             panic!("the zmp stabilizer takes {} gains, got {}", PARAMS.len(), values.len());
         };
         for (spec, &value) in PARAMS.iter().zip(values) {
@@ -93,26 +94,17 @@ impl Gains {
                 spec.max
             );
         }
-        Gains { com_feedback, ankle, hip }
+        Gains { dcm_feedback, ankle, hip }
     }
 }
 
-/// The measured CoM estimate in the walking frame.
+/// The CoM as the plan models it, measured, in the walking frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Measured {
     /// CoM (x, y), m.
     pub position: [f64; 2],
     /// CoM velocity (x, y), m/s.
     pub velocity: [f64; 2],
-}
-
-/// Blends the measured CoM into a preview sample's state (per axis: c, ċ,
-/// c̈), keeping the planned acceleration.
-pub(crate) fn blend(state: &mut [[f64; 3]; 2], measured: &Measured, share: f64) {
-    for (axis, x) in state.iter_mut().enumerate() {
-        x[0] += share * (measured.position[axis] - x[0]);
-        x[1] += share * (measured.velocity[axis] - x[1]);
-    }
 }
 
 /// The DCM of a CoM at `position` moving at `velocity`, for the pendulum
@@ -132,17 +124,6 @@ pub(crate) fn lean(error: [f64; 2], gain: f64) -> [f64; 2] {
 mod tests {
     use super::*;
     use crate::zmp::ik::{rot_x, rot_y};
-
-    #[test]
-    fn a_full_share_replaces_position_and_velocity_and_keeps_the_acceleration() {
-        let mut state = [[0.1, 0.2, 0.3], [-0.1, 0.0, 0.5]];
-        let measured = Measured { position: [0.15, -0.12], velocity: [0.25, 0.05] };
-        blend(&mut state, &measured, 1.0);
-        assert_eq!(state, [[0.15, 0.25, 0.3], [-0.12, 0.05, 0.5]]);
-        let mut state = [[0.1, 0.2, 0.3], [-0.1, 0.0, 0.5]];
-        blend(&mut state, &measured, 0.0);
-        assert_eq!(state, [[0.1, 0.2, 0.3], [-0.1, 0.0, 0.5]], "share 0 changes nothing");
-    }
 
     #[test]
     fn leaning_into_the_error_lowers_the_side_it_points_to() {
@@ -165,8 +146,8 @@ mod tests {
     #[test]
     fn gains_are_read_in_order_and_checked() {
         let gains = Gains::from_values(&[0.5, 2.0, 1.0]);
-        assert_eq!(gains, Gains { com_feedback: 0.5, ankle: 2.0, hip: 1.0 });
-        let refused = std::panic::catch_unwind(|| Gains::from_values(&[1.5, 0.0, 0.0]));
-        assert!(refused.is_err(), "a share above 1 is refused");
+        assert_eq!(gains, Gains { dcm_feedback: 0.5, ankle: 2.0, hip: 1.0 });
+        let refused = std::panic::catch_unwind(|| Gains::from_values(&[3.5, 0.0, 0.0]));
+        assert!(refused.is_err(), "a DCM gain above 3 is refused");
     }
 }
