@@ -287,3 +287,92 @@ fn to_world(data: &MjData<&MjModel>, body: usize, local: &[f64; 3]) -> [f64; 3] 
     let (pos, mat) = (data.xpos()[body], data.xmat()[body]);
     std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * local[k]).sum::<f64>())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use control::Role;
+    use mujoco_rs::mujoco_c::{mj_forward, mj_integratePos};
+
+    /// icub in its keyframe, moving: every dof at a small velocity.
+    fn moving() -> (Robot, MjModel) {
+        let robot = Robot::load("icub", None).unwrap();
+        let model = robot.model.clone();
+        (robot, model)
+    }
+
+    fn start<'m>(robot: &Robot, model: &'m MjModel) -> MjData<&'m MjModel> {
+        let mut data = MjData::new(model);
+        data.qpos_mut().copy_from_slice(&robot.qpos0);
+        data.ctrl_mut().copy_from_slice(&robot.hold);
+        for (i, v) in data.qvel_mut().iter_mut().enumerate() {
+            *v = 0.05 * ((i as f64 * 0.7).sin());
+        }
+        data.forward();
+        data
+    }
+
+    #[test]
+    fn the_equation_of_motion_holds_with_mujocos_own_accelerations() {
+        let (robot, model) = moving();
+        let mut data = start(&robot, &model);
+        let joints: Vec<&RoleJoint> = Role::LEGS.iter().map(|role| &robot.roles[role]).collect();
+        let mut probe = Probe::new(&model, &robot, &joints);
+        let d = probe.update(&model, &mut data).clone();
+        // SAFETY: model and data belong together.
+        unsafe { mj_forward(model.ffi(), data.ffi_mut()) };
+        let nv = d.nv;
+        let qacc = data.qacc();
+        let mut largest: f64 = 0.0;
+        for i in 0..nv {
+            // Without the implicit damping term, M q̈ + h must equal the
+            // driven torques plus the constraint (contact) forces.
+            let inertia: f64 = (0..nv).map(|k| d.mass_matrix[i * nv + k] * qacc[k]).sum::<f64>()
+                - probe.implicit[i] * qacc[i];
+            let driven: f64 = d
+                .joints
+                .iter()
+                .zip(&probe.joints)
+                .filter(|(joint, _)| joint.dof == i)
+                .map(|(_, j)| {
+                    model.actuator_gear()[j.actuator][0] * data.actuator_force()[j.actuator]
+                })
+                .sum();
+            let residual = inertia + d.bias[i] - driven - data.qfrc_constraint()[i];
+            largest = largest.max(residual.abs());
+        }
+        assert!(largest < 1e-8, "largest residual {largest}");
+        assert!(probe.implicit.iter().all(|&x| x >= 0.0) && probe.implicit[6] > 0.0);
+    }
+
+    #[test]
+    fn velocities_are_the_jacobians_times_the_joint_velocities() {
+        let (robot, model) = moving();
+        let mut data = start(&robot, &model);
+        let joints: Vec<&RoleJoint> = Role::LEGS.iter().map(|role| &robot.roles[role]).collect();
+        let mut probe = Probe::new(&model, &robot, &joints);
+        let before = probe.update(&model, &mut data).clone();
+        // Move the state along q̇ for a short time and compare positions.
+        let h = 1e-6;
+        let qvel = data.qvel().to_vec();
+        // SAFETY: qpos has nq numbers and qvel nv.
+        unsafe { mj_integratePos(model.ffi(), data.ffi_mut().qpos, qvel.as_ptr(), h) };
+        let after = probe.update(&model, &mut data).clone();
+        let check = |what: &str, p0: [f64; 3], p1: [f64; 3], v: [f64; 3]| {
+            for k in 0..3 {
+                let fd = (p1[k] - p0[k]) / h;
+                assert!((fd - v[k]).abs() < 1e-5, "{what} axis {k}: {fd} vs {}", v[k]);
+            }
+        };
+        check("CoM", before.com.position, after.com.position, before.com.velocity);
+        check("torso", before.torso.position, after.torso.position, {
+            let v = before.torso.velocity;
+            [v[0], v[1], v[2]]
+        });
+        for side in 0..2 {
+            for (a, b) in before.contacts[side].iter().zip(&after.contacts[side]) {
+                check("sole corner", a.position, b.position, a.velocity);
+            }
+        }
+    }
+}
