@@ -5,24 +5,32 @@
 //! generator; the torques are its output.
 //!
 //! # The QP
-//! Variables `X = (q̈, τ, w_c)`: all `nv` generalized accelerations
-//! (floating base included), one torque per driven joint (the roles, in
-//! order), and a 3-D force at each corner of each supporting sole.
+//! The thesis's dynamic variable is `X = (q̈, τ, w_c)`: all `nv`
+//! generalized accelerations (floating base included), one torque per
+//! driven joint (the roles, in order), and a 3-D force (world frame) at
+//! each corner of each supporting sole. The equation of motion (B.1), as
+//! the simulator integrates it, `M q̈ + h = Sᵀτ + Σ J_cᵀ w_c`
+//! ([`Dynamics`]), is an equality constraint in X; here it is used to
+//! eliminate q̈ exactly, `q̈ = M⁻¹(Sᵀτ + Σ J_cᵀ w_c − h)` (one Cholesky
+//! factorization of M), so the QP Clarabel solves has the variables
+//! `x = (τ, w_c)` only: on icub 12 + 24 = 36 in double support instead of
+//! 38 + 36 = 74, and no equality rows. Same optimum, about 3× less time.
 //!
 //! Constraints:
-//! - equation of motion (B.1) as the simulator integrates it:
-//!   `M q̈ + h = Sᵀ τ + Σ J_cᵀ w_c` ([`Dynamics`]);
 //! - Coulomb friction cones `‖w_t‖ ≤ μ_c w_n` at every contact point, as
 //!   second-order cones (B.5 linearises them), μ_c = `controller_friction`;
 //! - a foot about to lift carries at most 1.5 × (1 − progress) of the
 //!   weight in double support, and a swinging foot has no contact forces
 //!   (B.6);
-//! - torque limits (B.7): the actuator's, within ±`torque_limit`;
-//! - joint limits (B.8) with anticipation h₁ = [`LIMIT_HORIZON`]: the QP
-//!   is solved again without them if they make it infeasible.
+//! - torque limits (B.7): the actuator's own at the present state, within
+//!   ±`torque_limit`;
+//! - joint limits (B.8) with anticipation h₁ = [`LIMIT_HORIZON`], for the
+//!   driven joints within [`LIMIT_MARGIN`] of a limit; the QP is solved
+//!   again without them if they make it infeasible.
 //!
-//! Tasks, minimised as `½ Σ w² ‖E X − f‖²` (B.2, weights of Table B.1 as
-//! defaults), each servoed as eq. B.3 (`ẍ_des = ẍ_goal + K_p ε + K_d ε̇`):
+//! Tasks, minimised as `½ Σ w² ‖E X − f‖²` (B.2; weights of Table B.1 as
+//! defaults), each servoed as eq. B.3 (`ẍ_des = ẍ_goal + K_p ε + K_d ε̇`,
+//! minus the task's `J̇q̇`):
 //! - ZMP control: the CoM's horizontal acceleration, planned by ZMP preview
 //!   control on the cart-table model (controller `zmp`'s generator: same
 //!   footsteps, reference, preview gains and friction bound);
@@ -32,40 +40,49 @@
 //! - posture: the driven joints towards their initial angles;
 //! - waist rotation and altitude: the torso upright (its initial
 //!   orientation) at `crouch` × its initial height above the soles;
-//! - minimisation of the action variable: `‖X‖²`.
+//! - minimisation of the action variable: `‖X‖² = ‖q̈‖² + ‖τ‖² + ‖w_c‖²`.
 //!
 //! # Against Appendix B, point by point
-//! - **Same**: the variables, the equation of motion, the friction cones
-//!   and their ratio as the controller's CoF (Table 5.4), torque limits
-//!   (80 N·m in the thesis, `torque_limit` here), the weighting strategy
-//!   (one QP, weights squared as in B.2), the list of tasks of Table B.1
-//!   and its weights and gains as defaults, contacts as tasks rather than
+//! - **Same**: the dynamic variable and the equation of motion, the
+//!   friction cones and their ratio as the controller's CoF (Table 5.4),
+//!   torque limits (80 N·m in the thesis: `torque_limit`), the weighting
+//!   strategy (one QP, weights squared as in B.2), the tasks of Table B.1
+//!   with its weights and gains as defaults, contacts as tasks rather than
 //!   hard equalities (B.2's reason: no infeasible QP when a foot cannot
 //!   stop), the walk's parameters (Tables 5.2/5.4).
 //! - **Contact model**: the sole's four corners (the thesis's iCub also
-//!   had 4 contact points per foot), with the support phases taken from
-//!   the plan, not from contact detection; friction cones exact (SOC)
-//!   rather than linearised.
+//!   had 4 contact points per foot), support phases from the plan, not
+//!   from contact detection; exact (second-order) friction cones rather
+//!   than linearised ones; MuJoCo's soft contacts rather than XDE's.
 //! - **ZMP task**: Table B.1 gives it no gains because the thesis's
 //!   pattern generator was a model-predictive controller re-planned from
 //!   the measured state every step (Wieber 2006); here the preview plan is
-//!   open loop and the task servos the CoM to it with `com_kp`, `com_kd`.
+//!   open loop and the task servos the CoM to it (`com_kp`, `com_kd`).
+//! - **Minimisation of X**: weight 1e-3 by default, not Table B.1's 1e-7
+//!   (whose K_p, K_d mean nothing for a regularisation and are not used):
+//!   at 1e-7 nothing but the solver's path settles how the weight is shared
+//!   between the feet and the corners (the first version of this QP, with
+//!   q̈ as variables, made icub fall on a floor of friction 0.25 at 1e-7 and
+//!   walk at 1e-3; the present one walks there at either).
 //! - **Posture**: only the driven joints (the roles); the joints without a
 //!   role (iCub's torso, shoulder yaw, wrists, neck roll) are held by their
 //!   own servos, which the simulator folds into `M` and `h`. Table B.1's
 //!   separate arm and back postures therefore do not appear.
-//! - **Joint limits**: enforced (the thesis disabled them, as they crashed
-//!   XDE); velocity limits (B.9) are not modelled, as in the thesis.
+//! - **Joint limits**: enforced near a limit (the thesis disabled them, as
+//!   they crashed XDE); velocity limits (B.9) are not modelled, as in the
+//!   thesis.
 //! - **Solver and rates**: Clarabel (interior point, second-order cones)
-//!   instead of qld; the QP runs at the trial's control period (default
-//!   8 ms; the thesis used 10 ms for both physics and control) while the
-//!   physics runs at the model's timestep (2 ms on icub) with the torques
-//!   held in between; the simulator is MuJoCo with its soft contacts, not
-//!   XDE.
+//!   instead of qld, one QP rather than a group of them; the QP runs at the
+//!   trial's control period (default 8 ms; the thesis used 10 ms for both
+//!   physics and control) while the physics runs at the model's timestep
+//!   (2 ms on icub), each actuator turning the held torque into its control
+//!   at every physics step (sim's torque path).
 //!
 //! The controller needs no particular joint: it works on whatever joints
 //! its roles map to (a leg without an ankle roll has simply one driven
-//! joint fewer) and on any actuator the simulator can turn a torque into.
+//! joint fewer; build a [`Wbc`] for such a role list with a kind of your
+//! own) and on any actuator the simulator can turn a torque into (motors
+//! and position or velocity servos).
 
 mod cholesky;
 mod plan;

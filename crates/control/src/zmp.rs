@@ -21,7 +21,10 @@
 //! moves with it, keeping the offset from the torso it has in the initial
 //! pose ([`Body::com`]), so the pendulum's height is that of the CoM while
 //! walking. The plan is open loop: nothing measured after the first control
-//! step changes it, which is what the exploration tunes against.
+//! step changes it, which is what the exploration tunes against. Controller
+//! `zmp_fb` is the same generator with balance feedback on the measured
+//! torso ([`stabilizer`]: DCM feedback into the ZMP reference, ankle and hip
+//! strategies), its gains 3 more open parameters.
 //!
 //! **Start.** The first step reads the joint angles: forward kinematics
 //! places the feet where they stand (their x, y in the torso frame), which
