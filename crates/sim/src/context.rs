@@ -1,6 +1,6 @@
 //! Contexts θ: named scalars that change the physics of a trial without
-//! recompiling the model (each trial edits its own copy of the compiled
-//! model, about 11 µs).
+//! recompiling the model (they edit a copy of the compiled model, made once
+//! per worker and context: see `workspace`).
 
 use features::Context;
 use mujoco_rs::prelude::*;

@@ -12,6 +12,7 @@ mod record;
 mod replay;
 mod robot;
 mod trial;
+mod workspace;
 
 pub use bench::{StepRates, step_rates};
 pub use context::{ContextVariable, check_context, context_names, context_variables};

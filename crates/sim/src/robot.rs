@@ -1,6 +1,6 @@
 //! A robot: a compiled MuJoCo model plus what the trial needs to know about
 //! it (which joint plays which role, the feet, the torso, the floor, the
-//! initial pose), resolved once so every trial only copies the model.
+//! initial pose), resolved once; trials run on its pool of workspaces.
 
 use std::collections::BTreeMap;
 use std::ops::Deref;
@@ -14,6 +14,7 @@ use mujoco_rs::prelude::*;
 
 use crate::joint_map::{self, JointMap};
 use crate::manikin::{self, Variants};
+use crate::workspace::Pool;
 use crate::{SimError, context, hooks};
 
 /// A built-in robot: its name, MJCF and joint map, embedded in the binary.
@@ -88,6 +89,8 @@ pub struct Robot {
     /// For a robot whose model depends on the context (the manikin): the
     /// models compiled per size. `None` for a fixed model.
     variants: Option<Variants>,
+    /// The model copies (with a context applied) and data trials run on.
+    pub(crate) workspaces: Pool,
 }
 
 /// The robot a trial in some context runs on: the loaded robot itself, or
@@ -337,6 +340,7 @@ impl Robot {
             standing_height,
             body,
             variants: None,
+            workspaces: Pool::default(),
         })
     }
 }

@@ -10,7 +10,8 @@ use mujoco_rs::prelude::*;
 
 use crate::record::Recorder;
 use crate::robot::{GeomKind, Robot};
-use crate::{SimError, context, hooks};
+use crate::workspace::Physics;
+use crate::{SimError, hooks};
 
 /// A fall: torso below this fraction of its initial height…
 pub const FALL_HEIGHT_FRACTION: f64 = 0.6;
@@ -92,7 +93,7 @@ pub fn run_trial_recorded(
 /// The state of a trial at a control instant, after the new controls are set.
 pub(crate) struct Frame<'a> {
     pub model: &'a MjModel,
-    pub data: &'a MjData<&'a MjModel>,
+    pub data: &'a Physics,
     pub robot: &'a Robot,
     pub feet: &'a [Vec<ContactPoint>; 2],
     pub contact_threshold: f64,
@@ -122,25 +123,30 @@ pub(crate) fn run_observed(
         Ok(robot) => robot,
         Err(e) => return error(e.to_string()),
     };
-    hooks::catch_mujoco(|| walk(&robot, controller, params, context, settings, observe))
-        .unwrap_or_else(error)
+    let mut lease = robot.workspaces.lease(context);
+    let outcome = hooks::catch_mujoco(|| {
+        let data = lease.prepare(&robot, context);
+        walk(&robot, data, controller, params, context, settings, observe)
+    });
+    match outcome {
+        Ok(outcome) => {
+            lease.keep();
+            outcome
+        }
+        // The workspace may be half-way through a step: the lease drops it.
+        Err(reason) => error(reason),
+    }
 }
 
 fn walk(
     robot: &Robot,
+    data: &mut Physics,
     kind: &dyn ControllerKind,
     params: &[f64],
     context: &Context,
     settings: &TrialSettings,
     observe: &mut dyn FnMut(&Frame),
 ) -> TrialOutcome {
-    let mut model = robot.model.clone();
-    let masses_changed = context::apply(&mut model, &robot.geoms, context);
-    if masses_changed {
-        // Inertial constants (e.g. the solver's body weights) follow the masses.
-        MjData::new(&mut model).set_const();
-    }
-    let mut data = MjData::new(&model);
     data.qpos_mut().copy_from_slice(&robot.qpos0);
     data.ctrl_mut().copy_from_slice(&robot.hold);
     data.forward();
@@ -151,10 +157,10 @@ fn walk(
     let mut angles = vec![0.0; roles.len()];
     let mut targets = vec![0.0; roles.len()];
 
-    let dt = model.opt().timestep;
+    let dt = data.model().opt().timestep;
     let steps = (settings.duration / dt).round() as u64;
     let steps_per_control = (settings.control_period / dt).round() as u64;
-    let gravity = model.opt().gravity;
+    let gravity = data.model().opt().gravity;
     let up = gravity.map(|g| -g / gravity.iter().map(|x| x * x).sum::<f64>().sqrt());
     let weight = robot.mass() * context.get("mass_scale").unwrap_or(&1.0) * 9.81;
     let threshold = CONTACT_THRESHOLD_WEIGHT_FRACTION * weight;
@@ -174,7 +180,7 @@ fn walk(
             let observation = Observation {
                 time: data.time(),
                 joint_angles: &angles,
-                gyro: torso_gyro(&model, &data, robot.torso),
+                gyro: torso_gyro(data, robot.torso),
                 torso_quat: data.xquat()[robot.torso],
                 foot_force,
             };
@@ -188,8 +194,8 @@ fn walk(
                 data.ctrl_mut()[joint.actuator] = ctrl;
             }
             observe(&Frame {
-                model: &model,
-                data: &data,
+                model: data.model(),
+                data,
                 robot,
                 feet: &feet,
                 contact_threshold: threshold,
@@ -198,19 +204,19 @@ fn walk(
 
         data.step();
         let time = data.time();
-        if let Some(reason) = instability(&data) {
+        if let Some(reason) = instability(data) {
             failure = Some((Failure::Explosion, time, reason));
             break;
         }
 
-        foot_force = contact_points(&model, &data, &robot.geoms, &mut feet);
+        foot_force = contact_points(data, &robot.geoms, &mut feet);
         let torso = data.xpos()[robot.torso];
         let intended = match controller.intended_position(time) {
             Some([x, y]) => [start[0] + x, start[1] + y],
             None => [torso[0], start[1]],
         };
         let torque_sq = data.actuator_force().iter().map(|f| f * f).sum();
-        let soles = [0, 1].map(|side| sole_outline(&data, robot, side));
+        let soles = [0, 1].map(|side| sole_outline(data, robot, side));
         accumulator.push(&Sample {
             time,
             torso,
@@ -236,7 +242,7 @@ fn walk(
 }
 
 /// The reason the simulation is unstable, if it is.
-fn instability(data: &MjData<&MjModel>) -> Option<String> {
+fn instability(data: &Physics) -> Option<String> {
     let warnings = data.warning();
     for (kind, what) in [
         (mjtWarning::mjWARN_BADQACC, "bad acceleration"),
@@ -254,8 +260,7 @@ fn instability(data: &MjData<&MjModel>) -> Option<String> {
 /// Collects each foot's floor contacts (position, normal and tangential
 /// force) and returns the summed normal force per foot.
 fn contact_points(
-    model: &MjModel,
-    data: &MjData<&MjModel>,
+    data: &Physics,
     geoms: &[GeomKind],
     feet: &mut [Vec<ContactPoint>; 2],
 ) -> [f64; 2] {
@@ -271,7 +276,7 @@ fn contact_points(
         };
         let mut wrench = [0.0f64; 6];
         // SAFETY: `i` < ncon, and the buffer holds the 6 numbers written.
-        unsafe { mj_contactForce(model.ffi(), data.ffi(), i as i32, &mut wrench) };
+        unsafe { mj_contactForce(data.model().ffi(), data.ffi(), i as i32, &mut wrench) };
         let normal = wrench[0].abs();
         let point = ContactPoint {
             position: [contact.pos[0], contact.pos[1]],
@@ -285,7 +290,7 @@ fn contact_points(
 }
 
 /// A foot's sole corners in the ground plane.
-pub(crate) fn sole_outline(data: &MjData<&MjModel>, robot: &Robot, side: usize) -> [[f64; 2]; 4] {
+pub(crate) fn sole_outline(data: &Physics, robot: &Robot, side: usize) -> [[f64; 2]; 4] {
     let foot = &robot.feet[side];
     let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
     foot.sole.map(|c| {
@@ -296,12 +301,12 @@ pub(crate) fn sole_outline(data: &MjData<&MjModel>, robot: &Robot, side: usize) 
 }
 
 /// The torso's angular velocity in its own frame, rad/s.
-fn torso_gyro(model: &MjModel, data: &MjData<&MjModel>, torso: usize) -> [f64; 3] {
+fn torso_gyro(data: &Physics, torso: usize) -> [f64; 3] {
     let mut velocity = [0.0f64; 6];
     // SAFETY: `torso` is a valid body id and the buffer holds 6 numbers.
     unsafe {
         mj_objectVelocity(
-            model.ffi(),
+            data.model().ffi(),
             data.ffi(),
             MjtObjBase::mjOBJ_BODY as i32,
             torso as i32,
