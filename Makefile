@@ -39,3 +39,11 @@ test-mpi: setup
 bench-mpi: setup
 	@bash scripts/setup-mpi.sh
 	$(CARGO) bench -p lab --features mpi --bench mpi
+
+# gaitlab against the Python peer baseline (../shared/peer) on the same OP3
+# exploration, in one run: simulated seconds per wall second of each and
+# their ratio (scripts/bench-peer.sh; installs the peer's venv once).
+.PHONY: bench-peer
+bench-peer: setup
+	$(CARGO) build --release -p gaitlab
+	bash scripts/bench-peer.sh

@@ -14,7 +14,7 @@ mod robot;
 mod trial;
 mod workspace;
 
-pub use bench::{StepRates, step_rates};
+pub use bench::{TrialCost, trial_cost};
 pub use context::{ContextVariable, check_context, context_names, context_variables};
 pub use error::SimError;
 pub use record::Recorder;
