@@ -8,6 +8,7 @@ use control::ControllerKind;
 use features::Context;
 
 use crate::trial::{run_observed, run_trial};
+use crate::workspace;
 use crate::{Robot, TrialSettings};
 
 /// CPU times of one trial and of bare stepping through the same walk.
@@ -70,8 +71,8 @@ pub fn trial_cost(
     let steps_per_control = (settings.control_period / variant.timestep()).round() as usize;
     let steps = (simulated / variant.timestep()).round() as usize;
     let bare_walk = |check: bool| {
-        let mut lease = variant.workspaces.lease(context);
-        let data = lease.prepare(&variant, context);
+        let mut lease = workspace::lease(&variant, context);
+        let data = lease.prepare();
         data.qpos_mut().copy_from_slice(&variant.qpos0);
         data.ctrl_mut().copy_from_slice(&variant.hold);
         data.forward();

@@ -10,7 +10,7 @@ use mujoco_rs::prelude::*;
 
 use crate::record::Recorder;
 use crate::robot::{GeomKind, Robot};
-use crate::workspace::Physics;
+use crate::workspace::{self, Physics};
 use crate::{SimError, hooks};
 
 /// A fall: torso below this fraction of its initial height…
@@ -123,9 +123,9 @@ pub(crate) fn run_observed(
         Ok(robot) => robot,
         Err(e) => return error(e.to_string()),
     };
-    let mut lease = robot.workspaces.lease(context);
+    let mut lease = workspace::lease(&robot, context);
     let outcome = hooks::catch_mujoco(|| {
-        let data = lease.prepare(&robot, context);
+        let data = lease.prepare();
         walk(&robot, data, controller, params, context, settings, observe)
     });
     match outcome {

@@ -67,39 +67,41 @@ impl State {
     }
 }
 
-/// A workspace leased for one trial: [`Lease::prepare`] readies it, and
-/// [`Lease::keep`] marks it fit to return to the pool when the lease ends.
+/// A workspace of `robot`'s pool leased for one trial in `context`:
+/// [`Lease::prepare`] readies it, and [`Lease::keep`] marks it fit to return
+/// to the pool when the lease ends.
 pub(crate) struct Lease<'a> {
-    pool: &'a Pool,
-    context: ContextKey,
+    robot: &'a Robot,
+    context: &'a Context,
+    key: ContextKey,
     workspace: Option<Workspace>,
     keep: bool,
 }
 
-impl Pool {
-    /// Leases a workspace for a trial in `context`: an idle one of the same
-    /// context if there is one, else (pool full) the least recently used
-    /// idle one, else none yet (`prepare` makes one).
-    pub fn lease(&self, context: &Context) -> Lease<'_> {
-        let key = key_of(context);
-        let mut state = self.lock();
-        state.leased.push(key.clone());
-        state.peak_trials = state.peak_trials.max(state.leased.len());
-        let mut contexts: Vec<&ContextKey> = state.leased.iter().collect();
-        contexts.sort();
-        contexts.dedup();
-        state.peak_contexts = state.peak_contexts.max(contexts.len());
-        let workspace = match state.idle.iter().rposition(|w| w.context == key) {
-            Some(i) => Some(state.idle.remove(i)),
-            None if state.idle.len() + state.leased.len() > state.capacity() => {
-                (!state.idle.is_empty()).then(|| state.idle.remove(0))
-            }
-            None => None,
-        };
-        drop(state);
-        Lease { pool: self, context: key, workspace, keep: false }
-    }
+/// Leases a workspace of `robot` for a trial in `context`: an idle one of
+/// the same context if there is one, else (pool full) the least recently
+/// used idle one, else none yet (`prepare` makes one).
+pub(crate) fn lease<'a>(robot: &'a Robot, context: &'a Context) -> Lease<'a> {
+    let key = key_of(context);
+    let mut state = robot.workspaces.lock();
+    state.leased.push(key.clone());
+    state.peak_trials = state.peak_trials.max(state.leased.len());
+    let mut contexts: Vec<&ContextKey> = state.leased.iter().collect();
+    contexts.sort();
+    contexts.dedup();
+    state.peak_contexts = state.peak_contexts.max(contexts.len());
+    let workspace = match state.idle.iter().rposition(|w| w.context == key) {
+        Some(i) => Some(state.idle.remove(i)),
+        None if state.idle.len() + state.leased.len() > state.capacity() => {
+            (!state.idle.is_empty()).then(|| state.idle.remove(0))
+        }
+        None => None,
+    };
+    drop(state);
+    Lease { robot, context, key, workspace, keep: false }
+}
 
+impl Pool {
     fn lock(&self) -> MutexGuard<'_, State> {
         // A poisoned lock (a panic while holding it) leaves lists that are
         // still consistent: every change to them is a single push or remove.
@@ -108,24 +110,26 @@ impl Pool {
 }
 
 impl Lease<'_> {
-    /// The workspace with `robot`'s model under `context` and data freshly
-    /// reset (`qpos` = the model's `qpos0`, everything else cleared). May
-    /// raise a MuJoCo error: call it inside the trial's error catcher.
-    pub fn prepare(&mut self, robot: &Robot, context: &Context) -> &mut Physics {
+    /// The workspace with the robot's model under the context and data
+    /// freshly reset (`qpos` = the model's `qpos0`, everything else
+    /// cleared). May raise a MuJoCo error: call it inside the trial's error
+    /// catcher.
+    pub fn prepare(&mut self) -> &mut Physics {
+        let (robot, context) = (self.robot, self.context);
         let workspace = match self.workspace.take() {
-            Some(workspace) if workspace.context == self.context => workspace,
+            Some(workspace) if workspace.context == self.key => workspace,
             Some(mut stale) => {
                 // SAFETY: both models are copies of `robot.model` (same
                 // sizes), so the copy only overwrites the buffer and the
                 // data stays valid for it.
                 unsafe { mj_copyModel(stale.physics.model_mut().ffi_mut(), robot.model.ffi()) };
                 apply(&mut stale.physics, robot, context);
-                Workspace { context: self.context.clone(), physics: stale.physics }
+                Workspace { context: self.key.clone(), physics: stale.physics }
             }
             None => {
                 let mut physics = MjData::new(Box::new(robot.model.clone()));
                 apply(&mut physics, robot, context);
-                Workspace { context: self.context.clone(), physics }
+                Workspace { context: self.key.clone(), physics }
             }
         };
         let physics = &mut self.workspace.insert(workspace).physics;
@@ -143,8 +147,8 @@ impl Lease<'_> {
 
 impl Drop for Lease<'_> {
     fn drop(&mut self) {
-        let mut state = self.pool.lock();
-        if let Some(i) = state.leased.iter().position(|k| *k == self.context) {
+        let mut state = self.robot.workspaces.lock();
+        if let Some(i) = state.leased.iter().position(|k| *k == self.key) {
             state.leased.swap_remove(i);
         }
         if let Some(workspace) = self.workspace.take().filter(|_| self.keep) {
@@ -198,8 +202,10 @@ mod tests {
         (bytes(m.buffer, m.nbuffer), bytes(d.buffer, d.nbuffer), header)
     }
 
-    fn fresh(robot: &Robot, context: &Context) -> (Vec<u8>, Vec<u8>, String) {
-        snapshot(Pool::default().lease(context).prepare(robot, context))
+    /// A workspace of a robot just loaded.
+    fn fresh(context: &Context) -> (Vec<u8>, Vec<u8>, String) {
+        let robot = Robot::load("darwin", None).unwrap();
+        snapshot(lease(&robot, context).prepare())
     }
 
     #[test]
@@ -214,14 +220,39 @@ mod tests {
         for (before, next) in [(&heavy, &ramp), (&ramp, &ramp), (&ramp, &heavy), (&heavy, &heavy)] {
             let outcome = run_trial(&robot, kind, &params, before, &settings);
             assert!(outcome.fall_time.is_some(), "the trial before falls: {outcome:?}");
-            let mut lease = robot.workspaces.lease(next);
-            let reused = snapshot(lease.prepare(&robot, next));
-            let expected = fresh(&robot, next);
+            let mut leased = lease(&robot, next);
+            let reused = snapshot(leased.prepare());
+            let expected = fresh(next);
             assert!(reused.0 == expected.0, "model after {before:?} → {next:?}");
             assert!(reused.1 == expected.1, "data after {before:?} → {next:?}");
             assert_eq!(reused.2, expected.2, "after {before:?} → {next:?}");
-            lease.keep();
+            leased.keep();
         }
         assert_eq!(robot.workspaces.lock().idle.len(), 1, "one thread, one workspace");
+    }
+
+    #[test]
+    fn the_pool_holds_one_workspace_per_concurrent_trial_and_context() {
+        let robot = Robot::load("darwin", None).unwrap();
+        let [a, b, c, d] = [0.2, 0.4, 0.6, 0.8].map(|mu| context(&[("friction", mu)]));
+        let idle = || robot.workspaces.lock().idle.len();
+        let run = |leases: &mut [Lease]| {
+            for lease in leases.iter_mut() {
+                lease.prepare();
+                lease.keep();
+            }
+        };
+        run(&mut [lease(&robot, &a), lease(&robot, &a)]);
+        assert_eq!(idle(), 2, "two trials at once: two workspaces");
+        run(&mut [lease(&robot, &b)]);
+        assert_eq!(idle(), 2, "a new context reuses the least recently used one");
+        run(&mut [lease(&robot, &b)]);
+        run(&mut [lease(&robot, &a)]);
+        assert_eq!(idle(), 2, "each context finds its own");
+        run(&mut [lease(&robot, &c), lease(&robot, &d)]);
+        assert_eq!(idle(), 3, "two contexts at once: room for two per context");
+        // A trial that failed gives nothing back.
+        lease(&robot, &a).prepare();
+        assert_eq!(idle(), 2);
     }
 }
