@@ -20,6 +20,7 @@ use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
 
 use crate::robot::RoleJoint;
+use crate::workspace::Physics;
 
 /// One driven joint's actuator, as a torque source.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,7 +159,7 @@ impl TorqueDrive {
 
     /// Sets each actuator's control for the commanded torque at the current
     /// state; call before every physics step.
-    pub fn apply(&self, data: &mut MjData<&MjModel>) {
+    pub fn apply(&self, data: &mut Physics) {
         for (actuator, &torque) in self.actuators.iter().zip(&self.torques) {
             let (q, qd) = (data.qpos()[actuator.qpos], data.qvel()[actuator.dof]);
             data.ctrl_mut()[actuator.actuator] = actuator.ctrl(torque, q, qd);

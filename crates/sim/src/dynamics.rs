@@ -26,6 +26,7 @@ use mujoco_rs::prelude::*;
 
 use crate::actuation::TorqueActuator;
 use crate::robot::{Robot, RoleJoint};
+use crate::workspace::Physics;
 
 /// A driven joint as the probe reads it.
 #[derive(Debug, Clone)]
@@ -35,6 +36,8 @@ struct Joint {
     sign: f64,
     range: Option<[f64; 2]>,
     actuator: usize,
+    /// Joint torque per unit of actuator force.
+    gear: f64,
     /// Its actuator as a torque source, when it can be one.
     torque: Option<TorqueActuator>,
 }
@@ -72,6 +75,7 @@ impl Probe {
                     sign: joint.sign,
                     range: joint.range,
                     actuator: joint.actuator,
+                    gear: model.actuator_gear()[joint.actuator][0],
                     torque: TorqueActuator::new(model, joint.actuator).ok(),
                 }
             })
@@ -104,8 +108,13 @@ impl Probe {
             let centre = std::array::from_fn(|k| foot.sole.iter().map(|c| c[k]).sum::<f64>() / 4.0);
             (foot.body, centre, foot.sole)
         });
+        let mut dynamics = Dynamics::zeroed(nv, joints.len(), [4, 4]);
+        // What the trial's model copy fixes.
+        dynamics.gravity = model.opt().gravity;
+        dynamics.mass = model.body_mass().iter().sum();
+        dynamics.timestep = dt;
         Probe {
-            dynamics: Dynamics::zeroed(nv, joints.len(), [4, 4]),
+            dynamics,
             joints,
             implicit,
             masses,
@@ -117,16 +126,17 @@ impl Probe {
     }
 
     /// The dynamics now (see the module docs).
-    pub fn update(&mut self, model: &MjModel, data: &mut MjData<&MjModel>) -> &Dynamics {
+    pub fn update(&mut self, data: &mut Physics) -> &Dynamics {
         let nv = self.dynamics.nv;
-        // SAFETY: model and data belong together; the calls write only
-        // into data's own arrays and the buffers sized for them.
+        // SAFETY: the model is the data's own; the calls write only into
+        // the data's arrays and the buffers sized for them.
         unsafe {
+            let m = data.model().ffi() as *const _;
             let d = data.ffi_mut() as *mut _;
-            mj_fwdPosition(model.ffi(), d);
-            mj_fwdVelocity(model.ffi(), d);
-            mj_fwdActuation(model.ffi(), d);
-            mj_fullM(model.ffi(), data.ffi(), self.dynamics.mass_matrix.as_mut_ptr());
+            mj_fwdPosition(m, d);
+            mj_fwdVelocity(m, d);
+            mj_fwdActuation(m, d);
+            mj_fullM(m, d, self.dynamics.mass_matrix.as_mut_ptr());
         }
         let dynamics = &mut self.dynamics;
         for (i, extra) in self.implicit.iter().enumerate() {
@@ -139,8 +149,7 @@ impl Probe {
         dynamics.velocity.copy_from_slice(data.qvel());
         for (joint, out) in self.joints.iter().zip(&mut dynamics.joints) {
             // The driven actuator's torque is the controller's to choose.
-            let gear = model.actuator_gear()[joint.actuator][0];
-            dynamics.bias[joint.dof] += gear * data.actuator_force()[joint.actuator];
+            dynamics.bias[joint.dof] += joint.gear * data.actuator_force()[joint.actuator];
             let (angle, velocity) = (data.qpos()[joint.qpos], data.qvel()[joint.dof]);
             *out = DrivenJoint {
                 dof: joint.dof,
@@ -153,33 +162,31 @@ impl Probe {
                 }),
             };
         }
-        dynamics.gravity = model.opt().gravity;
-        dynamics.mass = model.body_mass().iter().sum();
-        dynamics.timestep = model.opt().timestep;
 
         let (jacp, jacr) = (&mut self.jacp, &mut self.jacr);
         let torso = self.torso;
-        frame(model, data, torso, data.xpos()[torso], jacp, jacr, &mut dynamics.torso);
+        frame(data, torso, data.xpos()[torso], jacp, jacr, &mut dynamics.torso);
         for (side, (body, centre, corners)) in self.feet.iter().enumerate() {
             let world = |local: &[f64; 3]| to_world(data, *body, local);
-            frame(model, data, *body, world(centre), jacp, jacr, &mut dynamics.feet[side]);
+            frame(data, *body, world(centre), jacp, jacr, &mut dynamics.feet[side]);
             for (corner, point) in corners.iter().zip(&mut dynamics.contacts[side]) {
-                self::point(model, data, *body, world(corner), jacp, point);
+                self::point(data, *body, world(corner), jacp, point);
             }
         }
-        self.com(model, data);
+        self.com(data);
         &self.dynamics
     }
 
     /// The whole-body CoM: its Jacobian from MuJoCo, its J̇q̇ as the
     /// mass-weighted sum of the bodies' own.
-    fn com(&mut self, model: &MjModel, data: &mut MjData<&MjModel>) {
+    fn com(&mut self, data: &mut Physics) {
         let nv = self.dynamics.nv;
         let com = &mut self.dynamics.com;
         com.position = data.subtree_com()[0];
         // SAFETY: body 0 exists and the buffer holds 3·nv numbers.
         unsafe {
-            mj_jacSubtreeCom(model.ffi(), data.ffi_mut(), com.jacobian.as_mut_ptr(), 0);
+            let m = data.model().ffi() as *const _;
+            mj_jacSubtreeCom(m, data.ffi_mut(), com.jacobian.as_mut_ptr(), 0);
         }
         com.velocity = times(&com.jacobian, &self.dynamics.velocity, nv);
         let total: f64 = self.masses.iter().map(|(_, m)| m).sum();
@@ -189,7 +196,7 @@ impl Probe {
             // SAFETY: a valid body and a 3·nv buffer; no rotational part.
             unsafe {
                 mj_jacDot(
-                    model.ffi(),
+                    data.model().ffi(),
                     data.ffi(),
                     self.jacp.as_mut_ptr(),
                     std::ptr::null_mut(),
@@ -214,14 +221,14 @@ fn held_actuators(model: &MjModel, joints: &[Joint]) -> impl Iterator<Item = usi
 
 /// Fills `out` for the frame of `body` placed at world point `at`.
 fn frame(
-    model: &MjModel,
-    data: &MjData<&MjModel>,
+    data: &Physics,
     body: usize,
     at: [f64; 3],
     jacp: &mut [f64],
     jacr: &mut [f64],
     out: &mut Frame,
 ) {
+    let model = data.model();
     let nv = model.ffi().nv as usize;
     let velocity = &data.qvel();
     out.position = at;
@@ -244,14 +251,8 @@ fn frame(
 }
 
 /// Fills `out` for the point `at` (world) on `body`.
-fn point(
-    model: &MjModel,
-    data: &MjData<&MjModel>,
-    body: usize,
-    at: [f64; 3],
-    jacp: &mut [f64],
-    out: &mut Point,
-) {
+fn point(data: &Physics, body: usize, at: [f64; 3], jacp: &mut [f64], out: &mut Point) {
+    let model = data.model();
     let nv = model.ffi().nv as usize;
     out.position = at;
     // SAFETY: a valid body; the buffers hold 3·nv numbers.
@@ -283,7 +284,7 @@ fn times(matrix: &[f64], vector: &[f64], n: usize) -> [f64; 3] {
 }
 
 /// A point of `body`'s frame in the world.
-fn to_world(data: &MjData<&MjModel>, body: usize, local: &[f64; 3]) -> [f64; 3] {
+fn to_world(data: &Physics, body: usize, local: &[f64; 3]) -> [f64; 3] {
     let (pos, mat) = (data.xpos()[body], data.xmat()[body]);
     std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * local[k]).sum::<f64>())
 }
@@ -295,14 +296,8 @@ mod tests {
     use mujoco_rs::mujoco_c::{mj_forward, mj_integratePos};
 
     /// icub in its keyframe, moving: every dof at a small velocity.
-    fn moving() -> (Robot, MjModel) {
-        let robot = Robot::load("icub", None).unwrap();
-        let model = robot.model.clone();
-        (robot, model)
-    }
-
-    fn start<'m>(robot: &Robot, model: &'m MjModel) -> MjData<&'m MjModel> {
-        let mut data = MjData::new(model);
+    fn start(robot: &Robot) -> Physics {
+        let mut data = MjData::new(Box::new(robot.model.clone()));
         data.qpos_mut().copy_from_slice(&robot.qpos0);
         data.ctrl_mut().copy_from_slice(&robot.hold);
         for (i, v) in data.qvel_mut().iter_mut().enumerate() {
@@ -314,13 +309,17 @@ mod tests {
 
     #[test]
     fn the_equation_of_motion_holds_with_mujocos_own_accelerations() {
-        let (robot, model) = moving();
-        let mut data = start(&robot, &model);
+        let robot = Robot::load("icub", None).unwrap();
+        let model = robot.model.clone();
+        let mut data = start(&robot);
         let joints: Vec<&RoleJoint> = Role::LEGS.iter().map(|role| &robot.roles[role]).collect();
         let mut probe = Probe::new(&model, &robot, &joints);
-        let d = probe.update(&model, &mut data).clone();
-        // SAFETY: model and data belong together.
-        unsafe { mj_forward(model.ffi(), data.ffi_mut()) };
+        let d = probe.update(&mut data).clone();
+        // SAFETY: the model is the data's own.
+        unsafe {
+            let m = data.model().ffi() as *const _;
+            mj_forward(m, data.ffi_mut());
+        }
         let nv = d.nv;
         let qacc = data.qacc();
         let mut largest: f64 = 0.0;
@@ -347,17 +346,20 @@ mod tests {
 
     #[test]
     fn velocities_are_the_jacobians_times_the_joint_velocities() {
-        let (robot, model) = moving();
-        let mut data = start(&robot, &model);
+        let robot = Robot::load("icub", None).unwrap();
+        let mut data = start(&robot);
         let joints: Vec<&RoleJoint> = Role::LEGS.iter().map(|role| &robot.roles[role]).collect();
-        let mut probe = Probe::new(&model, &robot, &joints);
-        let before = probe.update(&model, &mut data).clone();
+        let mut probe = Probe::new(&robot.model, &robot, &joints);
+        let before = probe.update(&mut data).clone();
         // Move the state along q̇ for a short time and compare positions.
         let h = 1e-6;
         let qvel = data.qvel().to_vec();
         // SAFETY: qpos has nq numbers and qvel nv.
-        unsafe { mj_integratePos(model.ffi(), data.ffi_mut().qpos, qvel.as_ptr(), h) };
-        let after = probe.update(&model, &mut data).clone();
+        unsafe {
+            let m = data.model().ffi() as *const _;
+            mj_integratePos(m, data.ffi_mut().qpos, qvel.as_ptr(), h)
+        };
+        let after = probe.update(&mut data).clone();
         let check = |what: &str, p0: [f64; 3], p1: [f64; 3], v: [f64; 3]| {
             for k in 0..3 {
                 let fd = (p1[k] - p0[k]) / h;

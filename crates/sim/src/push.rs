@@ -1,12 +1,11 @@
 //! A push on the torso during a trial: a constant force over a time window
 //! (MuJoCo's `xfrc_applied`), for balance tests.
 
+use crate::trial::run_pushed;
+use crate::workspace::Physics;
+use crate::{Robot, TrialSettings};
 use control::ControllerKind;
 use features::{Context, TrialOutcome};
-use mujoco_rs::prelude::*;
-
-use crate::trial::run_pushed;
-use crate::{Robot, TrialSettings};
 
 /// A force on the torso's origin from `start` for `duration` seconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,7 +26,7 @@ impl Push {
     }
 
     /// Sets the force on `body` for the physics step starting now.
-    pub(crate) fn apply(&self, data: &mut MjData<&MjModel>, body: usize) {
+    pub(crate) fn apply(&self, data: &mut Physics, body: usize) {
         let time = data.time();
         let on = time >= self.start && time < self.start + self.duration;
         let force = if on { self.force } else { [0.0; 3] };
