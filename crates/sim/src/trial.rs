@@ -157,6 +157,7 @@ pub(crate) fn run_pushed(
 }
 
 /// The walk, or why it cannot start.
+#[allow(clippy::too_many_arguments)] // what a trial is, plus its workspace and hooks
 fn walk(
     robot: &Robot,
     data: &mut Physics,
