@@ -11,25 +11,29 @@ demo: setup
 	$(CARGO) build --release -p gaitlab
 	bash scripts/demo.sh
 
-# Every test of the workspace (the report's browser tests need Chromium:
-# installed here when apt-get can, else they skip with a message).
+# Every test of the workspace. The report's browser tests need Chromium and
+# the MuJoCo-Python worker's test its Python bindings: installed here when
+# apt-get and pip can, else those tests skip with a message (under CI=true
+# they fail instead).
 test: setup
 	@bash scripts/setup-browser.sh
+	@bash scripts/setup-python-mujoco.sh
 	$(CARGO) test --workspace
 
 # Benchmarks that print their figures (quoted in the README).
 bench: setup
 	$(CARGO) bench -p sim --bench trial
 	$(CARGO) bench -p moo
-	$(CARGO) bench -p lab --bench explore
+	$(CARGO) bench -p pipeline --bench explore
 
 # The optional MPI feature (docs/mpi.md): installs Open MPI and libclang
 # (Debian packages, scripts/setup-mpi.sh), then runs the MPI module's unit
 # tests and the tests that start `mpirun -n 3`. `make test` needs none of it.
 # `--workspace` keeps the dependencies' features those of `make test`, so
-# after it only lab and gaitlab are rebuilt (with `-p lab` alone, cargo
-# would resolve other features and rebuild sim and MuJoCo's bindings).
-MPI_FEATURES = --workspace --features lab/mpi,gaitlab/mpi
+# after it only evaluate, pipeline and gaitlab are rebuilt (with `-p
+# evaluate` alone, cargo would resolve other features and rebuild sim and
+# MuJoCo's bindings).
+MPI_FEATURES = --workspace --features pipeline/mpi,gaitlab/mpi
 test-mpi: setup
 	@bash scripts/setup-mpi.sh
 	$(CARGO) test $(MPI_FEATURES) --lib mpi::
@@ -38,4 +42,12 @@ test-mpi: setup
 # Trials/s on 2 threads vs `mpirun -n 3`, and the messaging cost per trial.
 bench-mpi: setup
 	@bash scripts/setup-mpi.sh
-	$(CARGO) bench -p lab --features mpi --bench mpi
+	$(CARGO) bench -p pipeline --features mpi --bench mpi
+
+# gaitlab against the Python peer baseline (../shared/peer) on the same OP3
+# exploration, in one run: simulated seconds per wall second of each and
+# their ratio (scripts/bench-peer.sh; installs the peer's venv once).
+.PHONY: bench-peer
+bench-peer: setup
+	$(CARGO) build --release -p gaitlab
+	bash scripts/bench-peer.sh

@@ -4,20 +4,20 @@
 
 use std::path::PathBuf;
 
-use lab::adaptation::{self, online};
-use lab::evaluate::Evaluator;
-use lab::external::ManualTrial;
-use lab::progress::TrialsProgress;
-use lab::sensitivity::dataset::{self, Dataset};
-use lab::solution_trials::StoredTrial;
-use lab::table::{Table, Value, rounded};
-use lab::{Store, config::Contexts};
+use evaluate::Evaluator;
+use evaluate::external::ManualTrial;
+use pipeline::Store;
+use pipeline::adaptation;
+use pipeline::adaptation::online::{self, AdaptPlan};
+use pipeline::progress::TrialsProgress;
+use pipeline::sensitivity::dataset::{self, Dataset};
+use pipeline::solution_trials::StoredTrial;
+use pipeline::table::{Table, Value, rounded};
 use serde_json::json;
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{IdentificationArgs, Trials, lab_error, tuned_params, workers};
-use crate::error::usage;
+use crate::common::{IdentificationArgs, pipeline_error, workers};
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]
@@ -53,61 +53,38 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let (name, unknown) = parse_assignment(&args.context, "--context")?;
     let workers = workers(args.workers)?;
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
-    let dataset = dataset::load(&store).map_err(lab_error)?;
-    check_variable(&dataset, &name, &args.context, "--context")?;
-    let requirements =
-        adaptation::requirements::parse(&args.requirements, &dataset.data).map_err(lab_error)?;
+    let dataset = dataset::load(&store).map_err(pipeline_error)?;
+    dataset.check_variable(&name, &args.context, "--context").map_err(pipeline_error)?;
+    let requirements = adaptation::requirements::parse(&args.requirements, &dataset.data)
+        .map_err(pipeline_error)?;
     let options = args.identification.options(&dataset.variable)?;
-    let trials = Trials::of(&store)?;
+    let backend = pipeline::setup::stored_backend(&store).map_err(pipeline_error)?;
     let evaluator: Box<dyn Evaluator> = if args.manual {
         // Prompts go to stderr, so that stdout holds the report (or JSON) alone.
         Box::new(ManualTrial::for_setup(
-            &trials.setup,
+            &backend.setup,
             std::io::BufReader::new(std::io::stdin()),
             std::io::stderr(),
         ))
     } else {
         let context = features::Context::from([(name.clone(), unknown)]);
-        trials.evaluator(&[context], &format!("--context {}", args.context), workers)?
+        backend.evaluator(&[context], &format!("--context {}", args.context), workers)?
     };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
-    let result = online::adapt(
-        &mut store,
-        &dataset,
-        unknown,
-        &options,
-        &requirements,
-        args.naive,
-        evaluator.as_ref(),
-        &mut progress,
-    )
-    .map_err(lab_error)?;
+    let plan = AdaptPlan { dataset, unknown, options, requirements, naive: args.naive };
+    let result = online::run(&plan, &mut store, evaluator.as_ref(), &mut progress)
+        .map_err(pipeline_error)?;
+    let AdaptPlan { dataset, options, requirements, .. } = plan;
     let report = Report {
         store: &store,
         dataset: &dataset,
         result: &result,
-        duration: trials.setup.trial.duration,
+        duration: backend.setup.trial.duration,
     };
     if args.json {
         println!("{}", report.json(&requirements, &options)?);
     } else {
         print!("{}", report.text(&requirements, &options)?);
-    }
-    Ok(())
-}
-
-/// The context variable given must be the one D_s varies.
-pub(crate) fn check_variable(
-    dataset: &Dataset,
-    name: &str,
-    given: &str,
-    flag: &str,
-) -> Result<(), CliError> {
-    if name != dataset.variable {
-        return Err(usage(format!(
-            "{flag} {given}: the sensitivity dataset D_s varies `{}`; give {flag} {}=VALUE",
-            dataset.variable, dataset.variable
-        )));
     }
     Ok(())
 }
@@ -124,24 +101,25 @@ pub(crate) fn walk(trial: &StoredTrial, duration: f64) -> String {
     match (&trial.failure, trial.fall_time) {
         (None, _) => format!("walked the whole {duration} s"),
         (Some(kind), Some(time)) => format!("{kind} at {time:.2} s of {duration} s"),
-        (Some(kind), None) => kind.clone(),
+        (Some(kind), None) => kind.to_string(),
     }
 }
 
 impl Report<'_> {
     fn label(&self, value: f64) -> String {
-        Contexts::label(&features::Context::from([(self.dataset.variable.clone(), value)]))
+        features::context_label(&features::Context::from([(self.dataset.variable.clone(), value)]))
     }
 
     fn params(&self, solution: usize) -> Result<Vec<(String, f64)>, CliError> {
-        tuned_params(self.store, &self.dataset.solutions[solution].params)
+        pipeline::setup::tuned_params(self.store, &self.dataset.solutions[solution].params)
+            .map_err(pipeline_error)
     }
 
     /// The features worth showing: v_mean, the requirements', the torque objective.
     fn features(&self, requirements: &adaptation::NamedRequirements) -> Vec<String> {
         let mut names = vec!["v_mean".to_owned()];
         names.extend(requirements.requirements.stages().iter().map(|s| s.feature.clone()));
-        names.extend(lab::sensitivity::torque_objective(self.store).ok().flatten());
+        names.extend(pipeline::sensitivity::torque_objective(self.store).ok().flatten());
         let mut unique = Vec::new();
         for name in names {
             if !unique.contains(&name) && self.dataset.data.feature_index(&name).is_some() {
@@ -154,7 +132,7 @@ impl Report<'_> {
     fn text(
         &self,
         requirements: &adaptation::NamedRequirements,
-        options: &lab::analysis::IdentificationOptions,
+        options: &pipeline::analysis::IdentificationOptions,
     ) -> Result<String, CliError> {
         let r = self.result;
         let data = &self.dataset.data;
@@ -262,7 +240,7 @@ impl Report<'_> {
     fn json(
         &self,
         requirements: &adaptation::NamedRequirements,
-        options: &lab::analysis::IdentificationOptions,
+        options: &pipeline::analysis::IdentificationOptions,
     ) -> Result<String, CliError> {
         let r = self.result;
         let variable = &self.dataset.variable;

@@ -5,18 +5,16 @@
 
 use std::path::PathBuf;
 
-use lab::Store;
-use lab::adaptation::evaluation::{self, EvalEnd, EvalPlan};
-use lab::evaluate::Evaluator;
-use lab::progress::TrialsProgress;
-use lab::sensitivity::dataset::{self, Dataset};
+use evaluate::{Evaluator, Prepared};
+use pipeline::Store;
+use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan};
+use pipeline::progress::TrialsProgress;
+use pipeline::sensitivity::dataset;
 
 use crate::CliError;
-use crate::adapt::check_variable;
 use crate::common::store_error;
 use crate::common::{
-    IdentificationArgs, Prepared, RunArgs, Trials, context_list, lab_error, min_speed,
-    print_and_save,
+    IdentificationArgs, RunArgs, context_list, min_speed, pipeline_error, print_and_save,
 };
 use crate::error::usage;
 
@@ -48,78 +46,74 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    args.run.run(
-        || prepare(&args),
-        |(mut store, dataset, plan), evaluator| {
-            finish(&args, &mut store, &dataset, &plan, evaluator)
-        },
+    args.run.runner().run(
+        || plan(&args),
+        |(mut store, plan), evaluator| finish(&args, &mut store, &plan, evaluator),
     )?;
     Ok(())
 }
 
-/// Everything checked; the store, D_s and the plan, and the trials.
-fn prepare(args: &Args) -> Result<Prepared<(Store, Dataset, EvalPlan)>, CliError> {
+/// Everything checked; the store and the plan, and the trials.
+fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
     let unknown_contexts = context_list(&args.unknown, "--unknown")?;
     let reduced = match &args.reduced {
         Some(text) => Some(
-            lab::context_list::parse_values(text, &format!("--reduced {text}")).map_err(usage)?,
+            pipeline::context_list::parse_values(text, &format!("--reduced {text}"))
+                .map_err(usage)?,
         ),
         None => None,
     };
     let min_speed = min_speed(Some(args.min_speed))?.expect("given");
     let store = Store::open_existing(&args.store).map_err(store_error)?;
-    let dataset = dataset::load(&store).map_err(lab_error)?;
+    let dataset = dataset::load(&store).map_err(pipeline_error)?;
     let name = unknown_contexts[0].keys().next().expect("one variable").clone();
-    check_variable(&dataset, &name, &args.unknown, "--unknown")?;
+    dataset.check_variable(&name, &args.unknown, "--unknown").map_err(pipeline_error)?;
     let requirements = args
         .requirements
         .iter()
-        .map(|r| lab::adaptation::requirements::parse(r, &dataset.data).map_err(lab_error))
+        .map(|r| {
+            pipeline::adaptation::requirements::parse(r, &dataset.data).map_err(pipeline_error)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let options = args.identification.options(&dataset.variable)?;
     if let Some(values) = &reduced {
-        dataset.restricted(values).map_err(lab_error)?;
+        dataset.restricted(values).map_err(pipeline_error)?;
     }
-    let trials = Trials::of(&store)?;
+    let backend = pipeline::setup::stored_backend(&store).map_err(pipeline_error)?;
+    let seed = backend.setup.seed;
     let plan = EvalPlan {
+        dataset,
         unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
         requirements,
         reduced,
         options,
         oracle: args.oracle,
         min_speed,
-        seed: trials.setup.seed,
+        seed,
     };
     let what = format!("--unknown {}", args.unknown);
-    Ok(Prepared {
-        input: (store, dataset, plan),
-        trials,
-        contexts: unknown_contexts,
-        what,
-        workers: None,
-    })
+    Ok(Prepared { input: (store, plan), backend, contexts: unknown_contexts, what, workers: None })
 }
 
 fn finish(
     args: &Args,
     store: &mut Store,
-    dataset: &Dataset,
     plan: &EvalPlan,
     evaluator: &dyn Evaluator,
 ) -> Result<(), CliError> {
-    let options = &plan.options;
+    let (options, dataset) = (&plan.options, &plan.dataset);
     eprintln!(
         "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
         plan.unknown.len(),
         plan.requirements.len(),
-        evaluation::approaches(plan.oracle).len(),
+        pipeline::analysis::Approach::in_order(plan.oracle).len(),
         evaluator.workers(),
         dataset.solutions.len(),
         dataset.data.contexts().len()
     );
     let mut progress = TrialsProgress::terminal("adapt-eval");
     let EvalEnd::Complete(result) =
-        evaluation::evaluate(store, dataset, plan, evaluator, &mut progress).map_err(lab_error)?
+        evaluation::run(plan, store, evaluator, &mut progress).map_err(pipeline_error)?
     else {
         return Err(CliError::Failed(anyhow::anyhow!("the evaluation stopped before its end")));
     };

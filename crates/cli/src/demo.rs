@@ -92,7 +92,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let (summary, input) =
         crate::sensitivity::execute(&sensitivity)?.expect("a local run finishes here");
     crate::sensitivity::print_summary(&summary, &store);
-    let tables = input.tables();
+    let tables = pipeline::sensitivity::tables::tables(&input);
     for table in &tables {
         table
             .save_next_to(&store)
@@ -138,7 +138,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         "sensitivity tables (CSV): {}",
         tables
             .iter()
-            .map(|t| lab::table::output_path(&store, &t.name, "csv").display().to_string())
+            .map(|t| pipeline::table::output_path(&store, &t.name, "csv").display().to_string())
             .collect::<Vec<_>>()
             .join(", ")
     );

@@ -10,6 +10,28 @@ pub enum Direction {
     Minimize,
 }
 
+impl Direction {
+    /// `maximize` or `minimize`, as configs and stores write it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Direction::Maximize => "maximize",
+            Direction::Minimize => "minimize",
+        }
+    }
+}
+
+impl std::str::FromStr for Direction {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "maximize" => Ok(Direction::Maximize),
+            "minimize" => Ok(Direction::Minimize),
+            _ => Err(format!("`{text}` is not a direction; allowed: maximize, minimize")),
+        }
+    }
+}
+
 /// A feature's name, unit, direction and meaning.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FeatureInfo {
@@ -96,6 +118,15 @@ pub fn feature_info(name: &str) -> Option<&'static FeatureInfo> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn directions_read_back_from_their_words() {
+        for direction in [Direction::Maximize, Direction::Minimize] {
+            assert_eq!(direction.as_str().parse::<Direction>(), Ok(direction));
+            assert_eq!(serde_json::to_value(direction).unwrap(), direction.as_str());
+        }
+        assert!("up".parse::<Direction>().is_err());
+    }
 
     #[test]
     fn names_are_unique_snake_case_and_found() {

@@ -2,22 +2,28 @@
 //! the walking trial that turns (robot, controller, parameters, context)
 //! into locomotion features. The only crate that touches the physics engine.
 
+mod actuation;
 mod bench;
 mod context;
+mod dynamics;
 mod error;
 mod hooks;
 mod joint_map;
 mod manikin;
+mod push;
 mod record;
 mod replay;
 mod robot;
 mod trial;
+mod workspace;
 
-pub use bench::{StepRates, step_rates};
+pub use bench::{TrialCost, trial_cost};
 pub use context::{ContextVariable, check_context, context_names, context_variables};
 pub use error::SimError;
+pub use hooks::panic_text;
+pub use push::{Push, run_trial_pushed};
 pub use record::Recorder;
-pub use replay::{ReplayGeom, ReplayRecording, ReplayShape, run_trial_replay};
+pub use replay::{ReplayRecording, run_trial_replay};
 pub use robot::{ContextRobot, Robot, robot_names};
 pub use trial::{
     CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, TrialSettings,

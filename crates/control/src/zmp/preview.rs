@@ -232,6 +232,21 @@ impl ComPlanner {
         })
     }
 
+    /// Planned CoM position, velocity and acceleration per axis (x, y) at
+    /// `time`, from the same polynomial as [`ComPlanner::position_at`].
+    pub fn motion_at(&self, time: f64) -> [[f64; 3]; 2] {
+        let h = time - self.time();
+        std::array::from_fn(|axis| {
+            let [c, v, a] = self.state[axis];
+            let jerk = self.jerk[axis];
+            [
+                c + v * h + a * h * h / 2.0 + jerk * h * h * h / 6.0,
+                v + a * h + jerk * h * h / 2.0,
+                a + jerk * h,
+            ]
+        })
+    }
+
     /// The preview control law at the current sample, then the friction
     /// bound on the acceleration it leads to.
     fn plan_jerk(&mut self, reference: &dyn Fn(f64) -> [f64; 2]) {
