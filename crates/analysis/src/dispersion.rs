@@ -72,18 +72,20 @@ impl Moments {
 ///
 /// O(rows × features): each solution's rows are contiguous in `data`.
 /// Undefined values (`None`) are skipped; a feature's term uses the
-/// contexts where the solution walked and the feature is defined.
+/// contexts where the solution walked and the feature is defined. The sum
+/// is over `features` (indices in `data`), the identification features.
 pub fn solution_scores(
     data: &SensitivityData,
     norm: &Normalization,
     mode: IdentificationMode,
+    features: &[usize],
 ) -> Vec<SolutionScore> {
-    let features = data.feature_names().len();
     data.solutions()
         .map(|(solution, rows)| {
             let walked: Vec<usize> = rows.filter(|&r| data.rows()[r].success).collect();
-            let dispersion = (0..features)
-                .map(|f| {
+            let dispersion = features
+                .iter()
+                .map(|&f| {
                     let mut moments = Moments::default();
                     for value in walked.iter().filter_map(|&r| data.value(r, f)) {
                         let value = match mode {
@@ -132,7 +134,7 @@ mod tests {
         ];
         let data = SensitivityData::new(vec!["v_mean".into(), "tau_mean".into()], rows).unwrap();
         let norm = Normalization::of(&data);
-        let scores = solution_scores(&data, &norm, IdentificationMode::Thesis);
+        let scores = solution_scores(&data, &norm, IdentificationMode::Thesis, &[0, 1]);
         // Solution 0: v_mean {1, 3} → 1/2; tau_mean {10} → 0; the fall is ignored.
         assert_eq!(scores[0], SolutionScore { solution: 0, successes: 2, dispersion: 0.5 });
         assert_eq!(scores[1], SolutionScore { solution: 1, successes: 0, dispersion: 0.0 });
@@ -151,9 +153,9 @@ mod tests {
         ];
         let data = SensitivityData::new(vec!["v_mean".into(), "tau_total".into()], rows).unwrap();
         let norm = Normalization::of(&data);
-        let thesis = solution_scores(&data, &norm, IdentificationMode::Thesis);
+        let thesis = solution_scores(&data, &norm, IdentificationMode::Thesis, &[0, 1]);
         assert!(thesis[1].dispersion > 100.0 * thesis[0].dispersion, "{thesis:?}");
-        let normalized = solution_scores(&data, &norm, IdentificationMode::Normalized);
+        let normalized = solution_scores(&data, &norm, IdentificationMode::Normalized, &[0, 1]);
         // v_mean normalized {0, 1} and tau_total {0, 1}: each σ²/μ = 0.25/0.5.
         assert!((normalized[0].dispersion - 0.5).abs() < 1e-12, "{normalized:?}");
         assert!((normalized[1].dispersion - 0.5).abs() < 1e-12, "{normalized:?}");

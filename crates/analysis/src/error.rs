@@ -53,6 +53,14 @@ pub enum AnalysisError {
     DuplicateRequirement(String),
     #[error("unknown requirements preset '{name}'; allowed: {allowed}")]
     UnknownPreset { name: String, allowed: String },
+    #[error(
+        "identification feature '{feature}' is not in the sensitivity dataset; allowed: [{allowed}]"
+    )]
+    UnknownIdentificationFeature { feature: String, allowed: String },
+    #[error("identification feature '{0}' is listed twice; give each feature once")]
+    DuplicateIdentificationFeature(String),
+    #[error("the identification features are an empty list; give at least one feature")]
+    NoIdentificationFeatures,
     #[error("dispersion ratio cut-off c_d = {0} is outside [0, 1]")]
     DispersionRatio(f64),
     #[error(

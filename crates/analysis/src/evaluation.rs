@@ -114,8 +114,12 @@ pub struct Run {
     pub solution: usize,
     /// No fall.
     pub success: bool,
-    /// m/s, penalized.
+    /// m/s, penalized (after a fall, eq. 5.9's time-scaled penalty): what
+    /// the optimizer and the Wilcoxon tests compare.
     pub v_mean: Option<f64>,
+    /// m/s, as measured (equal to `v_mean` without a fall): what thesis
+    /// Table 7.5 averages.
+    pub v_mean_measured: Option<f64>,
     /// The torque objective, penalized.
     pub torque: Option<f64>,
 }

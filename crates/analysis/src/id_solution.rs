@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 use crate::dispersion::{SolutionScore, solution_scores};
 use crate::{AnalysisError, IdentificationMode, Normalization, Row, SensitivityData};
 
-/// The cut-offs of Alg. 6 and the dispersion variant.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The cut-offs of Alg. 6, the dispersion variant, and the features that
+/// identify.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IdentificationOptions {
     /// c_s: the fewest successes an identification solution may have before
@@ -20,6 +21,12 @@ pub struct IdentificationOptions {
     pub dispersion_ratio: f64,
     #[serde(default)]
     pub mode: IdentificationMode,
+    /// The features of D_s whose dispersion chooses x_id (Algs. 5–6) and
+    /// whose distance identifies θ_id (Alg. 7): the thesis's are the
+    /// exploration's objectives (7.3.1). `None`: every feature of D_s.
+    /// Selection (Alg. 8) reads the requirements' features, whatever these.
+    #[serde(default)]
+    pub features: Option<Vec<String>>,
 }
 
 impl IdentificationOptions {
@@ -29,6 +36,7 @@ impl IdentificationOptions {
             min_successes: 5,
             dispersion_ratio: 0.8,
             mode: IdentificationMode::Thesis,
+            features: None,
         }
     }
 
@@ -38,6 +46,7 @@ impl IdentificationOptions {
             min_successes: 10,
             dispersion_ratio: 0.7,
             mode: IdentificationMode::Thesis,
+            features: None,
         }
     }
 
@@ -47,6 +56,31 @@ impl IdentificationOptions {
         } else {
             Err(AnalysisError::DispersionRatio(self.dispersion_ratio))
         }
+    }
+
+    /// The identification features' indices in `data`, in the order given
+    /// (every feature of `data` for `None`).
+    pub fn feature_indices(&self, data: &SensitivityData) -> Result<Vec<usize>, AnalysisError> {
+        let Some(names) = &self.features else {
+            return Ok((0..data.feature_names().len()).collect());
+        };
+        if names.is_empty() {
+            return Err(AnalysisError::NoIdentificationFeatures);
+        }
+        let mut indices = Vec::with_capacity(names.len());
+        for name in names {
+            let index = data.feature_index(name).ok_or_else(|| {
+                AnalysisError::UnknownIdentificationFeature {
+                    feature: name.clone(),
+                    allowed: data.allowed_features(),
+                }
+            })?;
+            if indices.contains(&index) {
+                return Err(AnalysisError::DuplicateIdentificationFeature(name.clone()));
+            }
+            indices.push(index);
+        }
+        Ok(indices)
     }
 }
 
@@ -64,6 +98,9 @@ pub struct IdSolution {
     pub fallback: bool,
     /// B_id: x_id's rows of D_s (one per tested context), as row indices.
     pub rows: Range<usize>,
+    /// The identification features (indices in D_s) that chose it, and
+    /// that IDENTIFY_CONTEXT compares.
+    pub features: Vec<usize>,
 }
 
 impl IdSolution {
@@ -93,9 +130,11 @@ pub fn select_id_solution(
     options: &IdentificationOptions,
 ) -> Result<IdSolution, AnalysisError> {
     options.validate()?;
+    let features = options.feature_indices(data)?;
     // The best (most dispersed) solution per number of successes.
     let mut best: BTreeMap<usize, SolutionScore> = BTreeMap::new();
-    for score in solution_scores(data, norm, options.mode).into_iter().filter(|s| s.successes > 0) {
+    let scores = solution_scores(data, norm, options.mode, &features);
+    for score in scores.into_iter().filter(|s| s.successes > 0) {
         // Scores come in ascending solution id; replacing only on a strictly
         // larger dispersion keeps the smaller id on ties.
         let entry = best.entry(score.successes).or_insert(score);
@@ -123,6 +162,7 @@ pub fn select_id_solution(
         ratio: ratio(&chosen),
         fallback,
         rows: data.rows_of(chosen.solution)?,
+        features,
     })
 }
 
@@ -148,7 +188,7 @@ mod tests {
         let options = IdentificationOptions {
             min_successes: c_s,
             dispersion_ratio: c_d,
-            mode: IdentificationMode::Thesis,
+            ..IdentificationOptions::slope()
         };
         select_id_solution(data, &Normalization::of(data), &options).unwrap()
     }
@@ -202,6 +242,46 @@ mod tests {
         assert_eq!(
             select_id_solution(&data, &Normalization::of(&data), &bad),
             Err(AnalysisError::DispersionRatio(1.5))
+        );
+    }
+
+    #[test]
+    fn only_the_identification_features_choose_x_id() {
+        // Solution 0's v_mean varies most, solution 1's tau_mean.
+        let mut rows = Vec::new();
+        for c in 0..4 {
+            let sign = if c % 2 == 0 { 1.0 } else { -1.0 };
+            let (v0, t0, v1, t1) = (1.0 + 0.5 * sign, 10.0, 1.0 + 0.1 * sign, 10.0 + 2.0 * sign);
+            rows.push(row(0, c as f64, true, &[("v_mean", Some(v0)), ("tau_mean", Some(t0))]));
+            rows.push(row(1, c as f64, true, &[("v_mean", Some(v1)), ("tau_mean", Some(t1))]));
+        }
+        let data = SensitivityData::new(vec!["v_mean".into(), "tau_mean".into()], rows).unwrap();
+        let norm = Normalization::of(&data);
+        let with = |features: Option<&[&str]>| IdentificationOptions {
+            min_successes: 1,
+            features: features.map(|f| f.iter().map(|s| s.to_string()).collect()),
+            ..IdentificationOptions::slope()
+        };
+        let id = |features| select_id_solution(&data, &norm, &with(features)).unwrap();
+        // v_mean: 0.25/1 = 0.25 against 0.01; tau_mean: 0 against 4/10 = 0.4.
+        assert_eq!((id(Some(&["v_mean"])).solution, id(Some(&["v_mean"])).features), (0, vec![0]));
+        assert_eq!(
+            (id(Some(&["tau_mean"])).solution, id(Some(&["tau_mean"])).features),
+            (1, vec![1])
+        );
+        assert_eq!((id(None).solution, id(None).features), (1, vec![0, 1]), "0.25 < 0.41");
+        let error = |features| select_id_solution(&data, &norm, &with(features)).unwrap_err();
+        assert_eq!(
+            error(Some(&["traj_mse"])),
+            AnalysisError::UnknownIdentificationFeature {
+                feature: "traj_mse".into(),
+                allowed: "v_mean, tau_mean".into()
+            }
+        );
+        assert_eq!(error(Some(&[])), AnalysisError::NoIdentificationFeatures);
+        assert_eq!(
+            error(Some(&["v_mean", "v_mean"])),
+            AnalysisError::DuplicateIdentificationFeature("v_mean".into())
         );
     }
 

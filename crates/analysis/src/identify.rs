@@ -28,6 +28,12 @@ pub struct IdentifiedContext {
     /// as the identification trial; false when none did and every B_id row
     /// was compared.
     pub outcome_matched: bool,
+    /// Identification features (indices in D_s) that b_new does not define:
+    /// left out of every distance.
+    pub unobserved: Vec<usize>,
+    /// Compared features that some compared row of B_id does not define:
+    /// each such difference counts as the whole normalized range (1).
+    pub undefined: Vec<usize>,
 }
 
 /// IDENTIFY_CONTEXT: θ_id = the context of the B_id row nearest to b_new.
@@ -37,9 +43,10 @@ pub struct IdentifiedContext {
 ///   walked in the unknown context, the contexts where it fell in D_s are
 ///   unlikely, and vice versa. Only B_id rows with the same outcome are
 ///   compared; if there are none (x_id fell, but never fell in D_s), all are.
-/// - The features compared are those defined in b_new (and in D_s); the same
-///   set for every row, so distances stay comparable. A row that lacks one of
-///   them counts a difference of 1, the whole normalized range.
+/// - The features compared are x_id's identification features
+///   ([`IdSolution::features`]) that b_new defines; the same set for every
+///   row, so distances stay comparable. A row that lacks one of them counts a
+///   difference of 1, the whole normalized range.
 /// - Ties go to the smaller context.
 pub fn identify_context(
     data: &SensitivityData,
@@ -47,14 +54,18 @@ pub fn identify_context(
     id: &IdSolution,
     observation: &Observation,
 ) -> Result<IdentifiedContext, AnalysisError> {
-    let observed: Vec<(usize, f64)> = (0..data.feature_names().len())
-        .filter_map(|f| {
-            let value = observation.features.get(&data.feature_names()[f]).copied().flatten()?;
-            Some((f, norm.normalize(f, value)?))
-        })
-        .collect();
+    let (mut observed, mut unobserved) = (Vec::new(), Vec::new());
+    for &f in &id.features {
+        let value = observation.features.get(&data.feature_names()[f]).copied().flatten();
+        match value.and_then(|v| norm.normalize(f, v)) {
+            Some(b) => observed.push((f, b)),
+            None => unobserved.push(f),
+        }
+    }
     if observed.is_empty() {
-        return Err(AnalysisError::NoObservedFeatures { allowed: data.allowed_features() });
+        let names: Vec<&str> =
+            id.features.iter().map(|&f| data.feature_names()[f].as_str()).collect();
+        return Err(AnalysisError::NoObservedFeatures { allowed: names.join(", ") });
     }
 
     let same_outcome = id.rows.clone().filter(|&r| data.rows()[r].success == observation.success);
@@ -72,6 +83,11 @@ pub fn identify_context(
             .sum::<f64>()
             .sqrt()
     };
+    let undefined = observed
+        .iter()
+        .map(|&(f, _)| f)
+        .filter(|&f| candidates.iter().any(|&r| data.value(r, f).is_none()))
+        .collect();
     // B_id rows are sorted by context and `min_by` keeps the first of equal
     // minima, so ties go to the smallest context.
     let (row, distance) = candidates
@@ -79,7 +95,14 @@ pub fn identify_context(
         .map(|r| (r, distance(r)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .ok_or(AnalysisError::UnknownSolution(id.solution))?;
-    Ok(IdentifiedContext { context: data.rows()[row].context, row, distance, outcome_matched })
+    Ok(IdentifiedContext {
+        context: data.rows()[row].context,
+        row,
+        distance,
+        outcome_matched,
+        unobserved,
+        undefined,
+    })
 }
 
 #[cfg(test)]
@@ -128,6 +151,28 @@ mod tests {
     }
 
     #[test]
+    fn only_the_identification_features_are_compared() {
+        let data = data();
+        let norm = Normalization::of(&data);
+        let options = IdentificationOptions {
+            min_successes: 1,
+            features: Some(vec!["tau_mean".into()]),
+            ..IdentificationOptions::friction()
+        };
+        let id = select_id_solution(&data, &norm, &options).unwrap();
+        // On tau_mean alone, 0.52 is nearest to c0 (0.5); v_mean (0.9, near
+        // c2's 1.0), which would make it c2, is not looked at.
+        let found = identify_context(&data, &norm, &id, &observe(true, Some(0.9), Some(52.0)));
+        assert_eq!(found.unwrap().context, ContextKey::new(0.0));
+        assert_eq!(
+            identify(&observe(true, Some(0.9), Some(52.0))).unwrap().context,
+            ContextKey::new(2.0)
+        );
+        let none = identify_context(&data, &norm, &id, &observe(true, Some(0.9), None));
+        assert_eq!(none, Err(AnalysisError::NoObservedFeatures { allowed: "tau_mean".into() }));
+    }
+
+    #[test]
     fn a_fall_is_compared_with_the_contexts_where_x_id_fell() {
         // (0.9, 1.0) matches the fallen context 3 exactly; a success would
         // never be matched to it.
@@ -162,10 +207,13 @@ mod tests {
             identify(&observe(true, None, Some(100.0))).unwrap().context,
             ContextKey::new(4.0)
         );
+        let only_tau = identify(&observe(true, None, Some(100.0))).unwrap();
+        assert_eq!((only_tau.unobserved, only_tau.undefined), (vec![0], vec![]));
         // v_mean observed too: c4 pays 1 for its missing v_mean, c2 wins.
+        let both = identify(&observe(true, Some(0.5), Some(100.0))).unwrap();
         assert_eq!(
-            identify(&observe(true, Some(0.5), Some(100.0))).unwrap().context,
-            ContextKey::new(2.0)
+            (both.context, both.unobserved, both.undefined),
+            (ContextKey::new(2.0), vec![], vec![0])
         );
         let none = identify(&observe(true, None, None)).unwrap_err();
         assert_eq!(none, AnalysisError::NoObservedFeatures { allowed: "v_mean, tau_mean".into() });

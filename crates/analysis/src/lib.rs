@@ -14,7 +14,8 @@
 //!   context θ of Θ_s ([`Row`], [`ContextKey`]).
 //! - [`Normalization`] — NORMALIZE_FEATURES (eq. 6.5), min–max over D_s.
 //! - [`select_id_solution`] — SELECT_ID_SOLUTION (Algs. 5–6): x_id and its
-//!   rows B_id ([`IdentificationOptions`]: c_s, c_d, [`IdentificationMode`]).
+//!   rows B_id ([`IdentificationOptions`]: c_s, c_d, [`IdentificationMode`],
+//!   the identification features).
 //! - [`identify_context`] — IDENTIFY_CONTEXT (Alg. 7): θ_id from x_id's
 //!   [`Observation`] b_new in the unknown context.
 //! - [`select_solution`], [`select_at_context`] — SELECT_SOLUTION (Alg. 8):
@@ -22,7 +23,10 @@
 //! - [`adapt`] — the above end to end, given the identification trial.
 //! - Baselines: [`id_choice`], [`random_choice`], [`naive_choice`],
 //!   [`oracle_choice`].
-//! - Statistics: [`wilcoxon`] (as `scipy.stats.wilcoxon`), [`summarize`], [`mean`].
+//! - [`Fallback`]: each case below where an algorithm could not do what the
+//!   thesis describes, reported by the step that took it.
+//! - Statistics: [`wilcoxon`] (as `scipy.stats.wilcoxon`, zero differences
+//!   as [`ZeroMethod`] says: Pratt's by default), [`summarize`], [`mean`].
 //! - The evaluation's data: [`Approach`], [`DatasetVariant`], [`DatasetResults`].
 //!
 //! Cost: every step is one pass over the rows it reads (O(rows × features)
@@ -36,6 +40,10 @@
 //!   d_max is over all solutions; σ² is the population variance; μ < 0 uses
 //!   |μ|; μ ≈ 0 or fewer than two values give 0. [`IdentificationMode::Normalized`]
 //!   computes σ²/μ on normalized values instead (scale-free, each term ≤ 1).
+//! - Identification features: the dispersion (Algs. 5–6) and the distance
+//!   (Alg. 7) are over [`IdentificationOptions::features`] (the thesis's:
+//!   the exploration's objectives, 7.3.1); selection (Alg. 8) over the
+//!   requirements' features.
 //! - Identification: a fall of x_id is evidence, so b_new is compared only with
 //!   the B_id rows of the same outcome (all rows if none); only features b_new
 //!   defines are compared, and a row missing one pays the whole normalized
@@ -104,6 +112,7 @@ mod dataset;
 mod dispersion;
 mod error;
 mod evaluation;
+mod fallback;
 mod generation;
 mod id_solution;
 mod identify;
@@ -122,6 +131,7 @@ pub use dataset::{Row, SensitivityData};
 pub use dispersion::{IdentificationMode, SolutionScore, solution_scores};
 pub use error::AnalysisError;
 pub use evaluation::{Approach, DatasetResults, DatasetVariant, Identification, Run};
+pub use fallback::Fallback;
 pub use generation::{FeatureStats, GenerationStats};
 pub use id_solution::{IdSolution, IdentificationOptions, select_id_solution};
 pub use identify::{IdentifiedContext, Observation, identify_context};

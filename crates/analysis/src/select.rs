@@ -19,6 +19,9 @@ pub struct Stage {
     /// True when no remaining row defined the feature, so the stage could
     /// not filter and kept every row.
     pub skipped: bool,
+    /// True when the best value was negative, so the bound was mirrored
+    /// (see [`select_solution`]).
+    pub mirrored: bool,
 }
 
 /// The chosen solution x* and how it was reached.
@@ -112,6 +115,7 @@ pub fn select_solution(
             threshold,
             kept: list.len(),
             skipped: best.is_none(),
+            mirrored: best.is_some_and(|best| best < 0.0),
         });
     }
 
@@ -281,7 +285,10 @@ mod tests {
             select_solution(&data, &[0, 1, 2], &requirements(&["v_mean", "tau_mean"], &[0.5, 0.5]))
                 .unwrap();
         assert_eq!(s.stages[0].threshold, Some(-0.2));
-        assert_eq!(s.stages[0].kept, 2);
+        assert_eq!(
+            (s.stages[0].kept, s.stages[0].mirrored, s.stages[1].mirrored),
+            (2, true, false)
+        );
         assert_eq!(s.solution, 0);
         // Negative minimized values: the bound w·min lies above the min.
         assert_eq!(threshold(-2.0, 0.5, Minimize), -1.0);

@@ -6,7 +6,8 @@
 //!
 //! A success is a trial without a fall whose v_mean reaches the minimum
 //! speed, when one is given; best values are over the successful trials
-//! only (none when there is none).
+//! only (none when there is none). A row's average counts such an empty
+//! cell as its table says ([`EmptyCell`], [`row_averages`]).
 
 /// An explored context, whose front is one row.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,5 +119,103 @@ impl ReportInput {
             .collect();
         grid.push(("all".to_owned(), self.solutions.len(), all));
         grid
+    }
+}
+
+/// What an empty cell (no successful solution there) counts as in a row's
+/// average over the tested contexts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EmptyCell {
+    /// Left out: the mean of the filled cells.
+    Skipped,
+    /// 0: thesis Table 5.20 (best speeds), "cells with no value are
+    /// considered as 0 (m/s)".
+    Zero,
+    /// The largest filled cell of the whole table: thesis Table 5.21 (best
+    /// torques), "considered as the maximum value of the rest of the
+    /// cells". Read as the table's maximum, because that reproduces its
+    /// printed averages (e.g. fronts 5, 6, 9, 10 and 11: 8.74, 8.99, 10.96,
+    /// 12.93, 9.96 with 17.16 for each empty cell), where the row's own
+    /// maximum reproduces none of them (8.44, 8.12, 10.71, 12.43, 9.63).
+    /// Neither reproduces fronts 0 and 1 (printed 9.86 and 9.45; table
+    /// maximum 10.00 and 9.54, row maximum 9.43 and 9.27).
+    TableMax,
+}
+
+/// The average of each row of `table` (rows of cells, one per tested
+/// context), empty cells counted as `empty` says; `None` for a row with no
+/// value to average.
+pub fn row_averages(table: &[Vec<Option<f64>>], empty: EmptyCell) -> Vec<Option<f64>> {
+    let filled = table.iter().flatten().flatten().copied();
+    let fill = match empty {
+        EmptyCell::Skipped => None,
+        EmptyCell::Zero => Some(0.0),
+        EmptyCell::TableMax => filled.reduce(f64::max),
+    };
+    table.iter().map(|row| crate::mean(row.iter().filter_map(|cell| cell.or(fill)))).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(cells: &[f64]) -> Vec<Option<f64>> {
+        // -1 marks an empty cell (the thesis's "-").
+        cells.iter().map(|&c| (c >= 0.0).then_some(c)).collect()
+    }
+
+    #[test]
+    fn the_thesis_tables_averages_are_reproduced() {
+        // Thesis Table 5.20, fronts 0 and 9 (slopes 0..12), printed average
+        // 0.073 and 0.045.
+        let speeds = [
+            row(&[
+                0.154, 0.150, 0.147, 0.143, 0.114, 0.094, 0.066, 0.031, 0.022, 0.018, -1.0, 0.008,
+                -1.0,
+            ]),
+            row(&[
+                0.097, 0.073, 0.048, 0.100, 0.036, 0.046, 0.029, 0.022, 0.023, 0.070, 0.029, 0.011,
+                -1.0,
+            ]),
+        ];
+        let zero = row_averages(&speeds, EmptyCell::Zero);
+        assert_eq!(
+            zero.iter().map(|a| format!("{:.3}", a.unwrap())).collect::<Vec<_>>(),
+            ["0.073", "0.045"]
+        );
+        let filled = row_averages(&speeds, EmptyCell::Skipped);
+        assert_eq!(format!("{:.3}", filled[0].unwrap()), "0.086", "the mean of 11 filled cells");
+
+        // Thesis Table 5.21, fronts 6 and 10 (two empty cells each) and a
+        // full row holding the table's maximum, 17.16 (front 12); printed
+        // averages 8.99, 12.93, 11.46.
+        let torques = [
+            row(&[6.68, 6.24, 6.26, 6.62, 6.77, 6.65, 6.75, 7.77, 9.35, 7.92, 11.52, -1.0, -1.0]),
+            row(&[
+                10.92, 10.99, 10.77, 10.78, 11.18, 11.59, 13.18, 13.75, 13.56, 13.94, 13.09, -1.0,
+                -1.0,
+            ]),
+            row(&[
+                8.12, 7.52, 9.26, 9.31, 9.15, 9.06, 9.06, 11.77, 15.97, 13.83, 17.16, 17.07, 11.65,
+            ]),
+        ];
+        let max = row_averages(&torques, EmptyCell::TableMax);
+        assert_eq!(
+            max.iter().map(|a| format!("{:.2}", a.unwrap())).collect::<Vec<_>>(),
+            ["8.99", "12.93", "11.46"]
+        );
+        // Zero would make an empty torque cell the best value there is.
+        assert!(row_averages(&torques, EmptyCell::Zero)[0].unwrap() < 7.0);
+    }
+
+    #[test]
+    fn empty_rows_and_tables() {
+        let table = [row(&[-1.0, -1.0]), row(&[2.0, -1.0])];
+        assert_eq!(row_averages(&table, EmptyCell::Zero), [Some(0.0), Some(1.0)]);
+        assert_eq!(row_averages(&table, EmptyCell::TableMax), [Some(2.0), Some(2.0)]);
+        assert_eq!(row_averages(&table, EmptyCell::Skipped), [None, Some(2.0)]);
+        let nothing = [row(&[-1.0])];
+        assert_eq!(row_averages(&nothing, EmptyCell::TableMax), [None]);
+        assert_eq!(row_averages(&[], EmptyCell::Zero), Vec::<Option<f64>>::new());
     }
 }

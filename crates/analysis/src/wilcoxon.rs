@@ -24,6 +24,9 @@
 //! differences zero (scipy: p = 1 for n ≤ 13, NaN above — there is no
 //! evidence either way, so neither is reported).
 
+use std::fmt;
+use std::str::FromStr;
+
 use serde::Serialize;
 use thiserror::Error;
 
@@ -46,21 +49,33 @@ pub enum ZeroMethod {
 }
 
 impl ZeroMethod {
-    /// Every method, in the order of [`ZeroMethod::name`]s in help texts.
+    /// Every method, in the order help texts list them.
     pub const ALL: [ZeroMethod; 3] = [ZeroMethod::Pratt, ZeroMethod::Wilcox, ZeroMethod::Zsplit];
 
-    /// scipy's name for it.
-    pub fn name(self) -> &'static str {
+    /// scipy's name for it: `pratt`, `wilcox`, `zsplit`.
+    pub fn as_str(self) -> &'static str {
         match self {
             ZeroMethod::Pratt => "pratt",
             ZeroMethod::Wilcox => "wilcox",
             ZeroMethod::Zsplit => "zsplit",
         }
     }
+}
 
-    /// The method scipy calls `name`.
-    pub fn from_name(name: &str) -> Option<ZeroMethod> {
-        ZeroMethod::ALL.into_iter().find(|method| method.name() == name)
+impl fmt::Display for ZeroMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for ZeroMethod {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        ZeroMethod::ALL.into_iter().find(|method| method.as_str() == text).ok_or_else(|| {
+            let allowed: Vec<&str> = ZeroMethod::ALL.iter().map(|m| m.as_str()).collect();
+            format!("unknown zero method {text:?}; allowed: {}", allowed.join(", "))
+        })
     }
 }
 

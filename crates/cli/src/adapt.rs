@@ -9,6 +9,7 @@ use evaluate::external::ManualTrial;
 use pipeline::Store;
 use pipeline::adaptation;
 use pipeline::adaptation::online::{self, AdaptPlan};
+use pipeline::analysis::Fallback;
 use pipeline::progress::TrialsProgress;
 use pipeline::sensitivity::dataset::{self, Dataset};
 use pipeline::solution_trials::StoredTrial;
@@ -57,7 +58,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     dataset.check_variable(&name, &args.context, "--context").map_err(pipeline_error)?;
     let requirements = adaptation::requirements::parse(&args.requirements, &dataset.data)
         .map_err(pipeline_error)?;
-    let options = args.identification.options(&dataset.variable)?;
+    let options = args.identification.options(&store, &dataset)?;
+    let identification = format!(
+        "identification: c_s = {}, c_d = {}, mode {}, features {}",
+        options.min_successes,
+        options.dispersion_ratio,
+        args.identification.mode,
+        args.identification.describe_features(&options, &dataset)
+    );
     let backend = pipeline::setup::stored_backend(&store).map_err(pipeline_error)?;
     let evaluator: Box<dyn Evaluator> = if args.manual {
         // Prompts go to stderr, so that stdout holds the report (or JSON) alone.
@@ -80,6 +88,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         dataset: &dataset,
         result: &result,
         duration: backend.setup.trial.duration,
+        identification,
     };
     if args.json {
         println!("{}", report.json(&requirements, &options)?);
@@ -94,6 +103,18 @@ struct Report<'a> {
     dataset: &'a Dataset,
     result: &'a online::Online,
     duration: f64,
+    /// The identification settings, as people read them.
+    identification: String,
+}
+
+/// `[{"algorithm": "Alg. 8", "what": "…"}, …]`.
+fn fallback_json(fallbacks: &[Fallback]) -> Vec<serde_json::Value> {
+    fallbacks.iter().map(|f| json!({ "algorithm": f.algorithm(), "what": f.to_string() })).collect()
+}
+
+/// One line per fallback a step took: `   fallback (Alg. 8): …`.
+fn fallback_lines(fallbacks: &[Fallback]) -> String {
+    fallbacks.iter().map(|f| format!("   fallback ({}): {f}\n", f.algorithm())).collect()
 }
 
 /// `walked the whole 5 s` or `fall at 1.23 s`.
@@ -140,37 +161,31 @@ impl Report<'_> {
         let contexts: Vec<String> = data.contexts().iter().map(|c| c.to_string()).collect();
         let id = &r.id_solution;
         let mut out = format!(
-            "D_s: {} solutions × {} contexts ({} = {}); unknown context θ_new: {unknown}\n\n",
+            "D_s: {} solutions × {} contexts ({} = {}); unknown context θ_new: {unknown}\n{}\n\n",
             self.dataset.solutions.len(),
             contexts.len(),
             self.dataset.variable,
-            contexts.join(", ")
+            contexts.join(", "),
+            self.identification
         );
         out += &format!(
-            "1. identification solution x_id = solution {} (front {}): walked in {} of {} contexts of D_s, dispersion {:.4} ({:.0}% of the most dispersed){}\n",
+            "1. identification solution x_id = solution {} (front {}): walked in {} of {} contexts of D_s, dispersion {:.4} ({:.0}% of the most dispersed)\n",
             id.solution,
             self.dataset.solutions[id.solution].front,
             id.successes,
             contexts.len(),
             id.dispersion,
             100.0 * id.ratio,
-            if id.fallback {
-                format!(
-                    "; no solution had ≥ c_s = {} successes and ratio ≥ c_d = {}, so the most dispersed of the most successful",
-                    options.min_successes, options.dispersion_ratio
-                )
-            } else {
-                String::new()
-            }
         );
+        out += &fallback_lines(&id.fallbacks(options));
         out +=
             &format!("   its trial at {unknown}: {} (b_new)\n", walk(&r.id_trial, self.duration));
         out += &format!(
-            "2. identified context θ_id: {} (nearest of x_id's D_s rows to b_new: distance {:.4} in normalized features{})\n",
+            "2. identified context θ_id: {} (nearest of x_id's D_s rows to b_new: distance {:.4} in normalized features)\n",
             self.label(r.identified.context.value()),
             r.identified.distance,
-            if r.identified.outcome_matched { "" } else { "; no row had the same outcome" }
         );
+        out += &fallback_lines(&r.identified.fallbacks(data, r.id_trial.success));
         let describe = |params: Vec<(String, f64)>| {
             params
                 .iter()
@@ -179,23 +194,24 @@ impl Report<'_> {
                 .join(", ")
         };
         out += &format!(
-            "3. chosen solution x* = solution {} (front {}), requirements {} ({}){}:\n   {}\n",
+            "3. chosen solution x* = solution {} (front {}), requirements {} ({}):\n",
             r.selection.solution,
             self.dataset.solutions[r.selection.solution].front,
             requirements.name,
             requirements.describe(),
-            if r.selection.among_falls { ", chosen among falls: none walked at θ_id" } else { "" },
-            describe(self.params(r.selection.solution)?)
         );
+        out += &fallback_lines(&r.selection.fallbacks());
+        out += &format!("   {}\n", describe(self.params(r.selection.solution)?));
         out +=
             &format!("4. its trial at {unknown}: {} (b*)\n", walk(&r.final_trial, self.duration));
         if let Some((naive, trial)) = &r.naive {
             out += &format!(
-                "naive choice (no identification; Alg. 8 over all of D_s): solution {}: {}\n   its trial at {unknown}: {}\n",
+                "naive choice (no identification; Alg. 8 over all of D_s): solution {}: {}\n",
                 naive.solution,
                 describe(self.params(naive.solution)?),
-                walk(trial, self.duration)
             );
+            out += &fallback_lines(&naive.fallbacks());
+            out += &format!("   its trial at {unknown}: {}\n", walk(trial, self.duration));
         }
         out += &format!(
             "decision: {:.3} ms (x_id, θ_id, x*{}; the trials excluded)\n\n",
@@ -256,9 +272,12 @@ impl Report<'_> {
             .iter()
             .map(|s| json!({ "feature": s.feature, "threshold": s.threshold, "kept": s.kept, "skipped": s.skipped }))
             .collect();
+        let mut fallbacks = r.id_solution.fallbacks(options);
+        fallbacks.extend(r.identified.fallbacks(&self.dataset.data, r.id_trial.success));
+        fallbacks.extend(r.selection.fallbacks());
         let naive = match &r.naive {
             Some((s, t)) => {
-                json!({ "solution": s.solution, "params": params(s.solution)?, "trial": trial(t), "walked": t.success })
+                json!({ "solution": s.solution, "params": params(s.solution)?, "trial": trial(t), "walked": t.success, "fallbacks": fallback_json(&s.fallbacks()) })
             }
             None => serde_json::Value::Null,
         };
@@ -298,6 +317,7 @@ impl Report<'_> {
             "b_star": trial(&r.final_trial),
             "walked": r.final_trial.success,
             "decision_seconds": r.decision.as_secs_f64(),
+            "fallbacks": fallback_json(&fallbacks),
             "naive": naive,
         });
         Ok(report.to_string())

@@ -41,6 +41,11 @@ pub struct Args {
     /// m/s: the second success rate counts walks at least this fast.
     #[arg(long, value_name = "V", default_value_t = 0.0075)]
     pub(crate) min_speed: f64,
+    /// Equal pairs in the Wilcoxon tests, as scipy's zero_method: pratt
+    /// (ranked, then their ranks dropped: the thesis's), wilcox (dropped
+    /// before ranking), zsplit (ranks split between the two sums).
+    #[arg(long, value_name = "pratt|wilcox|zsplit", default_value = "pratt")]
+    pub(crate) zero_method: pipeline::analysis::ZeroMethod,
     #[command(flatten)]
     pub(crate) run: RunArgs,
 }
@@ -75,7 +80,7 @@ fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
             pipeline::adaptation::requirements::parse(r, &dataset.data).map_err(pipeline_error)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let options = args.identification.options(&dataset.variable)?;
+    let options = args.identification.options(&store, &dataset)?;
     if let Some(values) = &reduced {
         dataset.restricted(values).map_err(pipeline_error)?;
     }
@@ -90,6 +95,7 @@ fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
         oracle: args.oracle,
         min_speed,
         seed,
+        zero_method: args.zero_method,
     };
     let what = format!("--unknown {}", args.unknown);
     Ok(Prepared { input: (store, plan), backend, contexts: unknown_contexts, what, workers: None })
@@ -118,11 +124,13 @@ fn finish(
         return Err(CliError::Failed(anyhow::anyhow!("the evaluation stopped before its end")));
     };
     println!(
-        "identification: c_s = {}, c_d = {}, mode {}; random baseline seeded from the experiment's seed {}\n",
+        "identification: c_s = {}, c_d = {}, mode {}, features {}; random baseline seeded from the experiment's seed {}; Wilcoxon zero_method {}\n",
         options.min_successes,
         options.dispersion_ratio,
-        evaluation::settings_key(options).rsplit('=').next().unwrap_or(""),
-        plan.seed
+        args.identification.mode,
+        args.identification.describe_features(options, dataset),
+        plan.seed,
+        plan.zero_method
     );
     print_and_save(&result.tables(), &args.store)?;
     println!("per-trial results: gaitlab export {} --table adaptation", args.store.display());

@@ -86,7 +86,7 @@ pub fn print_and_save(tables: &[Table], store: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The identification's cut-offs and dispersion variant (adapt, adapt-eval).
+/// The identification's cut-offs, dispersion variant and features (adapt, adapt-eval).
 #[derive(clap::Args, Clone, Debug)]
 pub struct IdentificationArgs {
     /// c_s: the fewest successes an identification solution should have
@@ -99,6 +99,11 @@ pub struct IdentificationArgs {
     /// Dispersion of the identification features: thesis (σ²/|μ| of raw values) or normalized (of min–max normalized values).
     #[arg(long, value_enum, default_value = "thesis")]
     pub(crate) mode: Mode,
+    /// The features that choose x_id and identify the context: objectives
+    /// (the exploration's, as the thesis), all (every feature of D_s), or a
+    /// comma-separated list of D_s's features. Selection uses the requirements' features.
+    #[arg(long, value_name = "objectives|all|LIST", default_value = "objectives")]
+    pub(crate) features: pipeline::adaptation::IdFeatures,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -107,13 +112,24 @@ pub enum Mode {
     Normalized,
 }
 
+/// As given on the command line: `thesis`, `normalized`.
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let value = clap::ValueEnum::to_possible_value(self).expect("no variant is skipped");
+        f.write_str(value.get_name())
+    }
+}
+
 impl IdentificationArgs {
-    /// The options for D_s over `variable`: the thesis's defaults, overridden.
+    /// The options for `dataset` of `store`: the thesis's defaults, overridden.
     pub fn options(
         &self,
-        variable: &str,
+        store: &pipeline::Store,
+        dataset: &pipeline::sensitivity::dataset::Dataset,
     ) -> Result<pipeline::analysis::IdentificationOptions, CliError> {
-        let mut options = pipeline::adaptation::default_options(variable);
+        let mut options =
+            pipeline::adaptation::default_options(store, dataset).map_err(pipeline_error)?;
+        options.features = self.features.resolve(store, &dataset.data).map_err(pipeline_error)?;
         if let Some(c_s) = self.c_s {
             options.min_successes = c_s;
         }
@@ -128,5 +144,18 @@ impl IdentificationArgs {
             Mode::Normalized => pipeline::analysis::IdentificationMode::Normalized,
         };
         Ok(options)
+    }
+
+    /// `objectives (v_mean, tau_mean)` or `all (…)`: the features that identify.
+    pub fn describe_features(
+        &self,
+        options: &pipeline::analysis::IdentificationOptions,
+        dataset: &pipeline::sensitivity::dataset::Dataset,
+    ) -> String {
+        let names = options.features.as_deref().unwrap_or(dataset.data.feature_names());
+        match self.features {
+            pipeline::adaptation::IdFeatures::List(_) => names.join(", "),
+            ref choice => format!("{choice} ({})", names.join(", ")),
+        }
     }
 }

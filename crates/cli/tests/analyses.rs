@@ -197,6 +197,25 @@ fn adapt_refuses_bad_input_with_exit_2_and_reports_json() {
         &["adapt", "tiny.sqlite", "--context", "slope=3", "--requirements", "speed", "--c-d", "2"],
     ));
     assert!(stderr.contains("--c-d 2: must be in [0, 1]"), "{stderr}");
+    let stderr = usage_error(&gaitlab(
+        &dir,
+        &[
+            "adapt",
+            "tiny.sqlite",
+            "--context",
+            "slope=3",
+            "--requirements",
+            "speed",
+            "--features",
+            "v_mean,speed",
+        ],
+    ));
+    assert!(
+        stderr.contains(
+            "--features v_mean,speed: identification feature 'speed' is not in the sensitivity dataset; allowed: [v_mean,"
+        ),
+        "{stderr}"
+    );
     let trials = |store: &Path| tables(store, "adaptation");
     assert_eq!(trials(&dir.join("tiny.sqlite")), 0, "nothing written");
 
@@ -219,6 +238,14 @@ fn adapt_refuses_bad_input_with_exit_2_and_reports_json() {
     assert_eq!(report["requirements"]["name"], "speed");
     assert_eq!(report["requirements"]["hierarchy"][0], "v_mean");
     assert_eq!(report["options"]["min_successes"], 10, "the thesis's c_s for slopes");
+    // The thesis's identification features: the exploration's objectives.
+    assert_eq!(
+        report["options"]["features"],
+        serde_json::json!(["v_mean", "tau_mean", "cop_distance"])
+    );
+    // c_s = 10 with 3 contexts: Alg. 5's fallback, in the JSON and the human report.
+    assert_eq!(report["id_solution"]["fallback"], true);
+    assert_eq!(report["fallbacks"][0]["algorithm"], "Alg. 5");
     let identified = report["identified"]["context"]["slope"].as_f64().unwrap();
     assert!([0.0, 2.0, 4.0].contains(&identified), "{identified}");
     for key in ["id_solution", "selection", "naive"] {
@@ -237,6 +264,39 @@ fn adapt_refuses_bad_input_with_exit_2_and_reports_json() {
     let stdout = text(&output.stdout);
     assert!(stdout.contains(&format!("identified context θ_id: slope={identified}")), "{stdout}");
     assert!(stdout.contains("decision: ") && stdout.contains("| v_mean (m/s)"), "{stdout}");
+    assert!(
+        stdout.contains(
+            "identification: c_s = 10, c_d = 0.7, mode thesis, features objectives (v_mean, tau_mean, cop_distance)"
+        ),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(
+            "   fallback (Alg. 5): no solution had ≥ c_s = 10 successes with d/d_max ≥ c_d = 0.7"
+        ),
+        "{stdout}"
+    );
+    // Cut-offs that can be met: no fallback; every feature, as asked.
+    let output = gaitlab(
+        &dir,
+        &[
+            "adapt",
+            "tiny.sqlite",
+            "--context",
+            "slope=3",
+            "--requirements",
+            "speed",
+            "--c-s",
+            "1",
+            "--c-d",
+            "0",
+            "--features",
+            "all",
+        ],
+    );
+    let stdout = text(&output.stdout);
+    assert!(output.status.success() && !stdout.contains("fallback (Alg. 5)"), "{stdout}");
+    assert!(stdout.contains("features all (v_mean, "), "{stdout}");
 }
 
 #[test]
@@ -253,6 +313,10 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
         ),
         (vec!["--unknown", "friction=0.5", "--requirements", "speed"], "D_s varies `slope`"),
         (vec!["--unknown", "slope=1:x:1", "--requirements", "speed"], "`x` is not a number"),
+        (
+            vec!["--unknown", "slope=1,3", "--requirements", "speed", "--zero-method", "median"],
+            "unknown zero method \"median\"; allowed: pratt, wilcox, zsplit",
+        ),
     ] {
         let mut all = vec!["adapt-eval", "tiny.sqlite"];
         all.extend(args.iter().copied());
@@ -281,18 +345,33 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
         stdout.contains("| requirements   | feature  | comparison   | pairs | equal |"),
         "{stdout}"
     );
+    assert!(
+        stdout.contains("features objectives (v_mean, tau_mean, cop_distance)")
+            && stdout.contains("Wilcoxon zero_method pratt")
+            && stdout.contains("equal pairs: pratt (ranked, then their ranks dropped"),
+        "{stdout}"
+    );
     for name in [
         "wilcoxon",
         "summary",
         "identification",
+        "fallbacks",
         "wilcoxon-reduced",
         "summary-reduced",
         "identification-reduced",
+        "fallbacks-reduced",
     ] {
         assert!(dir.join(format!("tiny.adapt-eval-{name}.csv")).exists(), "{name}");
     }
     let summary = std::fs::read_to_string(dir.join("tiny.adapt-eval-summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 1 + 2 * 4, "requirements × approaches");
+    assert!(
+        summary.starts_with(
+            "requirements,approach,trials,success_percent,success_min_speed_percent,\
+             v_mean_measured_all,v_mean_measured_min_speed,v_mean_penalized_all,v_mean_successful,"
+        ),
+        "{summary}"
+    );
     let export = gaitlab(&dir, &["export", "tiny.sqlite", "--table", "adaptation"]);
     assert!(export.status.success(), "{}", text(&export.stderr));
     let csv = text(&export.stdout);
@@ -321,6 +400,25 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
             .lines()
             .count(),
         trials
+    );
+
+    // Cut-offs no solution meets, and wilcox's zeros: the fallback is printed
+    // (and saved), the tests say how they ranked.
+    let mut strict = args[..args.len() - 2].to_vec();
+    strict.extend(["--c-s", "99", "--zero-method", "wilcox"]);
+    let output = gaitlab(&dir, &strict);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let stdout = text(&output.stdout);
+    assert!(stdout.contains("equal pairs: wilcox (dropped before ranking)"), "{stdout}");
+    assert!(
+        stdout.contains("| Alg. 5    |") && stdout.contains("no solution had ≥ c_s = 99 successes"),
+        "{stdout}"
+    );
+    let fallbacks = std::fs::read_to_string(dir.join("tiny.adapt-eval-fallbacks.csv")).unwrap();
+    assert!(
+        fallbacks
+            .starts_with("algorithm,requirements,approach,count,slope_at,what\nAlg. 5,,,1,every,"),
+        "{fallbacks}"
     );
 }
 

@@ -8,15 +8,15 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use analysis::{
-    DatasetResults, Identification, IdentificationOptions, Requirements, Run, select_at_context,
-    wilcoxon,
+    DatasetResults, Fallback, Identification, IdentificationOptions, Requirements, Run, ZeroMethod,
+    select_at_context, wilcoxon,
 };
 use common::*;
 use features::Context;
 use pipeline::Experiment;
 use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan, Evaluation};
 use pipeline::adaptation::online::AdaptPlan;
-use pipeline::adaptation::{NamedRequirements, online, requirements};
+use pipeline::adaptation::{IdFeatures, NamedRequirements, online, requirements};
 use pipeline::sensitivity::{self, Plan, dataset};
 use pipeline::solution_trials::{Quiet, TrialsObserver};
 use pipeline::table::Value;
@@ -131,6 +131,7 @@ fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
         oracle,
         min_speed: 0.0075,
         seed: 7,
+        zero_method: ZeroMethod::Pratt,
     }
 }
 
@@ -198,9 +199,11 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
             "adapt-eval-wilcoxon",
             "adapt-eval-summary",
             "adapt-eval-identification",
+            "adapt-eval-fallbacks",
             "adapt-eval-wilcoxon-reduced",
             "adapt-eval-summary-reduced",
-            "adapt-eval-identification-reduced"
+            "adapt-eval-identification-reduced",
+            "adapt-eval-fallbacks-reduced"
         ]
     );
     assert_eq!(tables[1].rows.len(), 2 * 4);
@@ -230,6 +233,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
     assert_eq!(lean_result.results[0].runs.len(), 9 * 2 * 3);
 }
 
+/// A final trial; a fall (v < 0) measured −v/10 m/s before it.
 fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) -> Run {
     Run {
         unknown,
@@ -239,7 +243,34 @@ fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) ->
         solution: 0,
         success,
         v_mean: Some(v),
+        v_mean_measured: Some(if success { v } else { -v / 10.0 }),
         torque: Some(tau),
+    }
+}
+
+fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
+    let mut unknown: Vec<f64> = runs.iter().map(|r| r.unknown).collect();
+    unknown.dedup();
+    let identifications = unknown
+        .iter()
+        .map(|&u| Identification {
+            unknown: u,
+            id_solution: 1,
+            id_walked: true,
+            theta_id: u + 0.5,
+            distance: 0.1,
+            random_theta: 0.0,
+        })
+        .collect();
+    Evaluation {
+        variable: "slope".into(),
+        requirements: vec!["speed".into()],
+        torque: Some("tau_mean".into()),
+        min_speed: 0.1,
+        oracle: false,
+        zero_method,
+        results: vec![DatasetResults { dataset: "full".parse().unwrap(), identifications, runs }],
+        fallbacks: Vec::new(),
     }
 }
 
@@ -255,29 +286,12 @@ fn the_tables_of_hand_made_runs() {
         runs.push(run(u, "random", random_v[k] > 0.0, random_v[k], 3.0));
         runs.push(run(u, "naive", true, 0.07, 2.0));
     }
-    let identifications = ids
-        .iter()
-        .map(|&u| Identification {
-            unknown: u,
-            id_solution: 1,
-            id_walked: true,
-            theta_id: u + 0.5,
-            distance: 0.1,
-            random_theta: 0.0,
-        })
-        .collect();
-    let evaluation = Evaluation {
-        variable: "slope".into(),
-        requirements: vec!["speed".into()],
-        torque: Some("tau_mean".into()),
-        min_speed: 0.1,
-        oracle: false,
-        results: vec![DatasetResults { dataset: "full".parse().unwrap(), identifications, runs }],
+    let tables = hand_made(runs, ZeroMethod::Pratt).tables();
+    let [wilcoxon_table, summary, identification, fallbacks] = &tables[..] else {
+        panic!("four tables")
     };
-    let tables = evaluation.tables();
-    let [wilcoxon_table, summary, identification] = &tables[..] else { panic!("three tables") };
     // ID vs random on v_mean, as analysis::wilcoxon computes it; ID better in 3 of 4.
-    let test = wilcoxon(&id_v, &random_v).unwrap();
+    let test = wilcoxon(&id_v, &random_v, ZeroMethod::Pratt).unwrap();
     let row = &wilcoxon_table.rows[0];
     assert_eq!(
         row[..4],
@@ -299,7 +313,7 @@ fn the_tables_of_hand_made_runs() {
         .iter()
         .find(|r| r[1] == Value::text("tau_mean") && r[2] == Value::text("ID vs random"))
         .unwrap();
-    let test = wilcoxon(&[2.0, 3.0, 4.0, 5.0], &[3.0; 4]).unwrap();
+    let test = wilcoxon(&[2.0, 3.0, 4.0, 5.0], &[3.0; 4], ZeroMethod::Pratt).unwrap();
     assert_eq!(
         torque_row[4..7],
         [Value::Int(1), Value::Real(test.w_minus, 1), Value::Real(test.w_plus, 1)]
@@ -309,15 +323,44 @@ fn the_tables_of_hand_made_runs() {
         summary.rows.iter().find(|r| r[1] == Value::text(approach)).unwrap().clone()
     };
     assert_eq!(
-        cells("id")[3..6],
-        [Value::Real(100.0, 1), Value::Real(75.0, 1), Value::Real(0.1025, 4)]
+        summary.header[3..9],
+        [
+            "success_percent",
+            "success_min_speed_percent",
+            "v_mean_measured_all",
+            "v_mean_measured_min_speed",
+            "v_mean_penalized_all",
+            "v_mean_successful"
+        ]
     );
-    assert_eq!(cells("random")[3..5], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
+    assert_eq!(
+        cells("id")[3..9],
+        [
+            Value::Real(100.0, 1),
+            Value::Real(75.0, 1),
+            Value::Real(0.1025, 4),
+            Value::Real((0.10 + 0.12 + 0.11) / 3.0, 4),
+            Value::Real(0.1025, 4),
+            Value::Real(0.1025, 4)
+        ]
+    );
     let random = cells("random");
-    let Value::Real(v_all, _) = random[5] else { panic!() };
-    assert!((v_all - (-0.4 / 4.0)).abs() < 1e-12);
-    assert_eq!(random[6], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
-    assert_eq!(cells("naive")[4], Value::Real(0.0, 1));
+    assert_eq!(random[3..5], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
+    // The fall at 2.5: measured 0.06 m/s before it, penalized −0.6.
+    let real = |value: &Value| match value {
+        Value::Real(v, _) => *v,
+        other => panic!("{other:?}"),
+    };
+    assert!((real(&random[5]) - (0.05 + 0.13 + 0.06 + 0.02) / 4.0).abs() < 1e-12);
+    assert_eq!(random[6], Value::Real(0.13, 4), "the one success at least 0.1 m/s");
+    assert!((real(&random[7]) - (-0.4 / 4.0)).abs() < 1e-12);
+    assert_eq!(random[8], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
+    assert_eq!(
+        (cells("naive")[4].clone(), cells("naive")[6].clone()),
+        (Value::Real(0.0, 1), Value::Empty)
+    );
+    assert!(summary.title.contains("thesis Table 7.5's two rates"), "{}", summary.title);
+    assert!(fallbacks.rows.is_empty() && fallbacks.title.ends_with("; none"), "{fallbacks:?}");
     assert_eq!(
         identification.rows[0][..3],
         [Value::Real(0.5, 2), Value::Real(1.0, 2), Value::Real(0.5, 2)]
@@ -365,7 +408,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     let stored = pipeline::adaptation::stored::read(&store).unwrap().expect("adaptation results");
     assert_eq!(stored.variable, "slope");
     let evaluation = stored.evaluation.expect("adapt-eval's results");
-    assert_eq!(evaluation.settings, evaluation::settings_key(&options()));
+    assert_eq!(evaluation.settings, pipeline::adaptation::settings_key(&options()));
     assert!(evaluation.other_settings.is_empty());
     assert_eq!(
         (&evaluation.requirements, &evaluation.torque),
@@ -408,4 +451,167 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
         online.naive.as_ref().map(|n| (n.solution_id, &n.trial)),
         Some((naive.solution as i64, &naive_trial))
     );
+}
+
+#[test]
+fn the_wilcoxon_tests_treat_equal_pairs_as_the_zero_method_says() {
+    // ID against naive at ten unknown values, three of them equal: Pratt
+    // ranks the three zeros (ranks 1–3) then drops them; wilcox drops them
+    // first (analysis's scipy case `zeros_small`).
+    let id_v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0];
+    let naive_v = [1.0, 2.5, 1.0, 4.0, 2.0, 7.5, 3.0, 8.0, 4.5, 6.0];
+    let runs: Vec<Run> = id_v
+        .iter()
+        .zip(naive_v)
+        .enumerate()
+        .flat_map(|(k, (&id, naive))| {
+            let u = k as f64;
+            [
+                run(u, "id", true, id, 1.0),
+                run(u, "random", true, 0.05, 1.0),
+                run(u, "naive", true, naive, 1.0),
+            ]
+        })
+        .collect();
+    let p = |method| wilcoxon(&id_v, &naive_v, method).unwrap().p_value;
+    assert_ne!(p(ZeroMethod::Pratt), p(ZeroMethod::Wilcox), "the data tell the methods apart");
+    for method in ZeroMethod::ALL {
+        let tables = hand_made(runs.clone(), method).tables();
+        let row = tables[0]
+            .rows
+            .iter()
+            .find(|r| r[1] == Value::text("v_mean") && r[2] == Value::text("ID vs naive"))
+            .unwrap();
+        let test = wilcoxon(&id_v, &naive_v, method).unwrap();
+        assert_eq!(
+            row[4..8],
+            [
+                Value::Int(3),
+                Value::Real(test.w_plus, 1),
+                Value::Real(test.w_minus, 1),
+                Value::Real(p(method), 4)
+            ],
+            "{method}"
+        );
+        assert!(
+            tables[0].title.contains(&format!("equal pairs: {method} (")),
+            "{}",
+            tables[0].title
+        );
+    }
+    // Pratt's rank sums leave out the zeros' ranks 1 to 3: 55 − 6.
+    let pratt = wilcoxon(&id_v, &naive_v, ZeroMethod::Pratt).unwrap();
+    assert_eq!((pratt.w_plus + pratt.w_minus, p(ZeroMethod::Pratt)), (49.0, 0.125));
+}
+
+#[test]
+fn the_objectives_identify_by_default_and_the_store_says_which_features_did() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-features");
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    assert_eq!(data.data.feature_names().len(), 5, "D_s holds every feature the toy measures");
+    let defaults = pipeline::adaptation::default_options(&store, &data).unwrap();
+    let objectives: Vec<String> = ["v_mean", "tau_mean", "cop_distance"].map(String::from).to_vec();
+    assert_eq!(defaults.features.as_ref(), Some(&objectives));
+    assert_eq!((defaults.min_successes, defaults.dispersion_ratio), (10, 0.7), "slopes");
+    // --features: all, a list of D_s's features, or a refusal naming the allowed ones.
+    let resolve = |text: &str| text.parse::<IdFeatures>().unwrap().resolve(&store, &data.data);
+    assert_eq!(resolve("all").unwrap(), None);
+    assert_eq!(resolve("traj_mse").unwrap(), Some(vec!["traj_mse".to_owned()]));
+    let error = resolve("v_mean,speed").unwrap_err();
+    assert!(error.is_usage(), "{error}");
+    assert!(
+        error.to_string().contains("--features v_mean,speed: identification feature 'speed'"),
+        "{error}"
+    );
+
+    // x_id and θ_id from the objectives alone, stored under a key that names them.
+    let options = IdentificationOptions { min_successes: 3, ..defaults };
+    let mut plan = plan(&data, false);
+    plan.options = options.clone();
+    let evaluator = evaluator(2, &experiment, toy_trial);
+    let EvalEnd::Complete(result) =
+        evaluation::run(&plan, &mut store, &evaluator, &mut Quiet).unwrap()
+    else {
+        panic!("stopped")
+    };
+    let norm = analysis::Normalization::of(&data.data);
+    let id = analysis::select_id_solution(&data.data, &norm, &options).unwrap();
+    assert_eq!(id.features, [0, 1, 2].map(|i| data.data.feature_index(&objectives[i]).unwrap()));
+    assert!(result.results[0].identifications.iter().all(|i| i.id_solution == id.solution));
+    let stored = pipeline::adaptation::stored::read(&store).unwrap().unwrap().evaluation.unwrap();
+    assert!(
+        stored.settings.ends_with(",features=v_mean+tau_mean+cop_distance"),
+        "{}",
+        stored.settings
+    );
+    assert_eq!(stored.features, Some(objectives));
+    // Every feature, as before the choice existed, is another evaluation in the same store.
+    plan.options.features = None;
+    evaluation::run(&plan, &mut store, &evaluator, &mut Quiet).unwrap();
+    let stored = pipeline::adaptation::stored::read(&store).unwrap().unwrap().evaluation.unwrap();
+    assert_eq!((stored.features, stored.other_settings.len()), (None, 1), "the latest shown");
+}
+
+#[test]
+fn a_store_written_before_the_features_were_recorded_reads_as_every_feature() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-old-store");
+    evaluate(&path, &experiment, 2, false, &mut Quiet);
+    // The key as gaitlab wrote it then, without `features=`.
+    let old = "c_s=3,c_d=0.7,mode=thesis";
+    let conn = store::inspect::Connection::open(&path).unwrap();
+    for table in ["adaptation_results", "adaptation_identifications"] {
+        conn.execute(&format!("UPDATE {table} SET settings = ?1"), [old]).unwrap();
+    }
+    drop(conn);
+    let store = Store::open_existing(&path).unwrap();
+    let stored = pipeline::adaptation::stored::read(&store).unwrap().unwrap().evaluation.unwrap();
+    assert_eq!((stored.settings.as_str(), stored.features), (old, None));
+    let report = pipeline::report::gather(&store, false).unwrap();
+    let basis = report.adaptation.unwrap().basis;
+    assert!(basis.contains("identification c_s=3,c_d=0.7,mode=thesis,features=all"), "{basis}");
+    assert!(basis.contains("Wilcoxon tests with zero_method=pratt"), "{basis}");
+}
+
+#[test]
+fn the_evaluation_tables_every_fallback_it_took() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-fallbacks");
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    let mut plan = plan(&data, false);
+    // c_s above |Θ_s| = 9: Alg. 5 falls back on both datasets.
+    plan.options.min_successes = 10;
+    let EvalEnd::Complete(result) =
+        evaluation::run(&plan, &mut store, &evaluator(2, &experiment, toy_trial), &mut Quiet)
+            .unwrap()
+    else {
+        panic!("stopped")
+    };
+    for (v, fallbacks) in result.fallbacks.iter().enumerate() {
+        let first = &fallbacks[0];
+        assert!(
+            matches!(first.fallback, Fallback::IdCutOffs { min_successes: 10, .. }),
+            "{first:?}"
+        );
+        assert_eq!((first.unknown, first.choice), (None, None), "once per dataset");
+        assert_eq!(fallbacks.iter().filter(|f| f.unknown.is_none()).count(), 1, "dataset {v}");
+    }
+    let tables = result.tables();
+    let table = tables.iter().find(|t| t.name == "adapt-eval-fallbacks").unwrap();
+    assert_eq!(
+        table.header,
+        ["algorithm", "requirements", "approach", "count", "slope_at", "what"]
+    );
+    assert_eq!(
+        table.rows[0][..5],
+        [Value::text("Alg. 5"), Value::Empty, Value::Empty, Value::Int(1), Value::text("every")]
+    );
+    let Value::Text(what) = &table.rows[0][5] else { panic!() };
+    assert!(what.starts_with("no solution had ≥ c_s = 10 successes"), "{what}");
+    assert!(tables.iter().any(|t| t.name == "adapt-eval-fallbacks-reduced"));
+    // Each Alg. 8 row counts the unknown values it lists.
+    for row in table.rows.iter().filter(|r| r[0] == Value::text("Alg. 8")) {
+        let (Value::Int(count), Value::Text(at)) = (&row[3], &row[4]) else { panic!() };
+        assert_eq!(at.split(", ").count() as i64, *count, "{row:?}");
+    }
 }

@@ -195,6 +195,7 @@ mod later_phases {
                 oracle: true,
                 min_speed: 0.0075,
                 seed: 7,
+                zero_method: analysis::ZeroMethod::Pratt,
             };
             let EvalEnd::Complete(result) =
                 evaluation::run(&plan, &mut store, evaluator, &mut Quiet).unwrap()

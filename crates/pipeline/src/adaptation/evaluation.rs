@@ -18,14 +18,14 @@
 use std::collections::HashMap;
 
 use analysis::{
-    Approach, ContextKey, DatasetResults, DatasetVariant, IdSolution, Identification,
-    IdentificationMode, IdentificationOptions, IdentifiedContext, Normalization, Row, Run,
-    SensitivityData, WilcoxonError, identify_context, random_context, select_at_context,
+    Approach, ContextKey, DatasetResults, DatasetVariant, Fallback, IdSolution, Identification,
+    IdentificationOptions, IdentifiedContext, Normalization, Row, Run, Selection, SensitivityData,
+    WilcoxonError, ZeroMethod, identify_context, random_context, select_at_context,
     select_id_solution, select_solution, summarize, wilcoxon,
 };
 use store::{Decision, IdentificationRow, Store};
 
-use super::{NamedRequirements, TrialCache, analysis_error, observation};
+use super::{NamedRequirements, TrialCache, analysis_error, observation, settings_key};
 use crate::error::Error;
 use crate::seeds::derive_seed;
 use crate::sensitivity::dataset::Dataset;
@@ -52,6 +52,8 @@ pub struct EvalPlan {
     pub min_speed: f64,
     /// The experiment's seed (the random baseline's streams derive from it).
     pub seed: u64,
+    /// How the Wilcoxon tests treat equal pairs.
+    pub zero_method: ZeroMethod,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -62,7 +64,20 @@ pub struct Evaluation {
     pub torque: Option<String>,
     pub min_speed: f64,
     pub oracle: bool,
+    pub zero_method: ZeroMethod,
     pub results: Vec<DatasetResults>,
+    /// Per dataset (as `results`): every fallback Algs. 5–8 took.
+    pub fallbacks: Vec<Vec<FallbackAt>>,
+}
+
+/// A fallback of Algs. 5–8 in the evaluation, and where it was taken.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FallbackAt {
+    /// The unknown value; `None` for x_id's choice (once per dataset).
+    pub unknown: Option<f64>,
+    /// For Alg. 8: the requirements (index in the plan's) and the approach.
+    pub choice: Option<(usize, Approach)>,
+    pub fallback: Fallback,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -70,15 +85,6 @@ pub enum EvalEnd {
     Complete(Evaluation),
     /// The observer stopped it; the trials run so far are stored.
     Stopped,
-}
-
-/// The identification settings as stored with each decision.
-pub fn settings_key(options: &IdentificationOptions) -> String {
-    let mode = match options.mode {
-        IdentificationMode::Thesis => "thesis",
-        IdentificationMode::Normalized => "normalized",
-    };
-    format!("c_s={},c_d={},mode={mode}", options.min_successes, options.dispersion_ratio)
 }
 
 /// One approach's choice at one unknown value.
@@ -139,56 +145,62 @@ pub fn run(
     };
     let mut decided: Vec<(usize, Identification, Vec<Choice>)> = Vec::new();
     let mut decisions = Decisions::default();
+    let mut fallbacks: Vec<Vec<FallbackAt>> = vec![Vec::new(); prepared.len()];
     for (v, (_, data, norm, id)) in prepared.iter().enumerate() {
-        let naive: Vec<usize> = plan
+        let found = &mut fallbacks[v];
+        found.extend(id.fallbacks(&plan.options).into_iter().map(|fallback| FallbackAt {
+            unknown: None,
+            choice: None,
+            fallback,
+        }));
+        let naive: Vec<Selection> = plan
             .requirements
             .iter()
             .map(|r| {
                 let all: Vec<usize> = (0..data.rows().len()).collect();
-                select_solution(data, &all, &r.requirements)
-                    .map(|s| s.solution)
-                    .map_err(analysis_error)
+                select_solution(data, &all, &r.requirements).map_err(analysis_error)
             })
             .collect::<Result<_, _>>()?;
         for &u in &plan.unknown {
             let trial = cache.get(id.solution, u).expect("stage 1 stored it");
             let identified =
                 identify_context(data, norm, id, &observation(trial)).map_err(analysis_error)?;
+            found.extend(
+                identified.fallbacks(data, trial.success).into_iter().map(|fallback| FallbackAt {
+                    unknown: Some(u),
+                    choice: None,
+                    fallback,
+                }),
+            );
             let drawn = random_context(data, derive_seed(plan.seed, RANDOM, (u + 0.0).to_bits()));
             let mut choices = Vec::new();
             for (r, requirements) in plan.requirements.iter().enumerate() {
                 let at = |context: ContextKey| {
                     select_at_context(data, context, &requirements.requirements)
-                        .map(|s| s.solution)
                         .map_err(analysis_error)
                 };
-                choices.push(Choice {
-                    requirements: r,
-                    approach: Approach::Id,
-                    theta: Some(identified.context.value()),
-                    solution: at(identified.context)?,
-                });
-                choices.push(Choice {
-                    requirements: r,
-                    approach: Approach::Random,
-                    theta: Some(drawn.value()),
-                    solution: at(drawn)?,
-                });
-                choices.push(Choice {
-                    requirements: r,
-                    approach: Approach::Naive,
-                    theta: None,
-                    solution: naive[r],
-                });
+                let mut selections = vec![
+                    (Approach::Id, Some(identified.context.value()), at(identified.context)?),
+                    (Approach::Random, Some(drawn.value()), at(drawn)?),
+                    (Approach::Naive, None, naive[r].clone()),
+                ];
                 if let Some(truth) = truth.get(&u.to_bits()) {
                     let best =
                         select_at_context(truth, ContextKey::new(u), &requirements.requirements)
                             .map_err(analysis_error)?;
+                    selections.push((Approach::Oracle, None, best));
+                }
+                for (approach, theta, selection) in selections {
+                    found.extend(selection.fallbacks().into_iter().map(|fallback| FallbackAt {
+                        unknown: Some(u),
+                        choice: Some((r, approach)),
+                        fallback,
+                    }));
                     choices.push(Choice {
                         requirements: r,
-                        approach: Approach::Oracle,
-                        theta: None,
-                        solution: best.solution,
+                        approach,
+                        theta,
+                        solution: selection.solution,
                     });
                 }
             }
@@ -240,6 +252,7 @@ pub fn run(
                 solution,
                 success: trial.success,
                 v_mean: trial.penalized.get("v_mean").copied().flatten(),
+                v_mean_measured: trial.measured.get("v_mean").copied().flatten(),
                 torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
             });
             decisions.choice(
@@ -261,7 +274,9 @@ pub fn run(
         torque,
         min_speed: plan.min_speed,
         oracle: plan.oracle,
+        zero_method: plan.zero_method,
         results,
+        fallbacks,
     }))
 }
 
@@ -361,13 +376,20 @@ impl Decisions {
 type Measure = (String, bool, fn(&Run) -> Option<f64>);
 
 impl Evaluation {
-    /// Per dataset: the Wilcoxon tests, the summary and the identification
-    /// table (thesis Tables 7.1–7.5, Figs. 7.1–7.3).
+    /// Per dataset: the Wilcoxon tests, the summary, the identification
+    /// table (thesis Tables 7.1–7.5, Figs. 7.1–7.3) and the fallbacks taken.
     pub fn tables(&self) -> Vec<Table> {
-        self.results.iter().flat_map(|results| self.dataset_tables(results)).collect()
+        let no_fallbacks = Vec::new();
+        self.results
+            .iter()
+            .enumerate()
+            .flat_map(|(v, results)| {
+                self.dataset_tables(results, self.fallbacks.get(v).unwrap_or(&no_fallbacks))
+            })
+            .collect()
     }
 
-    fn dataset_tables(&self, results: &DatasetResults) -> Vec<Table> {
+    fn dataset_tables(&self, results: &DatasetResults, fallbacks: &[FallbackAt]) -> Vec<Table> {
         let suffix = if results.dataset.is_full() { String::new() } else { "-reduced".to_owned() };
         let what = if results.dataset.is_full() {
             "D_s".to_owned()
@@ -378,6 +400,7 @@ impl Evaluation {
             self.wilcoxon_table(results, &suffix, &what),
             self.summary_table(results, &suffix, &what),
             identification_table(results, &self.variable, &suffix, &what),
+            self.fallback_table(fallbacks, &suffix, &what),
         ]
     }
 
@@ -405,7 +428,12 @@ impl Evaluation {
         let mut table = Table::new(
             format!("adapt-eval-wilcoxon{suffix}"),
             format!(
-                "Wilcoxon signed-rank tests over the unknown contexts ({what}): sums of the ranks where each approach did better, two-sided p"
+                "Wilcoxon signed-rank tests over the unknown contexts ({what}), on v_mean penalized and the torque objective: sums of the ranks where each approach did better, two-sided p; equal pairs: {}",
+                match self.zero_method {
+                    ZeroMethod::Pratt => "pratt (ranked, then their ranks dropped: the thesis's)",
+                    ZeroMethod::Wilcox => "wilcox (dropped before ranking)",
+                    ZeroMethod::Zsplit => "zsplit (ranked, their ranks split between the two sums)",
+                }
             ),
             header.map(String::from).to_vec(),
         );
@@ -419,7 +447,7 @@ impl Evaluation {
                         Value::text(format!("ID vs {other}")),
                         Value::Int(x.len() as i64),
                     ];
-                    match wilcoxon(&x, &y) {
+                    match wilcoxon(&x, &y, self.zero_method) {
                         Ok(test) => {
                             let (id, other) = if higher {
                                 (test.w_plus, test.w_minus)
@@ -463,7 +491,9 @@ impl Evaluation {
             "trials",
             "success_percent",
             "success_min_speed_percent",
-            "v_mean_all",
+            "v_mean_measured_all",
+            "v_mean_measured_min_speed",
+            "v_mean_penalized_all",
             "v_mean_successful",
         ]
         .map(String::from)
@@ -472,13 +502,16 @@ impl Evaluation {
         if self.oracle {
             header.extend(["v_mean_gap_to_oracle".to_owned(), format!("{torque}_gap_to_oracle")]);
         }
+        let min = self.min_speed;
         let mut table = Table::new(
             format!("adapt-eval-summary{suffix}"),
             format!(
-                "Final trials at the unknown contexts ({what}): success = no fall (and v_mean ≥ {} m/s); means over all and over successful trials{}",
-                self.min_speed,
+                "Final trials at the unknown contexts ({what}): success = no fall, min_speed = no fall and v_mean ≥ {min} m/s \
+                 (thesis Table 7.5's two rates); v_mean measured over all trials and over the min_speed ones (Table 7.5's \
+                 two averages), penalized over all trials (a fall counts its penalty: what the Wilcoxon tests compare), \
+                 and over the successful ones; {torque} penalized{}",
                 if self.oracle {
-                    "; gap = oracle's mean − approach's (v_mean), approach's − oracle's (torque)"
+                    "; gap = oracle's mean − approach's (v_mean penalized), approach's − oracle's (torque)"
                 } else {
                     ""
                 }
@@ -490,18 +523,18 @@ impl Evaluation {
             let oracle_v = summarize(of(Approach::Oracle).map(|run| (run.success, run.v_mean)));
             let oracle_t = summarize(of(Approach::Oracle).map(|run| (run.success, run.torque)));
             for approach in Approach::in_order(self.oracle) {
+                let fast = |run: &Run| run.success && run.v_mean.is_some_and(|v| v >= min);
                 let v = summarize(of(approach).map(|run| (run.success, run.v_mean)));
+                let measured = summarize(of(approach).map(|run| (fast(run), run.v_mean_measured)));
                 let t = summarize(of(approach).map(|run| (run.success, run.torque)));
-                let fast = analysis::success_rate(
-                    of(approach)
-                        .map(|run| run.success && run.v_mean.is_some_and(|x| x >= self.min_speed)),
-                );
                 let mut row = vec![
                     Value::text(name.clone()),
                     Value::text(approach.as_str()),
                     Value::Int(v.trials as i64),
                     Value::real(v.success_rate.map(|s| 100.0 * s), 1),
-                    Value::real(fast.map(|s| 100.0 * s), 1),
+                    Value::real(measured.success_rate.map(|s| 100.0 * s), 1),
+                    Value::real(measured.mean_all, 4),
+                    Value::real(measured.mean_successful, 4),
                     Value::real(v.mean_all, 4),
                     Value::real(v.mean_successful, 4),
                     Value::real(t.mean_all, 3),
@@ -513,6 +546,52 @@ impl Evaluation {
                 }
                 table.rows.push(row);
             }
+        }
+        table
+    }
+
+    /// The fallbacks of Algs. 5–8, one row per kind (and requirements and
+    /// approach, for Alg. 8), with the unknown values where it was taken.
+    fn fallback_table(&self, fallbacks: &[FallbackAt], suffix: &str, what: &str) -> Table {
+        let header = [
+            "algorithm".to_owned(),
+            "requirements".to_owned(),
+            "approach".to_owned(),
+            "count".to_owned(),
+            format!("{}_at", self.variable),
+            "what".to_owned(),
+        ];
+        // The first of each (fallback, choice), with every unknown value it was taken at.
+        let mut groups: Vec<(&FallbackAt, Vec<Option<f64>>)> = Vec::new();
+        for at in fallbacks {
+            let same =
+                |first: &&FallbackAt| first.fallback == at.fallback && first.choice == at.choice;
+            match groups.iter_mut().find(|(first, _)| same(first)) {
+                Some((_, unknown)) => unknown.push(at.unknown),
+                None => groups.push((at, vec![at.unknown])),
+            }
+        }
+        let mut table = Table::new(
+            format!("adapt-eval-fallbacks{suffix}"),
+            format!(
+                "Fallbacks ({what}): where Algs. 5–8 could not do what the thesis describes and did what `what` says{}",
+                if groups.is_empty() { "; none" } else { "" }
+            ),
+            header.to_vec(),
+        );
+        for (&FallbackAt { ref fallback, choice, .. }, unknown) in groups {
+            let at: Vec<String> = unknown
+                .iter()
+                .map(|u| u.map_or_else(|| "every".to_owned(), |u| u.to_string()))
+                .collect();
+            table.rows.push(vec![
+                Value::text(fallback.algorithm()),
+                choice.map_or(Value::Empty, |(r, _)| Value::text(self.requirements[r].clone())),
+                choice.map_or(Value::Empty, |(_, a)| Value::text(a.as_str())),
+                Value::Int(unknown.len() as i64),
+                Value::text(at.join(", ")),
+                Value::text(fallback.to_string()),
+            ]);
         }
         table
     }

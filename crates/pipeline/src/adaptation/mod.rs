@@ -5,6 +5,8 @@
 //! context) and stores every one.
 //!
 //! - [`requirements`]: presets or a TOML file, checked against D_s;
+//! - [`identification`]: the identification features and the settings key
+//!   stored with each decision;
 //! - [`online`]: one unknown terrain (`gaitlab adapt`);
 //! - [`evaluation`]: many unknown values × requirements × {ID, random,
 //!   naive, oracle} (`gaitlab adapt-eval`) and its tables;
@@ -17,6 +19,7 @@
 //! evaluation resumes with the trials it had.
 
 pub mod evaluation;
+pub mod identification;
 pub mod online;
 pub mod requirements;
 pub mod stored;
@@ -29,21 +32,27 @@ use features::Context;
 use store::{Store, TrialSet};
 
 use crate::error::Error;
+use crate::sensitivity::dataset::Dataset;
 use crate::solution_trials::{Pending, StoredTrial, TrialsObserver, batch_size, run_pending};
 use evaluate::Evaluator;
 
+pub use identification::{IdFeatures, settings_key};
 pub use requirements::NamedRequirements;
 
 /// Trials of D_s solutions at unknown contexts.
 const TRIALS: TrialSet = TrialSet::Adaptation;
 
-/// The thesis's cut-offs for the context variable: c_s = 10, c_d = 0.7
-/// for slopes, c_s = 5, c_d = 0.8 for friction (and anything else).
-pub fn default_options(variable: &str) -> IdentificationOptions {
-    match variable {
+/// The thesis's settings for `dataset` of `store`: the cut-offs of its
+/// context variable (c_s = 10, c_d = 0.7 for slopes; c_s = 5, c_d = 0.8 for
+/// friction and anything else) and the exploration's objectives as the
+/// identification features (7.3.1).
+pub fn default_options(store: &Store, dataset: &Dataset) -> Result<IdentificationOptions, Error> {
+    let mut options = match dataset.variable.as_str() {
         "slope" => IdentificationOptions::slope(),
         _ => IdentificationOptions::friction(),
-    }
+    };
+    options.features = IdFeatures::Objectives.resolve(store, &dataset.data)?;
+    Ok(options)
 }
 
 /// An `analysis` error: about the dataset or the user's settings.

@@ -10,8 +10,8 @@ use analysis::{
     Selection, identify_context, select_at_context, select_id_solution, select_solution,
 };
 
-use super::evaluation::{Decisions, settings_key};
-use super::{NamedRequirements, TrialCache, analysis_error, observation};
+use super::evaluation::Decisions;
+use super::{NamedRequirements, TrialCache, analysis_error, observation, settings_key};
 use crate::error::Error;
 use crate::sensitivity::dataset::Dataset;
 use crate::solution_trials::{StoredTrial, TrialsObserver};

@@ -33,9 +33,12 @@ pub struct StoredAdaptation {
 /// adapt-eval's results under one identification setting.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredEvaluation {
-    /// The identification settings (`evaluation::settings_key`) with the
-    /// most evaluated unknown contexts.
+    /// The identification settings (`identification::settings_key`) with
+    /// the most evaluated unknown contexts (the latest written, on a tie).
     pub settings: String,
+    /// The identification features they name; `None`: every feature of D_s
+    /// (`features=all`, or a store written before the features were recorded).
+    pub features: Option<Vec<String>>,
     /// Other settings the store holds evaluations for (not read).
     pub other_settings: Vec<String>,
     /// Requirement names, in the order adapt-eval was given them; a run's
@@ -194,7 +197,8 @@ impl Reader<'_> {
         &self,
         identifications: &[IdentificationRow],
     ) -> Result<Option<StoredEvaluation>, Error> {
-        // Evaluated unknown contexts per settings; the most wins (ties: the first by name).
+        // Evaluated unknown contexts per settings; the most wins (ties: the
+        // one with the latest decision, decisions being in the order written).
         let random = |i: &IdentificationRow| {
             self.decisions.iter().find(|d| {
                 d.approach == Approach::Random
@@ -206,9 +210,10 @@ impl Reader<'_> {
         for i in identifications.iter().filter(|i| random(i).is_some()) {
             *counts.entry(&i.settings).or_default() += 1;
         }
+        let latest = |settings: &str| self.decisions.iter().rposition(|d| d.settings == settings);
         let Some(settings) = counts
             .iter()
-            .max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0)))
+            .max_by_key(|(settings, count)| (**count, latest(settings)))
             .map(|(s, _)| s.to_string())
         else {
             return Ok(None);
@@ -264,6 +269,7 @@ impl Reader<'_> {
                         solution: d.solution_id as usize,
                         success: trial.success,
                         v_mean: trial.penalized.get("v_mean").copied().flatten(),
+                        v_mean_measured: trial.measured.get("v_mean").copied().flatten(),
                         torque: torque
                             .as_ref()
                             .and_then(|f| trial.penalized.get(f).copied().flatten()),
@@ -287,6 +293,7 @@ impl Reader<'_> {
         let other_settings =
             counts.keys().filter(|s| **s != settings).map(|s| s.to_string()).collect();
         Ok(Some(StoredEvaluation {
+            features: super::identification::key_features(&settings),
             settings,
             other_settings,
             requirements,

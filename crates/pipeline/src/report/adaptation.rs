@@ -4,7 +4,7 @@
 //! speed; the Wilcoxon tests of ID against random and naive, as adapt-eval
 //! prints them.
 
-use analysis::{Approach, DatasetResults, DatasetVariant, Run, summarize, wilcoxon};
+use analysis::{Approach, DatasetResults, DatasetVariant, Run, ZeroMethod, summarize, wilcoxon};
 use report::{Adaptation, EvaluationCell, IdentifiedVariable, WilcoxonTest};
 
 use crate::adaptation::stored::{StoredAdaptation, StoredEvaluation};
@@ -58,7 +58,8 @@ fn approach_name(approach: Approach) -> &'static str {
     if approach == Approach::Id { "ID" } else { approach.as_str() }
 }
 
-/// `… at 11 unknown slope values (0 to 5); identification c_s=3,c_d=0.7,mode=thesis.`
+/// `… at 11 unknown slope values (0 to 5); identification
+/// c_s=3,c_d=0.7,mode=thesis,features=v_mean+tau_mean; Wilcoxon …`
 fn basis(stored: &StoredAdaptation, evaluation: &StoredEvaluation) -> String {
     let unknown: Vec<f64> = evaluation
         .datasets
@@ -70,10 +71,11 @@ fn basis(stored: &StoredAdaptation, evaluation: &StoredEvaluation) -> String {
         few => format!(" ({})", few.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")),
     };
     format!(
-        "gaitlab adapt-eval at {} unknown {} values{range}; identification {}.",
+        "gaitlab adapt-eval at {} unknown {} values{range}; identification {}; Wilcoxon tests with zero_method={}.",
         unknown.len(),
         stored.variable,
-        evaluation.settings
+        crate::adaptation::identification::describe_key(&evaluation.settings),
+        ZeroMethod::default()
     )
 }
 
@@ -120,7 +122,7 @@ fn tests(
                 first: approach_name(Approach::Id).to_string(),
                 second: other.to_string(),
                 pairs: x.len(),
-                p_value: wilcoxon(&x, &y).ok().map(|test| test.p_value),
+                p_value: wilcoxon(&x, &y, ZeroMethod::default()).ok().map(|test| test.p_value),
             });
         }
     }

@@ -3,71 +3,99 @@
 //! each tested context of Θ_s (columns), the success rate, the number of
 //! successful solutions, the best v_mean and the best value of the torque
 //! objective, with the row's average over the tested contexts (the
-//! statistics: [`analysis::sensitivity`]).
+//! statistics: [`analysis::sensitivity`]). The best-value tables average
+//! as the thesis's captions say (an empty cell counts as 0 m/s, or as the
+//! table's largest torque), with the mean of the filled cells beside.
 
-use analysis::sensitivity::{CellStats, ReportInput};
+use analysis::sensitivity::{CellStats, EmptyCell, ReportInput, row_averages};
 
 use crate::table::{Table, Value};
+
+/// One table: its name, what it shows, its cell, decimals, and how an empty
+/// cell counts in the row's average (`None`: the table has no empty cells
+/// but where nothing was tested).
+struct Spec {
+    name: String,
+    what: String,
+    pick: fn(&CellStats) -> Option<f64>,
+    decimals: usize,
+    empty: Option<(EmptyCell, &'static str)>,
+}
 
 /// The four tables of D_s (three without a torque objective).
 pub fn tables(input: &ReportInput) -> Vec<Table> {
     let grid = input.grid();
     let speed = input.min_speed.map_or(String::new(), |m| format!(" and v_mean ≥ {m} m/s"));
-    type Pick = fn(&CellStats) -> Option<f64>;
-    let mut specs: Vec<(String, String, Pick, usize)> = vec![
-        (
-            "success-rate".into(),
-            format!("success rate (%): no fall{speed}"),
-            CellStats::success_rate,
-            1,
-        ),
-        (
-            "successes".into(),
-            format!("successful solutions: no fall{speed}"),
-            |c| (c.trials > 0).then_some(c.successes as f64),
-            1,
-        ),
-        (
-            "best-v_mean".into(),
-            "best v_mean of the successful solutions (m/s)".into(),
-            |c| c.best_v_mean,
-            4,
-        ),
+    let mut specs = vec![
+        Spec {
+            name: "success-rate".into(),
+            what: format!("success rate (%): no fall{speed}"),
+            pick: CellStats::success_rate,
+            decimals: 1,
+            empty: None,
+        },
+        Spec {
+            name: "successes".into(),
+            what: format!("successful solutions: no fall{speed}"),
+            pick: |c| (c.trials > 0).then_some(c.successes as f64),
+            decimals: 1,
+            empty: None,
+        },
+        Spec {
+            name: "best-v_mean".into(),
+            what: "best v_mean of the successful solutions (m/s)".into(),
+            pick: |c| c.best_v_mean,
+            decimals: 4,
+            empty: Some((EmptyCell::Zero, "an empty cell counts as 0 m/s, as thesis Table 5.20")),
+        },
     ];
     if let Some(torque) = &input.torque {
         let unit = features::feature_info(torque).map_or("", |f| f.unit);
-        specs.push((
-            format!("best-{torque}"),
-            format!("best {torque} of the successful solutions ({unit})"),
-            |c| c.best_torque,
-            3,
-        ));
+        specs.push(Spec {
+            name: format!("best-{torque}"),
+            what: format!("best {torque} of the successful solutions ({unit})"),
+            pick: |c| c.best_torque,
+            decimals: 3,
+            empty: Some((
+                EmptyCell::TableMax,
+                "an empty cell counts as the table's largest value, as thesis Table 5.21",
+            )),
+        });
     }
-    specs
-            .into_iter()
-            .map(|(name, what, pick, decimals)| {
-                let mut header = vec!["front".to_owned(), "solutions".to_owned()];
-                header.extend(input.tested.iter().map(|t| t.label.clone()));
-                header.push("average".to_owned());
-                let mut table = Table::new(
-                    format!("sensitivity-{name}"),
-                    format!("Sensitivity: {what}; rows: the front of each explored context, columns: the tested contexts"),
-                    header,
-                );
-                for (label, size, cells) in &grid {
-                    let values: Vec<Option<f64>> = cells.iter().map(pick).collect();
-                    let mut row = vec![Value::text(label.clone()), Value::Int(*size as i64)];
-                    // Counts are whole numbers; their average is not.
-                    row.extend(values.iter().map(|v| match (name.as_str(), v) {
-                        ("successes", Some(v)) => Value::Int(*v as i64),
-                        _ => Value::real(*v, decimals),
-                    }));
-                    row.push(Value::real(analysis::mean(values.iter().flatten().copied()), decimals.max(1)));
-                    table.rows.push(row);
-                }
-                table
-            })
-            .collect()
+    specs.into_iter().map(|spec| table(&spec, input, &grid)).collect()
+}
+
+fn table(spec: &Spec, input: &ReportInput, grid: &[(String, usize, Vec<CellStats>)]) -> Table {
+    let mut header = vec!["front".to_owned(), "solutions".to_owned()];
+    header.extend(input.tested.iter().map(|t| t.label.clone()));
+    header.push("average".to_owned());
+    let mut title = format!(
+        "Sensitivity: {}; rows: the front of each explored context, columns: the tested contexts",
+        spec.what
+    );
+    if let Some((_, rule)) = spec.empty {
+        header.push("average_filled".to_owned());
+        title += &format!("; average: {rule}; average_filled: over the filled cells only");
+    }
+    let values: Vec<Vec<Option<f64>>> =
+        grid.iter().map(|(_, _, cells)| cells.iter().map(spec.pick).collect()).collect();
+    let averages = row_averages(&values, spec.empty.map_or(EmptyCell::Skipped, |(rule, _)| rule));
+    let filled = row_averages(&values, EmptyCell::Skipped);
+    let mut table = Table::new(format!("sensitivity-{}", spec.name), title, header);
+    for (k, (label, size, _)) in grid.iter().enumerate() {
+        let mut row = vec![Value::text(label.clone()), Value::Int(*size as i64)];
+        // Counts are whole numbers; their average is not.
+        row.extend(values[k].iter().map(|v| match (spec.name.as_str(), v) {
+            ("successes", Some(v)) => Value::Int(*v as i64),
+            _ => Value::real(*v, spec.decimals),
+        }));
+        row.push(Value::real(averages[k], spec.decimals.max(1)));
+        if spec.empty.is_some() {
+            row.push(Value::real(filled[k], spec.decimals.max(1)));
+        }
+        table.rows.push(row);
+    }
+    table
 }
 
 #[cfg(test)]
@@ -137,7 +165,7 @@ mod tests {
         assert_eq!(tables[3].rows[0][2..4], [Value::Real(3.0, 3), Value::Real(4.0, 3)]);
         assert_eq!(
             tables[3].rows[2][2..],
-            [Value::Real(2.0, 3), Value::Real(4.0, 3), Value::Real(3.0, 3)]
+            [Value::Real(2.0, 3), Value::Real(4.0, 3), Value::Real(3.0, 3), Value::Real(3.0, 3)]
         );
     }
 
@@ -150,9 +178,43 @@ mod tests {
             [Value::Real(0.0, 1), Value::Real(100.0, 1), Value::Real(50.0, 1)]
         );
         assert_eq!(tables[2].rows[1][2], Value::Empty);
-        assert_eq!(tables[3].rows[1][3..], [Value::Real(6.0, 3), Value::Real(6.0, 3)]);
+        assert_eq!(
+            tables[3].rows[1][3..],
+            [Value::Real(6.0, 3), Value::Real(6.0, 3), Value::Real(6.0, 3)]
+        );
         assert!(tables[0].title.contains("v_mean ≥ 0.0075 m/s"));
         let without_torque = ReportInput { torque: None, ..input(None) };
         assert_eq!(super::tables(&without_torque).len(), 3);
+    }
+
+    #[test]
+    fn averages_count_empty_cells_as_the_thesis_captions_say() {
+        // Front slope=4 (solution 2) walks too slowly on slope 0: an empty cell.
+        let mut input = input(Some(0.0075));
+        input.rows[5].torque = Some(2.5);
+        let tables = tables(&input);
+        let (speed, torque) = (&tables[2], &tables[3]);
+        for table in [speed, torque] {
+            assert_eq!(table.header[4..], ["average", "average_filled"], "{}", table.name);
+        }
+        assert!(
+            speed.title.contains("average: an empty cell counts as 0 m/s, as thesis Table 5.20")
+        );
+        assert!(torque.title.contains("the table's largest value, as thesis Table 5.21"));
+        assert!(speed.title.contains("average_filled: over the filled cells only"));
+        // v_mean: (0 + 0.03) / 2 beside 0.03.
+        assert_eq!(
+            speed.rows[1][2..],
+            [Value::Empty, Value::Real(0.03, 4), Value::Real(0.015, 4), Value::Real(0.03, 4)]
+        );
+        // tau_mean: the table's largest value is front slope=0's 4.0 on
+        // slope 4, so (4 + 2.5) / 2 (not the row's own 2.5) beside 2.5.
+        assert_eq!(
+            torque.rows[1][2..],
+            [Value::Empty, Value::Real(2.5, 3), Value::Real(3.25, 3), Value::Real(2.5, 3)]
+        );
+        // Full rows: both averages agree; count tables have one average.
+        assert_eq!(speed.rows[0][4], speed.rows[0][5]);
+        assert_eq!(tables[0].header.last().unwrap(), "average");
     }
 }
