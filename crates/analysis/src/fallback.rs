@@ -81,8 +81,7 @@ impl fmt::Display for Fallback {
             }
             Fallback::Mirrored(feature) => write!(
                 f,
-                "the best {feature} was negative: its bound was mirrored (best/w when maximized, \
-                 w·best when minimized), so that the best row passes"
+                "the best {feature} was negative: its bound was mirrored, so that the best row passes"
             ),
         }
     }

@@ -245,7 +245,7 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
     let stdout = ok(&output);
     let stderr = text(&output.stderr);
     assert!(
-        stderr.contains("shown are the evaluations with identification settings c_s=3,c_d=0.7,mode=thesis; the store also holds some with c_s=2,c_d=0.7,mode=thesis"),
+        stderr.contains("shown are the evaluations with identification settings c_s=3,c_d=0.7,mode=thesis,features=v_mean+tau_mean+cop_distance; the store also holds some with c_s=2,c_d=0.7,mode=thesis,features=v_mean+tau_mean+cop_distance"),
         "{stderr}"
     );
     for name in ["sensitivity", "adaptation-identification", "adaptation-evaluation"] {
@@ -280,7 +280,7 @@ fn a_report_of_an_adaptation_shows_what_adapt_eval_printed_and_replays_its_choic
         let rows = csv(&dir.join(file));
         assert_eq!(rows.len(), cells / DATASETS.len());
         for row in rows {
-            for column in ["success_percent", "v_mean_all"] {
+            for column in ["success_percent", "v_mean_penalized_all"] {
                 let expected: f64 = row[column].parse().unwrap();
                 // Printed with three significant digits.
                 let found =

@@ -574,7 +574,7 @@ impl Evaluation {
         let mut table = Table::new(
             format!("adapt-eval-fallbacks{suffix}"),
             format!(
-                "Fallbacks ({what}): where Algs. 5–8 could not do what the thesis describes and did what `what` says{}",
+                "Fallbacks ({what}): each time Algs. 5–8 could not do what the thesis describes, what they did instead, how often and where{}",
                 if groups.is_empty() { "; none" } else { "" }
             ),
             header.to_vec(),
