@@ -11,6 +11,9 @@ use crate::error::usage;
 const BUILT_IN: &[(&str, &str, &str)] = &[
     ("cpg", "darwin", include_str!("../../../params/cpg-darwin-default.toml")),
     ("zmp", "icub", include_str!("../../../params/zmp-icub-default.toml")),
+    ("zmp_fb", "icub", include_str!("../../../params/zmp_fb-icub-default.toml")),
+    ("wbc", "icub", include_str!("../../../params/wbc-icub-default.toml")),
+    ("wbc", "manikin", include_str!("../../../params/wbc-manikin-default.toml")),
 ];
 
 /// The full parameter vector: a file (or the built-in set for this

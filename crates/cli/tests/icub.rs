@@ -1,9 +1,9 @@
-//! The second controller through the whole pipeline (issue 6): the `zmp`
-//! controller on `icub` over two floor frictions (configs/icub-quick.toml as
-//! shipped) runs explore → sensitivity → adapt-eval → adapt with the
-//! commands and code the `cpg` on `darwin` uses; its exploration does not
-//! depend on the worker count, and D_s reproduces the front trials. About a
-//! minute on 2 cores.
+//! The model-based controllers through the whole pipeline: `zmp` (issue 6,
+//! configs/icub-quick.toml) and the whole-body QP controller `wbc` (issue 18,
+//! configs/wbc-icub-quick.toml) on `icub` over two floor frictions run
+//! explore → sensitivity → adapt-eval → adapt with the commands and code the
+//! `cpg` on `darwin` uses; their explorations do not depend on the worker
+//! count, and D_s reproduces the front trials. About a minute each on 2 cores.
 
 mod common;
 
@@ -24,13 +24,23 @@ fn fronts(explore_stdout: &str) -> Vec<(String, usize)> {
 
 #[test]
 fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
-    let dir = scratch!("icub", "pipeline");
-    let config = root().join("configs/icub-quick.toml");
+    pipeline_over_two_frictions(&scratch!("icub", "pipeline"), "configs/icub-quick.toml", 8);
+}
+
+#[test]
+fn wbc_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
+    pipeline_over_two_frictions(&scratch!("icub", "wbc"), "configs/wbc-icub-quick.toml", 7);
+}
+
+/// The pipeline on a config over floors 0.25 and 1 that tunes `tuned`
+/// parameters.
+fn pipeline_over_two_frictions(dir: &std::path::Path, config: &str, tuned: usize) {
+    let config = root().join(config);
     let config = config.to_str().unwrap();
 
     // Exploration: one NSGA-II per floor; 1 and 2 workers give the same store.
     let explored =
-        ok(&gaitlab(&dir, &["explore", config, "--store", "quick.sqlite", "--workers", "2"]));
+        ok(&gaitlab(dir, &["explore", config, "--store", "quick.sqlite", "--workers", "2"]));
     let fronts = fronts(&explored);
     let labels: Vec<&str> = fronts.iter().map(|(label, _)| label.as_str()).collect();
     assert_eq!(labels, ["friction=0.25", "friction=1"], "{explored}");
@@ -38,7 +48,7 @@ fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
         fronts.iter().all(|&(_, size)| size > 0),
         "an empty front leaves sensitivity nothing: {explored}"
     );
-    ok(&gaitlab(&dir, &["explore", config, "--store", "one-worker.sqlite", "--workers", "1"]));
+    ok(&gaitlab(dir, &["explore", config, "--store", "one-worker.sqlite", "--workers", "1"]));
     let store = dir.join("quick.sqlite");
     assert_eq!(
         dump(&dir.join("one-worker.sqlite")),
@@ -52,7 +62,7 @@ fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
     assert_eq!(tuned, 3, "the zmp controller's parameters are tuned");
 
     // Sensitivity: D_s holds every (front solution, explored floor) pair.
-    let sensitivity = ok(&gaitlab(&dir, &["sensitivity", "quick.sqlite", "--workers", "2"]));
+    let sensitivity = ok(&gaitlab(dir, &["sensitivity", "quick.sqlite", "--workers", "2"]));
     let solutions = count(&store, "SELECT count(*) FROM sensitivity_solutions");
     // X_Pf_all: the fronts' members, a genome on both fronts once.
     let largest = fronts.iter().map(|&(_, size)| size).max().unwrap();
@@ -100,7 +110,7 @@ fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
         "--workers",
         "2",
     ];
-    ok(&gaitlab(&dir, &[&["adapt-eval", "quick.sqlite"], &unknown[..]].concat()));
+    ok(&gaitlab(dir, &[&["adapt-eval", "quick.sqlite"], &unknown[..]].concat()));
     let identification =
         std::fs::read_to_string(dir.join("quick.adapt-eval-identification.csv")).unwrap();
     let identified: Vec<f64> = identification
@@ -146,7 +156,7 @@ fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
         "2",
         "--json",
     ];
-    let report: serde_json::Value = serde_json::from_str(&ok(&gaitlab(&dir, &adapt))).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&ok(&gaitlab(dir, &adapt))).unwrap();
     let identified = report["identified"]["context"]["friction"].as_f64().unwrap();
     assert!([0.25, 1.0].contains(&identified), "{report}");
     assert_eq!(
@@ -159,8 +169,8 @@ fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
     }
     assert_eq!(
         report["selection"]["params"].as_object().unwrap().len(),
-        8,
-        "every zmp parameter: {report}"
+        tuned,
+        "every tuned parameter: {report}"
     );
     assert!(
         report["b_new"]["features"]["fr_global"].is_number()
@@ -168,7 +178,7 @@ fn zmp_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
         "{report}"
     );
     // Asked again: the stored trials, the same decision.
-    let mut again: serde_json::Value = serde_json::from_str(&ok(&gaitlab(&dir, &adapt))).unwrap();
+    let mut again: serde_json::Value = serde_json::from_str(&ok(&gaitlab(dir, &adapt))).unwrap();
     again["decision_seconds"] = report["decision_seconds"].clone();
     assert_eq!(again, report);
 }
