@@ -32,9 +32,9 @@ fn wbc_on_icub_runs_through_sensitivity_and_adaptation_over_two_frictions() {
     pipeline_over_two_frictions(&scratch!("icub", "wbc"), "configs/wbc-icub-quick.toml", 7);
 }
 
-/// The pipeline on a config over floors 0.25 and 1 that tunes `tuned`
+/// The pipeline on a config over floors 0.25 and 1 that tunes `tuned_params`
 /// parameters.
-fn pipeline_over_two_frictions(dir: &std::path::Path, config: &str, tuned: usize) {
+fn pipeline_over_two_frictions(dir: &std::path::Path, config: &str, tuned_params: usize) {
     let config = root().join(config);
     let config = config.to_str().unwrap();
 
@@ -169,7 +169,7 @@ fn pipeline_over_two_frictions(dir: &std::path::Path, config: &str, tuned: usize
     }
     assert_eq!(
         report["selection"]["params"].as_object().unwrap().len(),
-        tuned,
+        tuned_params,
         "every tuned parameter: {report}"
     );
     assert!(
