@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long)]
     pub(crate) json: bool,
     /// Trials run at once [default: every core].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub(crate) workers: Option<usize>,
     /// The trials are run by hand (a robot without a software link): each
     /// parameter set to run is printed, and the operator types the measured

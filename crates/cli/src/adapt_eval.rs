@@ -39,7 +39,7 @@ pub struct Args {
     #[command(flatten)]
     pub(crate) identification: IdentificationArgs,
     /// m/s: the second success rate counts walks at least this fast.
-    #[arg(long, value_name = "V", default_value_t = 0.0075)]
+    #[arg(long, value_name = "V", default_value_t = 0.0075, allow_negative_numbers = true)]
     pub(crate) min_speed: f64,
     #[command(flatten)]
     pub(crate) run: RunArgs,

@@ -1,6 +1,7 @@
 //! What the commands share: error mapping, worker counts, who runs a batch
 //! command's trials, and printing/saving result tables.
 
+use std::io::ErrorKind;
 use std::path::Path;
 
 use anyhow::anyhow;
@@ -51,7 +52,7 @@ pub fn context_list(text: &str, flag: &str) -> Result<Vec<Context>, CliError> {
 pub struct RunArgs {
     /// Trials run at once [default: every core, or explore's config
     /// `workers`]. Results do not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub(crate) workers: Option<usize>,
     /// Run as one rank of an MPI job (`mpirun -n N gaitlab COMMAND … --mpi`):
     /// rank 0 runs the command and its store, the other N−1 ranks run
@@ -72,17 +73,36 @@ impl RunArgs {
 }
 
 /// Prints each table as Markdown (title above) and saves it as CSV next to
-/// the store; lists the files at the end.
+/// the store; lists the files at the end. Beside a read-only store the
+/// tables are only printed, with a note.
 pub fn print_and_save(tables: &[Table], store: &Path) -> Result<(), CliError> {
     let mut saved = Vec::new();
+    let mut unsaved = None;
     for table in tables {
         println!("{}\n\n{}", table.title, table.markdown());
-        let path = table
-            .save_next_to(store)
-            .map_err(|e| CliError::Failed(anyhow!("writing {}: {e}", table.name)))?;
-        saved.push(path.display().to_string());
+        if unsaved.is_some() {
+            continue;
+        }
+        match table.save_next_to(store) {
+            Ok(path) => saved.push(path.display().to_string()),
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    ErrorKind::PermissionDenied | ErrorKind::ReadOnlyFilesystem
+                ) =>
+            {
+                unsaved = Some(e)
+            }
+            Err(e) => return Err(CliError::Failed(anyhow!("writing {}: {e}", table.name))),
+        }
     }
-    println!("CSV: {}", saved.join(", "));
+    match unsaved {
+        None => println!("CSV: {}", saved.join(", ")),
+        Some(e) => eprintln!(
+            "note: the tables are not saved as CSV beside {} ({e}); they are printed above",
+            store.display()
+        ),
+    }
     Ok(())
 }
 
@@ -91,10 +111,10 @@ pub fn print_and_save(tables: &[Table], store: &Path) -> Result<(), CliError> {
 pub struct IdentificationArgs {
     /// c_s: the fewest successes an identification solution should have
     /// [default: 10 for slope, 5 otherwise (the thesis's)].
-    #[arg(long = "c-s", value_name = "N")]
+    #[arg(long = "c-s", value_name = "N", allow_negative_numbers = true)]
     pub(crate) c_s: Option<usize>,
     /// c_d in [0, 1]: the smallest dispersion ratio accepted [default: 0.7 for slope, 0.8 otherwise].
-    #[arg(long = "c-d", value_name = "X")]
+    #[arg(long = "c-d", value_name = "X", allow_negative_numbers = true)]
     pub(crate) c_d: Option<f64>,
     /// Dispersion of the identification features: thesis (σ²/|μ| of raw values) or normalized (of min–max normalized values).
     #[arg(long, value_enum, default_value = "thesis")]

@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long = "context", value_name = "NAME=VALUE")]
     pub(crate) context: Vec<String>,
     /// Keep the K parameters with the best scores.
-    #[arg(long, value_name = "K", conflicts_with = "threshold")]
+    #[arg(long, value_name = "K", conflicts_with = "threshold", allow_negative_numbers = true)]
     pub(crate) select: Option<usize>,
     /// Keep the parameters whose score is above T [default: 0, above average].
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
@@ -34,10 +34,10 @@ pub struct Args {
     #[arg(long, value_name = "NAME=W,...")]
     pub(crate) weights: Option<String>,
     /// |r| with a kept parameter at which a parameter counts as its repeat.
-    #[arg(long, value_name = "R", default_value_t = REDUNDANCY)]
+    #[arg(long, value_name = "R", default_value_t = REDUNDANCY, allow_negative_numbers = true)]
     pub(crate) redundancy: f64,
     /// Bins per range for pruning always-failing values.
-    #[arg(long, value_name = "N", default_value_t = 10)]
+    #[arg(long, value_name = "N", default_value_t = 10, allow_negative_numbers = true)]
     pub(crate) bins: usize,
     /// Write the next experiment config (kept parameters, pruned ranges) here,
     /// with its base parameters beside it (NAME.params.toml).

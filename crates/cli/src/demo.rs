@@ -28,7 +28,7 @@ pub struct Args {
     #[arg(long, value_name = "R", default_value = "balanced-slope")]
     pub(crate) requirements: String,
     /// Trials run at once [default: every core].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub(crate) workers: Option<usize>,
 }
 

@@ -12,6 +12,7 @@ use pipeline::progress::Progress;
 
 use crate::CliError;
 use crate::common::{RunArgs, pipeline_error};
+use crate::error::usage;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -50,7 +51,13 @@ fn explore_with(
     experiment: &Experiment,
     evaluator: &dyn Evaluator,
 ) -> Result<(), CliError> {
-    let mut store = explore::open_store(store_path, experiment).map_err(pipeline_error)?;
+    let mut store = explore::open_store(store_path, experiment).map_err(|error| match error {
+        // Only explore chooses its store's file.
+        pipeline::Error::Store(error @ pipeline::StoreError::NotAStore { .. }) => {
+            usage(format!("{error}; choose another file with --store"))
+        }
+        error => pipeline_error(error),
+    })?;
     eprintln!(
         "exploring {} context(s) × {} generations × {} individuals on {} worker(s) → {}",
         experiment.contexts.points.len(),
@@ -59,6 +66,9 @@ fn explore_with(
         evaluator.workers(),
         store_path.display()
     );
+    if let Some(note) = estimate(experiment, &store, evaluator.workers())? {
+        eprintln!("{note}");
+    }
     let mut progress = Progress::terminal();
     match explore::run(experiment, &mut store, evaluator, &mut progress).map_err(pipeline_error)? {
         ExploreEnd::Complete(_) => {
@@ -73,4 +83,37 @@ fn explore_with(
             Err(CliError::Failed(anyhow!("the exploration stopped before its end")))
         }
     }
+}
+
+/// Trials left from which a run counts as large (minutes at the least).
+const LARGE_RUN: usize = 10_000;
+
+/// Before a large exploration: what it will add to the store and, on a
+/// resumed store, how long it takes at the pace of the stored trials.
+fn estimate(
+    experiment: &Experiment,
+    store: &pipeline::Store,
+    workers: usize,
+) -> Result<Option<String>, CliError> {
+    let totals = store.run_totals().map_err(|e| pipeline_error(e.into()))?;
+    let total = experiment.contexts.points.len() * experiment.trials_per_context();
+    let left = total.saturating_sub(totals.trials as usize);
+    if left < LARGE_RUN {
+        return Ok(None);
+    }
+    let megabytes = left * pipeline::config::limits::STORE_BYTES_PER_TRIAL / 1_000_000;
+    let hours = |seconds: f64| format!("{:.1} h", seconds / 3600.0);
+    let mut note = format!(
+        "note: a large run: {left} trials left ({} of walking); the store grows by about {megabytes} MB",
+        hours(left as f64 * experiment.trial.duration)
+    );
+    if totals.trials > 0 {
+        let per_trial = totals.trial_wall_s / totals.trials as f64;
+        note += &format!(
+            "; at the pace of its {} stored trials ({per_trial:.2} s each), about {} on {workers} worker(s)",
+            totals.trials,
+            hours(per_trial * left as f64 / workers as f64)
+        );
+    }
+    Ok(Some(note))
 }

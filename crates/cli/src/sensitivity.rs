@@ -23,7 +23,7 @@ pub struct Args {
     pub(crate) contexts: Option<String>,
     /// m/s: only front solutions at least this fast in their own context are
     /// tested, and a success must reach it (thesis: 0.0075 for slopes).
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
     pub(crate) min_speed: Option<f64>,
     #[command(flatten)]
     pub(crate) run: RunArgs,

@@ -32,11 +32,11 @@ pub struct Args {
     /// Context value, e.g. --context slope=4 --context friction=0.6 (repeatable).
     #[arg(long = "context", value_name = "NAME=VALUE")]
     context: Vec<String>,
-    /// Length of the walk, s.
-    #[arg(long, default_value_t = 20.0)]
+    /// Length of the walk, s (at most an hour).
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     duration: f64,
     /// Controller period, s (a multiple of the 2-ms physics step).
-    #[arg(long, default_value_t = 0.008)]
+    #[arg(long, default_value_t = 0.008, allow_negative_numbers = true)]
     control_period: f64,
     /// Failure penalty applied to the penalized features.
     #[arg(long, value_enum, default_value = "time-scaled")]
@@ -56,6 +56,19 @@ enum Penalty {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
+    if !(args.duration > 0.0 && args.duration <= sim::MAX_DURATION) {
+        return Err(usage(format!(
+            "--duration {}: must be a positive number of seconds, at most {} (an hour of walking)",
+            features::number(args.duration),
+            sim::MAX_DURATION
+        )));
+    }
+    if !(args.control_period > 0.0 && args.control_period <= args.duration) {
+        return Err(usage(format!(
+            "--control-period {}: must be a positive number of seconds, at most --duration",
+            features::number(args.control_period)
+        )));
+    }
     let robot = Robot::load(&args.robot, args.joint_map.as_deref()).map_err(usage)?;
     let kind = control::controller(&args.controller).ok_or_else(|| {
         let names: Vec<_> = control::controllers().iter().map(|k| k.name()).collect();

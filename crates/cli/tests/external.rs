@@ -159,7 +159,7 @@ fn a_killed_external_run_leaves_no_workers_and_resumes_to_the_uninterrupted_stor
     child.wait().unwrap();
     let done = committed_generations(&dir.join("killed.sqlite"));
     assert!(done < 16, "killed before the end ({done} of 16 generations)");
-    // The workers see their input close and exit.
+    // The workers end with gaitlab (see evaluate::external::process).
     let deadline = Instant::now() + Duration::from_secs(10);
     while !processes_with(&marker).is_empty() {
         assert!(Instant::now() < deadline, "workers left behind: {:?}", processes_with(&marker));

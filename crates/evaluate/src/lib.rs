@@ -31,7 +31,7 @@ use features::{Context, PenaltyMode, TrialOutcome};
 pub use backend::{Backend, BackendError, RobotChoice, TrialSetup};
 pub use external::OPERATOR;
 pub use features::TrialResult;
-pub use run::{JobError, Prepared, Runner, SetupError, workers};
+pub use run::{JobError, MAX_WORKERS, Prepared, Runner, SetupError, workers};
 pub use threads::ThreadPoolEvaluator;
 
 /// Runs batches of trials. Results come back in batch order, and must not

@@ -92,10 +92,16 @@ impl Runner {
     }
 }
 
-/// `--workers` (at least 1), else every core.
+/// The most trials run at once here: one thread or worker process each.
+pub const MAX_WORKERS: usize = 1024;
+
+/// `--workers` (at least 1, at most [`MAX_WORKERS`]), else every core.
 pub fn workers(asked: Option<usize>) -> Result<usize, SetupError> {
     match asked {
         Some(0) => Err(SetupError::usage("--workers must be at least 1")),
+        Some(workers) if workers > MAX_WORKERS => Err(SetupError::usage(format!(
+            "--workers {workers}: at most {MAX_WORKERS} (one thread or worker process each)"
+        ))),
         Some(workers) => Ok(workers),
         None => Ok(std::thread::available_parallelism().map_or(1, usize::from)),
     }

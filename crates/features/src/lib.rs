@@ -33,6 +33,13 @@ pub fn context_label(context: &Context) -> String {
     context.iter().map(|(name, value)| format!("{name}={value}")).collect::<Vec<_>>().join(",")
 }
 
+/// A number as messages show it: `4`, `0.25`, and `1e308` rather than its
+/// 309 digits (Rust's `{}` never uses an exponent).
+pub fn number(value: f64) -> String {
+    let short = format!("{value:?}");
+    if short.contains('e') || !value.is_finite() { short } else { value.to_string() }
+}
+
 /// Feature name → value; `None` where the feature cannot be computed.
 pub type FeatureValues = BTreeMap<String, Option<f64>>;
 
@@ -43,5 +50,14 @@ mod tests {
         assert_eq!(super::context_label(&[("slope".to_owned(), 4.0)].into()), "slope=4");
         let point = [("mass".to_owned(), 51.2), ("height".to_owned(), 1.6)].into();
         assert_eq!(super::context_label(&point), "height=1.6,mass=51.2");
+    }
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        let shown: Vec<String> = [4.0, 0.25, -3.5, 1e308, -2e-9, f64::NAN, f64::INFINITY]
+            .into_iter()
+            .map(super::number)
+            .collect();
+        assert_eq!(shown, ["4", "0.25", "-3.5", "1e308", "-2e-9", "NaN", "inf"]);
     }
 }

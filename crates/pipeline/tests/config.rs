@@ -102,13 +102,14 @@ min = { speed = 0.1 }
     has(&found, "context.name: unknown context variable `altitude`; allowed: slope, friction");
     has(&found, "context: point altitude=0 appears twice");
     has(&found, "trial.duration: -1.0 must be a positive number of seconds");
-    has(&found, "trial.control_period:");
     has(&found, "nsga2.population: 3 must be at least 4");
     has(&found, "nsga2.generations: must be at least 1");
     has(&found, "nsga2.crossover_rate: crossover_rate = 1.5 is not a probability in [0, 1]");
     has(&found, "nsga2.eta_m: eta_m = -2 must be finite and at least 0");
     has(&found, "front.min.speed: unknown feature `speed`");
-    assert_eq!(found.len(), 18, "{}", found.join("\n"));
+    // No word about the control period: it is fine, only the duration is not.
+    assert!(!found.iter().any(|p| p.starts_with("trial.control_period")), "{found:?}");
+    assert_eq!(found.len(), 17, "{}", found.join("\n"));
 }
 
 #[test]
@@ -243,4 +244,46 @@ fn the_shipped_configs_are_valid_for_the_builtin_robot_and_controller() {
     // The demo budget: ~300 short trials (under a minute on 2 cores).
     assert!(quick.trials_per_context() * quick.contexts.points.len() <= 300);
     assert!(quick.trial.duration <= 5.0);
+}
+
+#[test]
+fn every_size_is_bounded_by_what_one_machine_holds() {
+    let dir = scratch!("config-bounds");
+    let values: Vec<String> = (0..10_001).map(|i| format!("{}", i as f64 * 0.001)).collect();
+    let config = CONFIG
+        .replace("values = [0, 4, 8]", &format!("values = [{}]", values.join(", ")))
+        .replace("population = 8", "population = 1000000000")
+        .replace("generations = 6", "generations = 1000000000")
+        .replace("duration = 2.0", "duration = 1e9")
+        .replace("seed = 7", "seed = 7\nworkers = 100000");
+    let found = problems(&dir, &config);
+    has(&found, "nsga2.population: 1000000000 must be at least 4 and at most 100000");
+    has(&found, "nsga2.generations: 1000000000 is more than 100000");
+    has(&found, "trial.duration: 1000000000.0 must be a positive number of seconds, at most 3600");
+    has(&found, "workers: 100000 is more than 1024");
+    has(&found, "context: 10001 contexts; at most 10000");
+    assert_eq!(found.len(), 5, "{}", found.join("\n"));
+
+    // Each size within its bound, but all of them together too many trials.
+    let values: Vec<String> = (0..200).map(|i| format!("{}", i as f64 * 0.1 - 10.0)).collect();
+    let config = CONFIG
+        .replace("values = [0, 4, 8]", &format!("values = [{}]", values.join(", ")))
+        .replace("population = 8", "population = 1000")
+        .replace("generations = 6", "generations = 1000");
+    assert_eq!(
+        problems(&dir, &config),
+        ["nsga2: 200 contexts × 1000 generations × 1000 individuals = 200000000 trials; at most \
+          100000000 (a store takes about 2000 bytes per trial)"]
+    );
+}
+
+#[test]
+fn a_duration_that_is_no_number_is_its_only_error() {
+    let dir = scratch!("config-nan");
+    for duration in ["nan", "-5.0", "inf"] {
+        let found =
+            problems(&dir, &CONFIG.replace("duration = 2.0", &format!("duration = {duration}")));
+        assert_eq!(found.len(), 1, "{found:?}");
+        has(&found, "trial.duration: ");
+    }
 }

@@ -332,3 +332,72 @@ fn progress_prints_one_summary_per_context_without_a_terminal() {
     let text = String::from_utf8(progress.into_output()).unwrap();
     assert!(text.lines().all(|l| l.ends_with("(already complete)")), "{text}");
 }
+
+/// Damaged copies of an unfinished store: each is refused (what is wrong,
+/// how to recover), and none is changed.
+#[test]
+fn a_damaged_store_is_refused_unchanged_with_what_is_wrong() {
+    let dir = scratch!("damaged");
+    let experiment = experiment(&dir, CONFIG);
+    let good = dir.join("good.sqlite");
+    run(&experiment, &good, 1, toy_trial, &mut StopAfter { stop_after: 3, seen: 0 });
+    let damage = |name: &str, sql: &str| {
+        let path = dir.join(name);
+        std::fs::copy(&good, &path).unwrap();
+        store::inspect::open(&path).execute_batch(sql).unwrap();
+        path
+    };
+    let deleted = damage(
+        "deleted.sqlite",
+        "PRAGMA foreign_keys = OFF; DELETE FROM trials WHERE context_id = 0 AND generation = 1 AND individual < 3",
+    );
+    let dropped = damage("dropped.sqlite", "DROP TABLE fronts");
+    let altered = damage("altered.sqlite", "ALTER TABLE generations DROP COLUMN wall_time");
+    let truncated = dir.join("truncated.sqlite");
+    let bytes = std::fs::read(&good).unwrap();
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+
+    for (path, problem) in [
+        (
+            &deleted,
+            "rows of committed generations are missing (generation 1 of slope=0 has 5 of its 8 trials",
+        ),
+        (&dropped, "table `fronts` is missing"),
+        (
+            &altered,
+            "table `generations` has the columns (context_id, generation, trials, successes, failures, falls, explosions, errors), not (",
+        ),
+        (&truncated, "is damaged: "),
+    ] {
+        let before = std::fs::read(path).unwrap();
+        for error in [
+            Store::open_exploration(path, &experiment.description()).err(),
+            Store::open_existing(path).err(),
+        ] {
+            let error = error.unwrap_or_else(|| panic!("{} was opened", path.display()));
+            let message = error.to_string();
+            assert!(matches!(error, StoreError::Damaged { .. }) && error.is_usage(), "{message}");
+            assert!(message.contains(problem), "{problem:?} not in {message}");
+            assert!(message.contains("Nothing was changed. To recover, explore again into a new store from the same config (`gaitlab explore "), "{message}");
+        }
+        assert_eq!(std::fs::read(path).unwrap(), before, "{} is unchanged", path.display());
+        assert!(!store::lock_path(path).exists());
+    }
+    // Where the file still reads, the message says from what and how far.
+    let message = Store::open_existing(&deleted).err().unwrap().to_string();
+    assert!(
+        message.contains(&format!(
+            "`gaitlab explore {} --store NEW.sqlite`",
+            experiment.path.display()
+        )),
+        "{message}"
+    );
+    assert!(
+        message.contains(
+            "The last good generations it still holds: generation 0 of slope=0, none of slope=4, none of slope=8; a new store runs them again"
+        ),
+        "{message}"
+    );
+    // The undamaged store resumes.
+    assert!(matches!(run(&experiment, &good, 1, toy_trial, &mut Silent), ExploreEnd::Complete(_)));
+}

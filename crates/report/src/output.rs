@@ -1,7 +1,8 @@
 //! Writing the report folder all at once: everything goes into a hidden
 //! sibling folder first, which replaces the target only when complete, so
 //! an error or a kill never leaves a half-written report under the real
-//! name (at worst a `.NAME.partial-PID` folder beside it).
+//! name (at worst a `.NAME.partial-PID` folder beside it, which the next
+//! report there removes).
 
 use std::path::{Path, PathBuf};
 
@@ -36,6 +37,7 @@ impl Staging {
         let name = target.file_name().map_or("report".into(), |n| n.to_string_lossy().into_owned());
         std::fs::create_dir_all(&parent)
             .map_err(|source| ReportError::OutDir { path: target.into(), source })?;
+        remove_leftovers(&parent, &name, target.exists());
         let dir = parent.join(format!(".{name}.partial-{}", std::process::id()));
         // A leftover of an earlier run of this very process id.
         let _ = std::fs::remove_dir_all(&dir);
@@ -77,5 +79,40 @@ impl Drop for Staging {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.dir);
         }
+    }
+}
+
+/// Removes what killed reports of `name` left in `parent`: their staging
+/// folders, and the earlier report they were replacing when the new one is
+/// in place. A report still being written (its process runs) is left alone.
+fn remove_leftovers(parent: &Path, name: &str, target_exists: bool) {
+    let Ok(entries) = std::fs::read_dir(parent) else { return };
+    let (partial, old) = (format!(".{name}.partial-"), format!(".{name}.old-"));
+    for entry in entries.flatten() {
+        let file_name = entry.file_name().to_string_lossy().into_owned();
+        let pid = match (file_name.strip_prefix(&partial), file_name.strip_prefix(&old)) {
+            (Some(pid), _) => pid,
+            (None, Some(pid)) if target_exists => pid,
+            _ => continue,
+        };
+        if let Ok(pid) = pid.parse::<u32>()
+            && pid != std::process::id()
+            && !running(pid)
+        {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+}
+
+/// Whether process `pid` is running.
+fn running(pid: u32) -> bool {
+    if cfg!(target_os = "linux") {
+        Path::new("/proc").join(pid.to_string()).exists()
+    } else {
+        std::process::Command::new("kill")
+            .args(["-0", &pid.to_string()])
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|status| status.success())
     }
 }

@@ -64,3 +64,23 @@ fn a_failure_while_writing_leaves_no_folder() {
         "the staging folder is removed"
     );
 }
+
+#[test]
+fn what_a_killed_report_left_is_removed_by_the_next_one() {
+    let out = scratch!("leftover").join("report");
+    let parent = out.parent().unwrap().to_owned();
+    // 4194304 is Linux's largest process id: this process never ran.
+    let dead = parent.join(".report.partial-999999999");
+    std::fs::create_dir_all(dead.join("figures")).unwrap();
+    // A report being written right now by a live process is left alone.
+    let mut writer = std::process::Command::new("sleep").arg("30").spawn().unwrap();
+    let live = parent.join(format!(".report.partial-{}", writer.id()));
+    std::fs::create_dir_all(&live).unwrap();
+    report::write(&full(), &out).unwrap();
+    let mut siblings: Vec<_> =
+        std::fs::read_dir(&parent).unwrap().map(|e| e.unwrap().file_name()).collect();
+    siblings.sort();
+    writer.kill().unwrap();
+    writer.wait().unwrap();
+    assert_eq!(siblings, [live.file_name().unwrap(), out.file_name().unwrap()]);
+}

@@ -21,7 +21,7 @@ pub enum SimError {
     MissingJointMap(PathBuf),
     #[error("unknown context `{name}`; allowed: {allowed}")]
     UnknownContext { name: String, allowed: String },
-    #[error("context {name} = {value} is outside its range {range}")]
+    #[error("context {name} = {} is outside its range {range}", features::number(*value))]
     ContextRange { name: String, value: f64, range: String },
     #[error("context `{name}` applies only to robot `{only}`; robot `{robot}` has a fixed model")]
     ContextNotForRobot { name: String, robot: String, only: &'static str },

@@ -26,6 +26,6 @@ pub use record::Recorder;
 pub use replay::{ReplayRecording, run_trial_replay};
 pub use robot::{ContextRobot, Robot, robot_names};
 pub use trial::{
-    CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, TrialSettings,
-    run_trial, run_trial_recorded,
+    CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, MAX_DURATION,
+    TrialSettings, run_trial, run_trial_recorded,
 };

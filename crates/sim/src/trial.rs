@@ -24,6 +24,9 @@ pub const FALL_TILT_DEGREES: f64 = 60.0;
 /// robot's weight (0.28 N on darwin): grazing touches have meaningless
 /// friction ratios.
 pub const CONTACT_THRESHOLD_WEIGHT_FRACTION: f64 = 0.01;
+/// The longest trial, s: an hour of walking (a longer one is a typo that
+/// would run for days).
+pub const MAX_DURATION: f64 = 3600.0;
 
 /// How a trial runs (configs and stores name its fields the same).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -45,10 +48,10 @@ impl TrialSettings {
     /// Checks the settings against a robot's physics timestep.
     pub fn check(&self, robot: &Robot) -> Result<(), SimError> {
         let dt = robot.timestep();
-        if !(self.duration > 0.0 && self.duration.is_finite()) {
+        if !(self.duration > 0.0 && self.duration <= MAX_DURATION) {
             return Err(SimError::Settings(format!(
-                "duration = {} s must be a positive number",
-                self.duration
+                "duration = {} s must be a positive number, at most {MAX_DURATION} s",
+                features::number(self.duration)
             )));
         }
         let ratio = self.control_period / dt;

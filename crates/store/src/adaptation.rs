@@ -58,6 +58,13 @@ impl Store {
     /// Creates the adaptation tables if needed and records the unknown
     /// contexts, in one transaction; their ids, in order.
     pub fn open_adaptation(&mut self, contexts: &[Context]) -> Result<Vec<i64>, StoreError> {
+        if self.has_table("adaptation_online")?
+            && self.has_contexts(TrialSet::Adaptation, contexts)?
+        {
+            // Nothing new: read the ids (a read-only store serves this too).
+            return ensure_contexts(&self.conn, TrialSet::Adaptation, contexts)
+                .map_err(|e| self.error(e));
+        }
         self.in_transaction(|tx| {
             tx.execute_batch(&schema::adaptation())?;
             tx.execute(
@@ -81,6 +88,16 @@ impl Store {
         decisions: &[Decision],
         identifications: &[IdentificationRow],
     ) -> Result<(), StoreError> {
+        // Stored already (a rerun with nothing left to run): nothing to write.
+        let (stored, stored_identifications) = match self.has_adaptation()? {
+            true => (self.decisions()?, self.identifications()?),
+            false => (Vec::new(), Vec::new()),
+        };
+        if decisions.iter().all(|d| stored.contains(d))
+            && identifications.iter().all(|i| stored_identifications.contains(i))
+        {
+            return Ok(());
+        }
         self.in_transaction(|tx| {
             let mut choice = tx.prepare(
                 "INSERT OR REPLACE INTO adaptation_results
@@ -121,12 +138,13 @@ impl Store {
 
     /// Records that these decisions were an online adaptation's.
     pub fn mark_online(&self, online: &OnlineRow) -> Result<(), StoreError> {
-        self.conn
-            .execute(
-                "INSERT OR REPLACE INTO adaptation_online (settings, test_context_id, requirements, naive) VALUES (?1, ?2, ?3, ?4)",
-                params![online.settings, online.test_context_id, online.requirements, online.naive],
-            )
-            .map_err(|e| self.error(e))?;
+        if self.online_adaptations()?.contains(online) {
+            return Ok(());
+        }
+        self.write(
+            "INSERT OR REPLACE INTO adaptation_online (settings, test_context_id, requirements, naive) VALUES (?1, ?2, ?3, ?4)",
+            params![online.settings, online.test_context_id, online.requirements, online.naive],
+        )?;
         Ok(())
     }
 

@@ -28,6 +28,10 @@ impl Store {
         scope: &str,
         rows: &[CorrelationRow],
     ) -> Result<(), StoreError> {
+        if self.correlations(scope)? == rows {
+            // The same analysis again: nothing to write (a read-only store serves it).
+            return Ok(());
+        }
         self.in_transaction(|tx| {
             tx.execute_batch(schema::CORRELATION)?;
             tx.execute(
@@ -60,5 +64,43 @@ impl Store {
             }
             Ok(())
         })
+    }
+
+    /// Table 5.13 of `scope` as stored (empty when never stored).
+    fn correlations(&self, scope: &str) -> Result<Vec<CorrelationRow>, StoreError> {
+        if !self.has_table("correlations")? {
+            return Ok(Vec::new());
+        }
+        let read = || -> rusqlite::Result<Vec<CorrelationRow>> {
+            let mut rows: Vec<CorrelationRow> = self
+                .conn
+                .prepare(
+                    "SELECT param_index, trials, successful, cv_percent, mean_abs_r_params, r_success,
+                            mean_abs_r_objectives FROM correlations WHERE scope = ?1 ORDER BY rowid",
+                )?
+                .query_map([scope], |r| {
+                    Ok(CorrelationRow {
+                        param_index: r.get(0)?,
+                        trials: r.get(1)?,
+                        successful: r.get(2)?,
+                        cv_percent: r.get(3)?,
+                        mean_abs_r_params: r.get(4)?,
+                        r_success: r.get(5)?,
+                        mean_abs_r_objectives: r.get(6)?,
+                        r_objectives: Vec::new(),
+                    })
+                })?
+                .collect::<Result<_, _>>()?;
+            let mut objectives = self.conn.prepare(
+                "SELECT feature, r FROM correlation_objectives WHERE scope = ?1 AND param_index = ?2 ORDER BY rowid",
+            )?;
+            for row in &mut rows {
+                row.r_objectives = objectives
+                    .query_map(params![scope, row.param_index], |r| Ok((r.get(0)?, r.get(1)?)))?
+                    .collect::<Result<_, _>>()?;
+            }
+            Ok(rows)
+        };
+        read().map_err(|e| self.error(e))
     }
 }

@@ -58,7 +58,7 @@ impl Store {
     ) -> Result<usize, StoreError> {
         let path = self.path.clone();
         let genome_params = self.genome_params.clone();
-        let fail = |source| StoreError::Sqlite { path: path.clone(), source };
+        let fail = |source| crate::classify(&path, source);
         let tx = self.transaction()?;
         insert_trials(&tx, record, &genome_params).map_err(fail)?;
         insert_stats(&tx, record).map_err(fail)?;

@@ -10,28 +10,42 @@
 //! - [`trial_sets`]: stored solutions re-tested in given contexts (D_s, the
 //!   adaptation trials), keyed by (solution, context);
 //! - [`sensitivity`], [`adaptation`], [`correlation`]: those commands' tables;
-//! - [`dump`]: everything deterministic, as text (to compare two stores).
+//! - [`dump`]: everything deterministic, as text (to compare two stores);
+//! - [`lock`]: one writer at a time; [`check`]: a damaged store refused at open.
 //!
 //! Each generation is written in one transaction together with the optimizer
 //! state that follows it, so a killed process loses at most the generation in
 //! flight and a rerun resumes exactly where the store left off; the later
 //! phases commit their trials in batches the same way.
+//!
+//! Any number of commands may read a store; one at a time writes it. A
+//! store is opened without a lock; the first write (or
+//! [`Store::begin_session`], or [`Store::ensure_writable`] before work that
+//! will be written) takes the store's [`lock`] for the rest of the command,
+//! and is refused while another process holds it. A store that cannot be
+//! written (its file or folder is read-only) serves every command that has
+//! nothing to write.
 
 pub mod adaptation;
+mod check;
 pub mod correlation;
 pub mod dump;
 pub mod explore;
 mod generation;
 #[cfg(feature = "inspect")]
 pub mod inspect;
+pub mod lock;
 pub mod run;
 pub mod schema;
 pub mod sensitivity;
 pub mod trial_sets;
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use rusqlite::{Connection, OptionalExtension, params};
+
+use lock::{Refused, WriteLock};
 
 pub use adaptation::{Decision, IdentificationRow, OnlineRow};
 pub use correlation::CorrelationRow;
@@ -41,6 +55,7 @@ pub use explore::{
     ObjectiveRow, ParameterRow, TrialRow, Trials,
 };
 pub use generation::{Candidate, Checkpoint, FrontRequest, GenerationRecord};
+pub use lock::lock_path;
 pub use run::{RunDescription, RunRecord, RunTotals};
 pub use sensitivity::{SensitivityStart, SolutionRow};
 pub use trial_sets::{SolutionTrial, StoredTrial, TrialSet};
@@ -54,7 +69,7 @@ pub enum StoreError {
     Sqlite { path: PathBuf, source: rusqlite::Error },
     #[error("{path}: cannot create its folder: {source}")]
     Folder { path: PathBuf, source: std::io::Error },
-    #[error("{path} is not a gaitlab store; choose another file with --store")]
+    #[error("{path} is not a gaitlab store")]
     NotAStore { path: PathBuf },
     #[error("{path} does not exist")]
     Missing { path: PathBuf },
@@ -73,6 +88,22 @@ pub enum StoreError {
     /// A stored value this program cannot read (a damaged or foreign store).
     #[error("{path}: {message}")]
     Corrupt { path: PathBuf, message: String },
+    /// The file fails SQLite's integrity check, lacks a table or column its
+    /// commands wrote, or lost rows of a committed generation.
+    #[error("{path} is damaged: {problem}. Nothing was changed. {recovery}")]
+    Damaged { path: PathBuf, problem: String, recovery: String },
+    #[error(
+        "{path} is being written by {holder}; one command writes a store at a time. Wait until \
+         it ends (export and report can read the store meanwhile), or write into another store"
+    )]
+    Locked { path: PathBuf, holder: String },
+    #[error(
+        "{path} is read-only ({why}), and this command has to write to it; make the file and its \
+         folder writable, or work on a writable copy"
+    )]
+    ReadOnly { path: PathBuf, why: String },
+    #[error("{}: cannot lock the store: {source}", lock::lock_path(path).display())]
+    Lock { path: PathBuf, source: std::io::Error },
 }
 
 impl StoreError {
@@ -83,6 +114,9 @@ impl StoreError {
             StoreError::NotAStore { .. }
                 | StoreError::Missing { .. }
                 | StoreError::DifferentConfig { .. }
+                | StoreError::Damaged { .. }
+                | StoreError::Locked { .. }
+                | StoreError::ReadOnly { .. }
         )
     }
 }
@@ -92,7 +126,25 @@ pub struct Store {
     path: PathBuf,
     /// `parameters.param_index` of each gene, in genome order.
     genome_params: Vec<i64>,
+    /// Whether this command may write, found out at its first write.
+    access: RefCell<Access>,
 }
+
+/// What this command may do to the store.
+#[derive(Debug)]
+enum Access {
+    /// Nothing written yet: the lock is taken when something is.
+    Reading,
+    /// This command holds the store's lock (released when it is dropped).
+    Writing(#[expect(dead_code, reason = "held for its drop")] WriteLock),
+    /// Nothing can be written (why): the file or its folder is read-only.
+    ReadOnly(String),
+}
+
+/// An invocation recorded in `sessions` ([`Store::begin_session`]); none on
+/// a read-only store.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Session(Option<i64>);
 
 /// The current time as stored (UTC, ISO 8601).
 const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
@@ -108,8 +160,11 @@ impl Store {
                 .map_err(|source| StoreError::Folder { path: path.to_owned(), source })?;
         }
         let mut store = Store::connect(path)?;
-        match store.experiment()? {
-            Some(stored) if stored == run.canonical => {}
+        match store.checked()? {
+            Some(stored) if stored == run.canonical => {
+                // Locked now if it can be written: a second explore is refused at once.
+                store.may_write()?;
+            }
             Some(stored) => {
                 return Err(StoreError::DifferentConfig {
                     path: path.to_owned(),
@@ -118,7 +173,6 @@ impl Store {
             }
             None => store.create(run)?,
         }
-        store.check_version()?;
         store.genome_params = store.load_genome_params()?;
         Ok(store)
     }
@@ -129,10 +183,9 @@ impl Store {
             return Err(StoreError::Missing { path: path.to_owned() });
         }
         let mut store = Store::connect(path)?;
-        if store.experiment()?.is_none() {
+        if store.checked()?.is_none() {
             return Err(StoreError::NotAStore { path: path.to_owned() });
         }
-        store.check_version()?;
         store.genome_params = store.load_genome_params()?;
         Ok(store)
     }
@@ -140,7 +193,12 @@ impl Store {
     fn connect(path: &Path) -> Result<Store, StoreError> {
         let conn = Connection::open(path)
             .map_err(|source| StoreError::Sqlite { path: path.to_owned(), source })?;
-        let store = Store { conn, path: path.to_owned(), genome_params: Vec::new() };
+        let store = Store {
+            conn,
+            path: path.to_owned(),
+            genome_params: Vec::new(),
+            access: RefCell::new(Access::Reading),
+        };
         // Rollback journal + full sync: each committed generation survives a
         // kill; concurrent readers (e.g. a test watching progress) wait.
         store
@@ -157,10 +215,58 @@ impl Store {
         &self.path
     }
 
-    /// A transaction on the store.
+    /// Makes sure that this command may write the store, taking its lock
+    /// (held until the store is dropped): call it before work whose results
+    /// will be stored, so that a store that cannot take them is refused
+    /// before the work, not after. Every write calls it.
+    pub fn ensure_writable(&self) -> Result<(), StoreError> {
+        if self.may_write()? {
+            Ok(())
+        } else {
+            let Access::ReadOnly(why) = &*self.access.borrow() else {
+                unreachable!("may_write is false only for a read-only store")
+            };
+            Err(StoreError::ReadOnly { path: self.path.clone(), why: why.clone() })
+        }
+    }
+
+    /// Takes the lock unless the store is read-only: whether this command
+    /// may write. Err when another process holds the lock.
+    fn may_write(&self) -> Result<bool, StoreError> {
+        let mut access = self.access.borrow_mut();
+        if let Access::Reading = *access {
+            let read_only =
+                self.conn.is_readonly(rusqlite::DatabaseName::Main).map_err(|e| self.error(e))?;
+            *access = if read_only {
+                Access::ReadOnly("the file is not writable".to_owned())
+            } else {
+                let now: String = self
+                    .conn
+                    .query_row(&format!("SELECT {NOW}"), [], |r| r.get(0))
+                    .map_err(|e| self.error(e))?;
+                match WriteLock::take(&self.path, &now) {
+                    Ok(lock) => Access::Writing(lock),
+                    Err(Refused::ReadOnly(why)) => Access::ReadOnly(why),
+                    Err(Refused::Held(holder)) => {
+                        return Err(StoreError::Locked {
+                            path: self.path.clone(),
+                            holder: lock::describe(&holder),
+                        });
+                    }
+                    Err(Refused::Failed(source)) => {
+                        return Err(StoreError::Lock { path: self.path.clone(), source });
+                    }
+                }
+            };
+        }
+        Ok(matches!(*access, Access::Writing(_)))
+    }
+
+    /// A transaction that writes the store.
     fn transaction(&mut self) -> Result<rusqlite::Transaction<'_>, StoreError> {
+        self.ensure_writable()?;
         let path = self.path.clone();
-        self.conn.transaction().map_err(|source| StoreError::Sqlite { path, source })
+        self.conn.transaction().map_err(|source| classify(&path, source))
     }
 
     /// Runs `work` in one transaction, committed when it succeeds.
@@ -169,21 +275,21 @@ impl Store {
         work: impl FnOnce(&rusqlite::Transaction) -> rusqlite::Result<T>,
     ) -> Result<T, StoreError> {
         let path = self.path.clone();
-        let fail = |source| StoreError::Sqlite { path: path.clone(), source };
+        let fail = |source| classify(&path, source);
         let tx = self.transaction()?;
         let value = work(&tx).map_err(fail)?;
         tx.commit().map_err(fail)?;
         Ok(value)
     }
 
+    /// One statement that writes the store.
+    fn write(&self, sql: &str, values: impl rusqlite::Params) -> Result<usize, StoreError> {
+        self.ensure_writable()?;
+        self.conn.execute(sql, values).map_err(|e| self.error(e))
+    }
+
     fn error(&self, source: rusqlite::Error) -> StoreError {
-        match source.sqlite_error_code() {
-            // Some other file (a CSV, a log): refuse it, never touch it.
-            Some(rusqlite::ErrorCode::NotADatabase) => {
-                StoreError::NotAStore { path: self.path.clone() }
-            }
-            _ => StoreError::Sqlite { path: self.path.clone(), source },
-        }
+        classify(&self.path, source)
     }
 
     fn corrupt(&self, message: impl Into<String>) -> StoreError {
@@ -196,7 +302,7 @@ impl Store {
         table_exists(&self.conn, name).map_err(|e| self.error(e))
     }
 
-    fn check_version(&self) -> Result<(), StoreError> {
+    pub(crate) fn check_version(&self) -> Result<(), StoreError> {
         let found: Option<String> = self
             .conn
             .query_row("SELECT value FROM meta WHERE key = 'schema.explore'", [], |row| row.get(0))
@@ -223,30 +329,52 @@ impl Store {
         rows.collect::<Result<_, _>>().map_err(|e| self.error(e))
     }
 
-    /// Records the start of an invocation; returns its session id.
-    pub fn begin_session(&self, command: &str, workers: usize) -> Result<i64, StoreError> {
-        self.conn
-            .execute(
-                &format!("INSERT INTO sessions (command, program_version, workers, started_at) VALUES (?1, ?2, ?3, {NOW})"),
-                params![command, PROGRAM_VERSION, workers as i64],
-            )
-            .map_err(|e| self.error(e))?;
-        Ok(self.conn.last_insert_rowid())
+    /// Records the start of an invocation, taking the store's lock: a
+    /// second writer is refused here. On a read-only store nothing is
+    /// recorded (the command may still have nothing to write).
+    pub fn begin_session(&self, command: &str, workers: usize) -> Result<Session, StoreError> {
+        if !self.may_write()? {
+            return Ok(Session(None));
+        }
+        self.write(
+            &format!("INSERT INTO sessions (command, program_version, workers, started_at) VALUES (?1, ?2, ?3, {NOW})"),
+            params![command, PROGRAM_VERSION, workers as i64],
+        )?;
+        Ok(Session(Some(self.conn.last_insert_rowid())))
     }
 
-    pub fn end_session(&self, session_id: i64) -> Result<(), StoreError> {
-        self.conn
-            .execute(
+    pub fn end_session(&self, session: Session) -> Result<(), StoreError> {
+        if let Session(Some(id)) = session {
+            self.write(
                 &format!("UPDATE sessions SET ended_at = {NOW} WHERE session_id = ?1"),
-                [session_id],
-            )
-            .map_err(|e| self.error(e))?;
+                [id],
+            )?;
+        }
         Ok(())
     }
 
     /// Everything deterministic in the store, as text (see [`dump`]).
     pub fn dump(&self) -> Result<String, StoreError> {
         dump::deterministic_dump(&self.conn).map_err(|e| self.error(e))
+    }
+}
+
+/// A store error from SQLite's: a file that is no database, a damaged one,
+/// one that cannot be written, or any other failure.
+fn classify(path: &Path, source: rusqlite::Error) -> StoreError {
+    use rusqlite::ErrorCode;
+    match source.sqlite_error_code() {
+        // Some other file (a CSV, a log): refuse it, never touch it.
+        Some(ErrorCode::NotADatabase) => StoreError::NotAStore { path: path.to_owned() },
+        Some(ErrorCode::DatabaseCorrupt) => StoreError::Damaged {
+            path: path.to_owned(),
+            problem: format!("SQLite reads it as corrupt ({source})"),
+            recovery: check::RECOVERY.to_owned(),
+        },
+        Some(ErrorCode::ReadOnly) => {
+            StoreError::ReadOnly { path: path.to_owned(), why: source.to_string() }
+        }
+        _ => StoreError::Sqlite { path: path.to_owned(), source },
     }
 }
 

@@ -117,20 +117,10 @@ impl Store {
         })
     }
 
-    /// The canonical experiment of an existing store; None for a new (empty)
-    /// file, or one left empty by a kill before its first commit.
+    /// The canonical experiment of the store (None before it is created).
     pub fn experiment(&self) -> Result<Option<String>, StoreError> {
-        let tables: i64 = self
-            .conn
-            .query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table'", [], |row| {
-                row.get(0)
-            })
-            .map_err(|e| self.error(e))?;
-        if tables == 0 {
+        if !self.has_table("run")? {
             return Ok(None);
-        }
-        if !self.has_table("meta")? {
-            return Err(StoreError::NotAStore { path: self.path.clone() });
         }
         self.conn
             .query_row("SELECT experiment FROM run WHERE id = 1", [], |row| row.get(0))
@@ -162,12 +152,10 @@ impl Store {
 
     /// Marks the exploration complete (first completion only).
     pub fn mark_finished(&self) -> Result<(), StoreError> {
-        self.conn
-            .execute(
-                &format!("UPDATE run SET finished_at = {NOW} WHERE id = 1 AND finished_at IS NULL"),
-                [],
-            )
-            .map_err(|e| self.error(e))?;
+        if self.run_record()?.is_some_and(|run| run.finished_at.is_some()) {
+            return Ok(());
+        }
+        self.write(&format!("UPDATE run SET finished_at = {NOW} WHERE id = 1"), [])?;
         Ok(())
     }
 

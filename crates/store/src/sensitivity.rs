@@ -44,12 +44,19 @@ impl Store {
     }
 
     /// Creates the sensitivity tables, records a first run (`start`) and
-    /// adds `contexts` to Θ_s, in one transaction.
+    /// adds `contexts` to Θ_s, in one transaction (none when there is
+    /// nothing new).
     pub fn start_sensitivity(
         &mut self,
         start: Option<SensitivityStart>,
         contexts: &[Context],
     ) -> Result<(), StoreError> {
+        if start.is_none()
+            && self.has_sensitivity()?
+            && self.has_contexts(TrialSet::Sensitivity, contexts)?
+        {
+            return Ok(());
+        }
         self.in_transaction(|tx| {
             tx.execute_batch(&schema::sensitivity())?;
             if let Some(start) = start {
@@ -75,11 +82,15 @@ impl Store {
         })
     }
 
-    /// Marks D_s complete.
+    /// Marks D_s complete (the first time it is).
     pub fn finish_sensitivity(&self) -> Result<(), StoreError> {
-        self.conn
-            .execute(&format!("UPDATE sensitivity SET finished_at = {NOW} WHERE id = 1"), [])
+        let finished: Option<String> = self
+            .conn
+            .query_row("SELECT finished_at FROM sensitivity WHERE id = 1", [], |r| r.get(0))
             .map_err(|e| self.error(e))?;
+        if finished.is_none() {
+            self.write(&format!("UPDATE sensitivity SET finished_at = {NOW} WHERE id = 1"), [])?;
+        }
         Ok(())
     }
 

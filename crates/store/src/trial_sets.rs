@@ -125,6 +125,31 @@ pub(crate) fn ensure_contexts(
 }
 
 impl Store {
+    /// Whether every one of `contexts` is a context of the set already.
+    pub(crate) fn has_contexts(
+        &self,
+        set: TrialSet,
+        contexts: &[Context],
+    ) -> Result<bool, StoreError> {
+        let table = set.tables().contexts;
+        if !self.has_table(table)? {
+            return Ok(contexts.is_empty());
+        }
+        let mut statement = self
+            .conn
+            .prepare(&format!("SELECT count(*) FROM {table} WHERE label = ?1"))
+            .map_err(|e| self.error(e))?;
+        for context in contexts {
+            let found: i64 = statement
+                .query_row([features::context_label(context)], |r| r.get(0))
+                .map_err(|e| self.error(e))?;
+            if found == 0 {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
     /// Every context of the set, by id; none before its command first ran.
     pub fn test_contexts(&self, set: TrialSet) -> Result<Vec<(i64, Context)>, StoreError> {
         let tables = set.tables();

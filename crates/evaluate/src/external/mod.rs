@@ -8,6 +8,7 @@
 //! - [`spec`]: a validated backend (command and declarations);
 //! - [`protocol`]: the messages and the answer contract, as pure functions;
 //! - [`worker`]: one worker process (handshake, one trial, kill);
+//! - `process`: how worker processes are started so that they end with gaitlab;
 //! - [`pool`]: N workers and the retry policy;
 //! - [`evaluator`]: the [`Evaluator`](crate::Evaluator) over the pool;
 //! - [`manual`]: trials run by an operator, typed in.
@@ -19,6 +20,7 @@
 pub mod evaluator;
 pub mod manual;
 pub mod pool;
+mod process;
 pub mod protocol;
 pub mod spec;
 pub mod worker;

@@ -101,8 +101,11 @@ impl ExternalBackend {
             };
             if !(variable.min..=variable.max).contains(&value) {
                 return Err(format!(
-                    "context {name} = {value} is outside its declared range [{}, {}] {}",
-                    variable.min, variable.max, variable.unit
+                    "context {name} = {} is outside its declared range [{}, {}] {}",
+                    features::number(value),
+                    variable.min,
+                    variable.max,
+                    variable.unit
                 ));
             }
         }

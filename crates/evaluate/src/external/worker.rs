@@ -108,11 +108,9 @@ impl Worker {
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(stderr);
-        // Its own process group: a kill then reaches what it started too
-        // (a shell script's simulator, say).
-        #[cfg(unix)]
-        std::os::unix::process::CommandExt::process_group(&mut command, 0);
-        let mut child = command.spawn().map_err(|e| fail(format!("cannot start it: {e}"), true))?;
+        // In its own process group, ended with gaitlab (see `process`).
+        let mut child = super::process::spawn(command)
+            .map_err(|e| fail(format!("cannot start it: {e}"), true))?;
         let stdin = child.stdin.take().expect("stdin is piped");
         let stdout = child.stdout.take().expect("stdout is piped");
         let lines = read_lines(stdout);
@@ -226,19 +224,10 @@ impl Worker {
 impl Drop for Worker {
     fn drop(&mut self) {
         if matches!(self.child.try_wait(), Ok(Some(_))) {
+            super::process::forget(self.child.id());
             return;
         }
-        #[cfg(unix)]
-        {
-            // std cannot signal a process group; the `kill` program can.
-            let group = format!("-{}", self.child.id());
-            let _ = Command::new("kill")
-                .args(["-s", "KILL", "--", &group])
-                .stdin(Stdio::null())
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .status();
-        }
+        super::process::kill_group(self.child.id());
         let _ = self.child.kill();
         let _ = self.child.wait();
     }

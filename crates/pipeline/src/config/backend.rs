@@ -19,6 +19,12 @@ use features::FeatureInfo;
 use super::raw::{BackendKind, RawBackend, RawConfig, RawDeclaredContext, RawDeclaredParameter};
 use super::{ContextVariable, Problem, Vocabulary};
 
+/// The longest a worker may take for a trial or to start, s: a longer wait
+/// is a typo (and more than a wait can be told to last).
+const MAX_TIMEOUT: f64 = 86_400.0;
+/// Most parameters, features or context variables a backend declares (each
+/// is a column of every trial's rows).
+const MAX_DECLARED: usize = 1_000;
 /// Retries beyond this are a typo, not a policy (each may wait a timeout).
 const MAX_RETRIES: u32 = 10;
 
@@ -75,8 +81,13 @@ pub(crate) fn declare(
     }
     let seconds = |field: &str, value: Option<f64>, default: f64, problems: &mut Problems| {
         let value = value.unwrap_or(default);
-        if !(value.is_finite() && value > 0.0) {
-            problems.add(field, format!("{value:?} must be a positive number of seconds"));
+        if !(value.is_finite() && value > 0.0 && value <= MAX_TIMEOUT) {
+            problems.add(
+                field,
+                format!(
+                    "{value:?} must be a positive number of seconds, at most {MAX_TIMEOUT} (a day)"
+                ),
+            );
         }
         value
     };
@@ -95,6 +106,15 @@ pub(crate) fn declare(
     let retries = backend.retries.unwrap_or(DEFAULT_RETRIES);
     if retries > MAX_RETRIES {
         problems.add("backend.retries", format!("{retries} is more than {MAX_RETRIES}"));
+    }
+    for (field, declared) in [
+        ("backend.parameters", backend.parameters.len()),
+        ("backend.features", backend.features.len()),
+        ("backend.contexts", backend.contexts.len()),
+    ] {
+        if declared > MAX_DECLARED {
+            problems.add(field, format!("{declared} declared; at most {MAX_DECLARED}"));
+        }
     }
     let parameters = variables(
         "backend.parameters",
@@ -126,6 +146,7 @@ pub(crate) fn declare(
         robots: Vec::new(),
         contexts: valid.context_variables().iter().map(ContextVariable::from).collect(),
         controllers: vec![valid.controller_kind()],
+        models: None,
     };
     let catalog = valid.catalog();
     Some(Declared {

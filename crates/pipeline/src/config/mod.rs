@@ -24,8 +24,8 @@ use crate::objectives::Objective;
 use crate::space::ParameterSpace;
 
 pub use raw::Preset;
-pub use validate::MIN_POPULATION;
-pub use vocabulary::{ContextVariable, Vocabulary};
+pub use validate::{MIN_POPULATION, limits};
+pub use vocabulary::{ContextVariable, LoadModel, Vocabulary};
 
 /// A validated experiment: everything an exploration needs.
 pub struct Experiment {

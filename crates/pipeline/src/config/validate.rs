@@ -19,6 +19,22 @@ use crate::space::{ParameterSpace, TunedParam};
 /// parents to choose from (odd sizes are fine, moo mates in pairs and trims).
 pub const MIN_POPULATION: usize = 4;
 
+/// The largest experiment one machine holds: every size a config sets is
+/// bounded, so that a typo (`population = 1000000000`) is an error rather
+/// than a run that fills the memory or never ends.
+pub mod limits {
+    /// Individuals of a generation: its trials are held in memory together.
+    pub const POPULATION: usize = 100_000;
+    pub const GENERATIONS: usize = 100_000;
+    /// Contexts of Θ_t, each explored by its own NSGA-II.
+    pub const CONTEXTS: usize = crate::context_list::MAX_VALUES;
+    /// Trials of the whole exploration (contexts × generations × population).
+    pub const TRIALS: usize = 100_000_000;
+    /// Bytes a stored trial takes in the store, about (its parameters and
+    /// features, with their indexes), for estimates.
+    pub const STORE_BYTES_PER_TRIAL: usize = 2_000;
+}
+
 #[derive(Default)]
 struct Problems(Vec<Problem>);
 
@@ -89,8 +105,34 @@ pub(super) fn validate(
     let trial = trial(&raw.trial, &mut problems);
     let nsga2 = nsga2(&raw.nsga2, &mut problems);
     let front = front(&raw.front, catalog, &mut problems);
-    if raw.workers == Some(0) {
-        problems.add("workers", "must be at least 1 (leave it out to use every core)");
+    match raw.workers {
+        Some(0) => problems.add("workers", "must be at least 1 (leave it out to use every core)"),
+        Some(n) if n > evaluate::MAX_WORKERS => {
+            problems.add("workers", format!("{n} is more than {}", evaluate::MAX_WORKERS))
+        }
+        _ => {}
+    }
+    if let (Some(contexts), Some(nsga2)) = (&contexts, &nsga2) {
+        let trials = (contexts.points.len() as u128)
+            * (nsga2.generations as u128)
+            * (nsga2.population as u128);
+        if trials > limits::TRIALS as u128 {
+            problems.add(
+                "nsga2",
+                format!(
+                    "{} contexts × {} generations × {} individuals = {trials} trials; at most {} \
+                     (a store takes about {} bytes per trial)",
+                    contexts.points.len(),
+                    nsga2.generations,
+                    nsga2.population,
+                    limits::TRIALS,
+                    limits::STORE_BYTES_PER_TRIAL
+                ),
+            );
+        }
+    }
+    if let (Some(robot), Some(trial), Some(load)) = (&robot, &trial, vocabulary.models) {
+        check_control_period(robot, trial, load, &mut problems);
     }
     if !problems.0.is_empty() {
         return Err(problems.0);
@@ -398,23 +440,39 @@ fn contexts(
             Vec::new()
         }
     };
-    for (index, point) in points.iter().enumerate() {
+    let mut seen = std::collections::HashSet::new();
+    for point in &points {
         for (name, &value) in point {
             let Some(variable) = vocabulary.context(name) else { continue };
             if value.is_finite() && !(variable.min..=variable.max).contains(&value) {
                 problems.add(
                     "context",
                     format!(
-                        "{name} = {value} is outside its range [{}, {}] {}",
-                        variable.min, variable.max, variable.unit
+                        "{name} = {} is outside its range [{}, {}] {}",
+                        features::number(value),
+                        variable.min,
+                        variable.max,
+                        variable.unit
                     ),
                 );
             }
         }
-        if points[..index].contains(point) {
+        let key: Vec<(&String, u64)> =
+            point.iter().map(|(n, v)| (n, (v + 0.0).to_bits())).collect();
+        if !seen.insert(key) {
             problems
                 .add("context", format!("point {} appears twice", features::context_label(point)));
         }
+    }
+    if points.len() > limits::CONTEXTS {
+        problems.add(
+            "context",
+            format!(
+                "{} contexts; at most {} (each is explored on its own)",
+                points.len(),
+                limits::CONTEXTS
+            ),
+        );
     }
     let variables = points.first().map(|p| p.keys().cloned().collect()).unwrap_or_default();
     (problems.0.len() == before).then_some(Contexts { variables, points })
@@ -422,18 +480,22 @@ fn contexts(
 
 fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSettings> {
     let before = problems.0.len();
-    if !(raw.duration.is_finite() && raw.duration > 0.0) {
+    let duration_ok = raw.duration.is_finite() && raw.duration > 0.0;
+    if !(duration_ok && raw.duration <= sim::MAX_DURATION) {
         problems.add(
             "trial.duration",
-            format!("{:?} must be a positive number of seconds", raw.duration),
+            format!(
+                "{:?} must be a positive number of seconds, at most {} (an hour of walking)",
+                raw.duration,
+                sim::MAX_DURATION
+            ),
         );
     }
     let control_period =
         raw.control_period.unwrap_or_else(|| TrialSettings::default().control_period);
-    if !(control_period.is_finite()
-        && control_period > 0.0
-        && control_period <= raw.duration.max(0.0))
-    {
+    let period_ok = control_period.is_finite() && control_period > 0.0;
+    // Compared with the duration only when that is a duration itself.
+    if !period_ok || (duration_ok && control_period > raw.duration) {
         problems.add(
             "trial.control_period",
             format!(
@@ -448,23 +510,60 @@ fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSettings> {
     })
 }
 
+/// The control period must be a whole number of the robot's physics steps;
+/// the robot's model says how long one is.
+fn check_control_period(
+    robot: &RobotChoice,
+    trial: &TrialSettings,
+    load: super::vocabulary::LoadModel,
+    problems: &mut Problems,
+) {
+    let Some(loaded) = load(robot) else { return };
+    let robot = match loaded {
+        Ok(robot) => robot,
+        Err(message) => return problems.add("robot", message),
+    };
+    if trial.check(&robot).is_err() {
+        let step = robot.timestep();
+        let nearest = (trial.control_period / step).round().max(1.0) * step;
+        problems.add(
+            "trial.control_period",
+            format!(
+                "{} s is not a whole number of physics steps of robot `{}` ({step} s each); e.g. {} s",
+                features::number(trial.control_period),
+                robot.name(),
+                features::number((nearest * 1e9).round() / 1e9)
+            ),
+        );
+    }
+}
+
 fn nsga2(raw: &RawNsga2, problems: &mut Problems) -> Option<moo::Settings> {
     let before = problems.0.len();
-    if raw.population < MIN_POPULATION {
+    if !(MIN_POPULATION..=limits::POPULATION).contains(&raw.population) {
         problems.add(
             "nsga2.population",
-            format!("{} must be at least {MIN_POPULATION}", raw.population),
+            format!(
+                "{} must be at least {MIN_POPULATION} and at most {} (a generation's trials are held in memory together)",
+                raw.population,
+                limits::POPULATION
+            ),
         );
     }
     if raw.generations == 0 {
         problems
             .add("nsga2.generations", "must be at least 1 (the initial population counts as one)");
+    } else if raw.generations > limits::GENERATIONS {
+        problems.add(
+            "nsga2.generations",
+            format!("{} is more than {}", raw.generations, limits::GENERATIONS),
+        );
     }
     let mut settings = match raw.preset {
         Preset::Thesis => moo::Settings::thesis(),
         Preset::Pymoo => moo::Settings::pymoo(),
     };
-    settings.population = raw.population.max(MIN_POPULATION);
+    settings.population = raw.population.clamp(MIN_POPULATION, limits::POPULATION);
     settings.generations = raw.generations;
     let overrides = [
         (raw.crossover_rate, &mut settings.crossover_rate),

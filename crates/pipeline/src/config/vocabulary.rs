@@ -3,6 +3,12 @@
 //! (synthetic robots and controllers) so that validation needs no simulator.
 
 use control::ControllerKind;
+use evaluate::RobotChoice;
+
+/// Loads a robot's MuJoCo model, for the checks that need it (whether the
+/// control period is a whole number of physics steps); None for a robot
+/// that MuJoCo does not run.
+pub type LoadModel = fn(&RobotChoice) -> Option<Result<sim::Robot, String>>;
 
 /// A context variable and the values it accepts (inclusive).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,6 +25,9 @@ pub struct Vocabulary {
     /// Context variables the trial backend understands.
     pub contexts: Vec<ContextVariable>,
     pub controllers: Vec<&'static dyn ControllerKind>,
+    /// How to load a robot's model, where validation may (the simulator's
+    /// vocabulary; None: validation loads no model).
+    pub models: Option<LoadModel>,
 }
 
 impl From<&sim::ContextVariable> for ContextVariable {
@@ -34,6 +43,7 @@ impl Vocabulary {
             robots: sim::robot_names().to_vec(),
             contexts: sim::context_variables().iter().map(ContextVariable::from).collect(),
             controllers: control::controllers().to_vec(),
+            models: Some(load_model),
         }
     }
 
@@ -48,4 +58,15 @@ impl Vocabulary {
     pub fn controller_names(&self) -> Vec<&'static str> {
         self.controllers.iter().map(|kind| kind.name()).collect()
     }
+}
+
+fn load_model(robot: &RobotChoice) -> Option<Result<sim::Robot, String>> {
+    let loaded = match robot {
+        RobotChoice::Builtin(name) => sim::Robot::load(name, None),
+        RobotChoice::File { robot, joint_map } => {
+            sim::Robot::load(&robot.to_string_lossy(), joint_map.as_deref())
+        }
+        RobotChoice::External(_) => return None,
+    };
+    Some(loaded.map_err(|error| error.to_string()))
 }

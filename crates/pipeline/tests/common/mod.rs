@@ -80,6 +80,7 @@ pub fn vocabulary() -> Vocabulary {
             ContextVariable { name: "friction", unit: "1", min: 0.1, max: 2.0 },
         ],
         controllers: vec![&TOY],
+        models: None,
     }
 }
 
