@@ -306,12 +306,12 @@ fn hanging_workers_end_with_gaitlab_however_it_ends() {
         std::fs::write(dir.join("analytic.toml"), config).unwrap();
         let child =
             spawn(&dir, &["explore", "analytic.toml", "--store", "h.sqlite", "--workers", "2"]);
-        let log = dir.join("h.workers/worker-1.log");
-        wait_for("both workers to take a trial", || {
-            std::fs::read_to_string(&log).is_ok_and(|l| l.contains("handshake done"))
-                && processes_with(&marker).len() == 2
+        wait_for("both workers to hang in a trial", || {
+            (0..2).all(|i| {
+                std::fs::read_to_string(dir.join(format!("h.workers/worker-{i}.log")))
+                    .is_ok_and(|log| log.contains("hanging"))
+            }) && processes_with(&marker).len() == 2
         });
-        std::thread::sleep(Duration::from_millis(300));
         signal(&child, signal_name);
         let status = child.wait_with_output().unwrap().status;
         assert_eq!(status.signal(), Some(number), "gaitlab ends by SIG{signal_name}: {status:?}");
@@ -482,4 +482,14 @@ fn commands_with_nothing_to_write_work_on_a_read_only_store() {
     );
     assert!(started.elapsed() < Duration::from_secs(20), "refused before the trials");
     assert_eq!(std::fs::read(runs.join("small.sqlite")).unwrap(), before, "the store is unchanged");
+
+    // An exploration with generations left: the same, before its first trial.
+    let mut killed = spawn(&dir, &["explore", "small.toml", "--store", "runs/cut.sqlite"]);
+    wait_for("a first generation", || committed_generations(&runs.join("cut.sqlite")) >= 1);
+    killed.kill().unwrap();
+    killed.wait().unwrap();
+    let trials = count(&runs.join("cut.sqlite"), "SELECT count(*) FROM trials");
+    let output = gaitlab_read_only(&runs, &["explore", "../small.toml", "--store", "cut.sqlite"]);
+    assert!(usage_error(&output).contains("cut.sqlite is read-only ("), "{}", text(&output.stderr));
+    assert_eq!(count(&runs.join("cut.sqlite"), "SELECT count(*) FROM trials"), trials);
 }

@@ -181,6 +181,10 @@ fn explore_context(
         population: experiment.nsga2.population,
     });
     let mut best = store.best_objective(context_id, &first.row())?;
+    if done < generations {
+        // A store that cannot take the results is refused before the trials run.
+        store.ensure_writable()?;
+    }
     let session_start = Instant::now();
     let mut session_trials = 0;
     for generation in done..generations {

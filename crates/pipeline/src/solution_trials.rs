@@ -58,6 +58,10 @@ pub fn run_pending(
     (total, mut done): (usize, usize),
     observer: &mut dyn TrialsObserver,
 ) -> Result<bool, Error> {
+    if !pending.is_empty() {
+        // A store that cannot take the results is refused before the trials run.
+        store.ensure_writable()?;
+    }
     // Context by context (the evaluator runs one context per batch), then by solution.
     pending.sort_by_key(|p| (p.test_context_id, p.solution_id));
     observer.started(total, done);
