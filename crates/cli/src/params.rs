@@ -1,17 +1,12 @@
 //! Controller parameters from files and `NAME=VALUE` overrides.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
-use control::{ControllerKind, parse_param_file, resolve_params};
+use control::{ControllerKind, builtin_params, file_params};
 
 use crate::CliError;
 use crate::error::usage;
-
-/// Parameter sets shipped with gaitlab: (controller, robot, file text).
-const BUILT_IN: &[(&str, &str, &str)] = &[
-    ("cpg", "darwin", include_str!("../../../params/cpg-darwin-default.toml")),
-    ("zmp", "icub", include_str!("../../../params/zmp-icub-default.toml")),
-];
 
 /// The full parameter vector: a file (or the built-in set for this
 /// controller and robot), then the overrides.
@@ -28,25 +23,18 @@ pub fn load_params(
             (path.display().to_string(), text)
         }
         None => {
-            let (_, _, text) = BUILT_IN.iter().find(|(c, r, _)| *c == kind.name() && *r == robot).ok_or_else(|| {
+            let text = builtin_params(kind.name(), robot).ok_or_else(|| {
                 usage(format!("no built-in parameters for controller `{}` on robot `{robot}`; give --params FILE", kind.name()))
             })?;
             (format!("(built-in {}-{robot}-default.toml)", kind.name()), text.to_string())
         }
     };
-    let (controller, mut values) =
-        parse_param_file(&text).map_err(|e| usage(format!("{source}: {e}")))?;
-    if controller != kind.name() {
-        return Err(usage(format!(
-            "{source}: parameters are for controller `{controller}`, not `{}`",
-            kind.name()
-        )));
-    }
+    let mut values = BTreeMap::new();
     for assignment in overrides {
         let (name, value) = parse_assignment(assignment, "--param")?;
         values.insert(name, value);
     }
-    resolve_params(kind.params(), &values).map_err(|e| usage(format!("{source}: {e}")))
+    file_params(kind, &text, &values).map_err(|e| usage(format!("{source}: {e}")))
 }
 
 /// Parses `NAME=VALUE` with a finite number.
