@@ -25,14 +25,8 @@ pub struct Args {
     run: RunArgs,
 }
 
-/// `runs/<config stem>.sqlite`, relative to the working directory.
-fn default_store(config: &Path) -> PathBuf {
-    let stem = config.file_stem().map_or("explore".into(), |s| s.to_string_lossy().into_owned());
-    Path::new("runs").join(format!("{stem}.sqlite"))
-}
-
 fn store_path(args: &Args) -> PathBuf {
-    args.store.clone().unwrap_or_else(|| default_store(&args.config))
+    args.store.clone().unwrap_or_else(|| explore::default_store(&args.config))
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {

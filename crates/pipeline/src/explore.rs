@@ -11,7 +11,7 @@
 //! in parallel.
 
 use std::ops::ControlFlow;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use moo::Nsga2;
@@ -99,6 +99,13 @@ pub fn job(config: &Path, store: &Path) -> Result<Prepared<Experiment>, Error> {
     let workers = experiment.workers;
     let what = config.display().to_string();
     Ok(Prepared { input: experiment, backend, contexts, what, workers })
+}
+
+/// Where the exploration of `config` is stored unless told otherwise:
+/// `runs/<config stem>.sqlite`, relative to the working directory.
+pub fn default_store(config: &Path) -> PathBuf {
+    let stem = config.file_stem().map_or("explore".into(), |s| s.to_string_lossy().into_owned());
+    Path::new("runs").join(format!("{stem}.sqlite"))
 }
 
 /// Opens (or resumes) the store of `experiment` at `path`.
