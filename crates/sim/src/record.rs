@@ -12,25 +12,50 @@ use mujoco_rs::prelude::MjtObjBase;
 use crate::trial::{Frame, sole_outline};
 
 /// Writes the CSV to `PATH.partial` and renames it when the walk is over, so
-/// an interrupted trial leaves no half-written file under the real name.
+/// an interrupted trial leaves no half-written file under the real name; or
+/// keeps it in memory for a library caller.
 pub struct Recorder {
-    path: PathBuf,
-    partial: PathBuf,
-    out: BufWriter<File>,
+    sink: Sink,
     header_written: bool,
+}
+
+enum Sink {
+    File { path: PathBuf, partial: PathBuf, out: BufWriter<File> },
+    Memory(Vec<u8>),
 }
 
 impl Recorder {
     pub fn create(path: &Path) -> io::Result<Recorder> {
         let partial = path.with_extension("csv.partial");
         let out = BufWriter::new(File::create(&partial)?);
-        Ok(Recorder { path: path.to_path_buf(), partial, out, header_written: false })
+        Ok(Recorder {
+            sink: Sink::File { path: path.to_path_buf(), partial, out },
+            header_written: false,
+        })
     }
 
-    /// Flushes and moves the file to its name.
-    pub fn finish(mut self) -> io::Result<()> {
-        self.out.flush()?;
-        std::fs::rename(&self.partial, &self.path)
+    /// The same CSV, kept in memory: read it with [`Recorder::into_csv`].
+    pub fn in_memory() -> Recorder {
+        Recorder { sink: Sink::Memory(Vec::new()), header_written: false }
+    }
+
+    /// Flushes and moves the file to its name (nothing to do in memory).
+    pub fn finish(self) -> io::Result<()> {
+        match self.sink {
+            Sink::File { path, partial, mut out } => {
+                out.flush()?;
+                std::fs::rename(&partial, &path)
+            }
+            Sink::Memory(_) => Ok(()),
+        }
+    }
+
+    /// The CSV text of an [`in_memory`](Recorder::in_memory) recorder (None for a file).
+    pub fn into_csv(self) -> Option<String> {
+        match self.sink {
+            Sink::Memory(bytes) => Some(String::from_utf8(bytes).expect("the CSV is UTF-8")),
+            Sink::File { .. } => None,
+        }
     }
 
     pub(crate) fn row(&mut self, frame: &Frame) {
@@ -83,8 +108,17 @@ impl Recorder {
     }
 
     fn write_line(&mut self, cells: &[String]) {
-        // A failed write surfaces at `finish` (BufWriter keeps the error).
-        let _ = writeln!(self.out, "{}", cells.join(","));
+        let line = cells.join(",");
+        match &mut self.sink {
+            // A failed write surfaces at `finish` (BufWriter keeps the error).
+            Sink::File { out, .. } => {
+                let _ = writeln!(out, "{line}");
+            }
+            Sink::Memory(bytes) => {
+                bytes.extend_from_slice(line.as_bytes());
+                bytes.push(b'\n');
+            }
+        }
     }
 }
 

@@ -145,3 +145,29 @@ fn invalid_set_up_is_a_failed_trial_with_the_reason() {
     let outcome = run_trial(&darwin(), cpg(), &default_params(), &context(&[]), &bad_period);
     assert!(outcome.reason.unwrap().contains("whole multiple of the physics timestep 0.002 s"));
 }
+
+#[test]
+fn a_recording_in_memory_is_the_csv_file_byte_for_byte() {
+    let (robot, params) = (darwin(), default_params());
+    let settings = settings(0.5);
+    let path = std::env::temp_dir().join(format!("sim-record-{}.csv", std::process::id()));
+    let mut file = sim::Recorder::create(&path).unwrap();
+    let on_file =
+        sim::run_trial_recorded(&robot, cpg(), &params, &context(&[]), &settings, Some(&mut file));
+    file.finish().unwrap();
+    let mut memory = sim::Recorder::in_memory();
+    let in_memory = sim::run_trial_recorded(
+        &robot,
+        cpg(),
+        &params,
+        &context(&[]),
+        &settings,
+        Some(&mut memory),
+    );
+    let text = memory.into_csv().expect("an in-memory recording");
+    assert_eq!(in_memory, on_file);
+    assert_eq!(text, std::fs::read_to_string(&path).unwrap());
+    // A header and one row per control period (0.5 s / 8 ms), at least.
+    assert!(text.lines().count() > 60, "{} lines", text.lines().count());
+    std::fs::remove_file(&path).unwrap();
+}
