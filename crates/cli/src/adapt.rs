@@ -13,7 +13,6 @@ use pipeline::progress::TrialsProgress;
 use pipeline::sensitivity::dataset::{self, Dataset};
 use pipeline::solution_trials::StoredTrial;
 use pipeline::table::{Table, Value, rounded};
-use serde_json::json;
 
 use crate::CliError;
 use crate::common::store_error;
@@ -74,6 +73,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let plan = AdaptPlan { dataset, unknown, options, requirements, naive: args.naive };
     let result = online::run(&plan, &mut store, evaluator.as_ref(), &mut progress)
         .map_err(pipeline_error)?;
+    if args.json {
+        println!("{}", online::report(&store, &plan, &result).map_err(pipeline_error)?);
+        return Ok(());
+    }
     let AdaptPlan { dataset, options, requirements, .. } = plan;
     let report = Report {
         store: &store,
@@ -81,11 +84,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         result: &result,
         duration: backend.setup.trial.duration,
     };
-    if args.json {
-        println!("{}", report.json(&requirements, &options)?);
-    } else {
-        print!("{}", report.text(&requirements, &options)?);
-    }
+    print!("{}", report.text(&requirements, &options)?);
     Ok(())
 }
 
@@ -235,71 +234,5 @@ impl Report<'_> {
         }
         out += &table.markdown();
         Ok(out)
-    }
-
-    fn json(
-        &self,
-        requirements: &adaptation::NamedRequirements,
-        options: &pipeline::analysis::IdentificationOptions,
-    ) -> Result<String, CliError> {
-        let r = self.result;
-        let variable = &self.dataset.variable;
-        let trial = |t: &StoredTrial| json!({ "success": t.success, "failure": t.failure, "fall_time": t.fall_time, "features": t.measured, "penalized": t.penalized });
-        let params = |s: usize| -> Result<serde_json::Value, CliError> {
-            Ok(serde_json::Value::Object(
-                self.params(s)?.into_iter().map(|(k, v)| (k, json!(v))).collect(),
-            ))
-        };
-        let stages: Vec<_> = r
-            .selection
-            .stages
-            .iter()
-            .map(|s| json!({ "feature": s.feature, "threshold": s.threshold, "kept": s.kept, "skipped": s.skipped }))
-            .collect();
-        let naive = match &r.naive {
-            Some((s, t)) => {
-                json!({ "solution": s.solution, "params": params(s.solution)?, "trial": trial(t), "walked": t.success })
-            }
-            None => serde_json::Value::Null,
-        };
-        let report = json!({
-            "store": self.store.path().display().to_string(),
-            "context": { variable.clone(): r.unknown },
-            "requirements": {
-                "name": requirements.name,
-                "hierarchy": requirements.requirements.stages().iter().map(|s| &s.feature).collect::<Vec<_>>(),
-                "weights": requirements.requirements.stages().iter().map(|s| s.weight).collect::<Vec<_>>(),
-            },
-            "options": options,
-            "dataset": {
-                "solutions": self.dataset.solutions.len(),
-                "contexts": self.dataset.data.contexts().iter().map(|c| c.value()).collect::<Vec<_>>(),
-            },
-            "id_solution": {
-                "solution": r.id_solution.solution,
-                "successes": r.id_solution.successes,
-                "dispersion": r.id_solution.dispersion,
-                "ratio": r.id_solution.ratio,
-                "fallback": r.id_solution.fallback,
-                "params": params(r.id_solution.solution)?,
-            },
-            "b_new": trial(&r.id_trial),
-            "identified": {
-                "context": { variable.clone(): r.identified.context.value() },
-                "distance": r.identified.distance,
-                "outcome_matched": r.identified.outcome_matched,
-            },
-            "selection": {
-                "solution": r.selection.solution,
-                "params": params(r.selection.solution)?,
-                "stages": stages,
-                "among_falls": r.selection.among_falls,
-            },
-            "b_star": trial(&r.final_trial),
-            "walked": r.final_trial.success,
-            "decision_seconds": r.decision.as_secs_f64(),
-            "naive": naive,
-        });
-        Ok(report.to_string())
     }
 }

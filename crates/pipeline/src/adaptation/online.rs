@@ -138,3 +138,68 @@ pub fn run(
         decision,
     })
 }
+
+/// The adaptation as data (`gaitlab adapt --json`, Python's `gaitlab.adapt`):
+/// θ_new, the requirements and options, D_s's size, x_id and b_new, θ_id,
+/// x* with its selection stages and b*, the naive choice if run, and the
+/// decision time.
+pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json::Value, Error> {
+    use serde_json::json;
+    let AdaptPlan { ref dataset, ref options, ref requirements, .. } = *plan;
+    let variable = &dataset.variable;
+    let trial = |t: &StoredTrial| json!({ "success": t.success, "failure": t.failure, "fall_time": t.fall_time, "features": t.measured, "penalized": t.penalized });
+    let params = |s: usize| -> Result<serde_json::Value, Error> {
+        let tuned = crate::setup::tuned_params(store, &dataset.solutions[s].params)?;
+        Ok(serde_json::Value::Object(tuned.into_iter().map(|(k, v)| (k, json!(v))).collect()))
+    };
+    let stages: Vec<_> = r
+        .selection
+        .stages
+        .iter()
+        .map(|s| json!({ "feature": s.feature, "threshold": s.threshold, "kept": s.kept, "skipped": s.skipped }))
+        .collect();
+    let naive = match &r.naive {
+        Some((s, t)) => {
+            json!({ "solution": s.solution, "params": params(s.solution)?, "trial": trial(t), "walked": t.success })
+        }
+        None => serde_json::Value::Null,
+    };
+    Ok(json!({
+        "store": store.path().display().to_string(),
+        "context": { variable.clone(): r.unknown },
+        "requirements": {
+            "name": requirements.name,
+            "hierarchy": requirements.requirements.stages().iter().map(|s| &s.feature).collect::<Vec<_>>(),
+            "weights": requirements.requirements.stages().iter().map(|s| s.weight).collect::<Vec<_>>(),
+        },
+        "options": options,
+        "dataset": {
+            "solutions": dataset.solutions.len(),
+            "contexts": dataset.data.contexts().iter().map(|c| c.value()).collect::<Vec<_>>(),
+        },
+        "id_solution": {
+            "solution": r.id_solution.solution,
+            "successes": r.id_solution.successes,
+            "dispersion": r.id_solution.dispersion,
+            "ratio": r.id_solution.ratio,
+            "fallback": r.id_solution.fallback,
+            "params": params(r.id_solution.solution)?,
+        },
+        "b_new": trial(&r.id_trial),
+        "identified": {
+            "context": { variable.clone(): r.identified.context.value() },
+            "distance": r.identified.distance,
+            "outcome_matched": r.identified.outcome_matched,
+        },
+        "selection": {
+            "solution": r.selection.solution,
+            "params": params(r.selection.solution)?,
+            "stages": stages,
+            "among_falls": r.selection.among_falls,
+        },
+        "b_star": trial(&r.final_trial),
+        "walked": r.final_trial.success,
+        "decision_seconds": r.decision.as_secs_f64(),
+        "naive": naive,
+    }))
+}
