@@ -1,7 +1,7 @@
 # The README's commands. Each target does its own set-up (idempotent).
 CARGO ?= cargo
 
-.PHONY: setup demo test bench test-mpi bench-mpi
+.PHONY: setup demo test bench test-mpi bench-mpi python test-python bench-python
 
 setup:
 	@bash scripts/setup-mujoco.sh
@@ -51,3 +51,24 @@ bench-mpi: setup
 bench-peer: setup
 	$(CARGO) build --release -p gaitlab
 	bash scripts/bench-peer.sh
+
+# The Python package (docs/python.md): builds the wheel (maturin, release,
+# into target/) and installs it into the git-ignored venv target/python-venv,
+# which scripts/setup-python-venv.sh makes once (maturin, pytest, numpy,
+# pandas, matplotlib, tqdm from PyPI). Outside it: `pip install ./python`.
+PYTHON_VENV = target/python-venv/bin/python
+python: setup
+	@bash scripts/setup-python-venv.sh >/dev/null
+	PATH="$(CURDIR)/target/python-venv/bin:$$PATH" $(PYTHON_VENV) -m pip install --quiet --disable-pip-version-check --no-build-isolation --force-reinstall --no-deps ./python
+
+# pytest on the installed package; some tests compare with the release
+# `gaitlab` binary (GAITLAB=BINARY to test another).
+GAITLAB ?= target/release/gaitlab
+test-python: python
+	$(CARGO) build --release -p gaitlab
+	GAITLAB=$(GAITLAB) $(PYTHON_VENV) -m pytest -q python/tests
+
+# One trial from Python against the same trial from Rust, in one process:
+# the Python layer's overhead (python/bench/overhead.py).
+bench-python: python
+	$(PYTHON_VENV) python/bench/overhead.py

@@ -1,0 +1,246 @@
+//! The stages of the commands (`explore`, `sensitivity`, `adapt`,
+//! `adapt-eval`) on trials run here, with the GIL released while they run,
+//! progress reported to Python and Ctrl-C honoured after each commit
+//! ([`Watch`]).
+
+use std::path::PathBuf;
+
+use evaluate::Evaluator;
+use features::Context;
+use pipeline::Store;
+use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan};
+use pipeline::adaptation::online::{self, AdaptPlan};
+use pipeline::analysis::{IdentificationMode, IdentificationOptions};
+use pipeline::explore::ExploreEnd;
+use pipeline::sensitivity::{Plan, dataset};
+use pipeline::table::Table;
+use pyo3::prelude::*;
+
+use crate::errors::{self, ConfigError, usage};
+use crate::progress::Watch;
+
+/// A result table: name, title and CSV.
+type TableText = (String, String, String);
+
+fn texts(tables: &[Table]) -> Vec<TableText> {
+    tables.iter().map(|t| (t.name.clone(), t.title.clone(), t.csv())).collect()
+}
+
+fn workers(asked: Option<usize>) -> PyResult<usize> {
+    evaluate::workers(asked).map_err(|e| errors::setup(e, usage))
+}
+
+/// `NAME=VALUES` (as on the command line) → one context per value.
+fn context_list(text: &str, what: &str) -> PyResult<Vec<Context>> {
+    let (name, values) = pipeline::context_list::parse_named(text, what).map_err(usage)?;
+    Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
+}
+
+fn stopped(stage: &str) -> PyErr {
+    errors::Error::new_err(format!("the {stage} stopped before its end"))
+}
+
+/// Explores every context of the config into the store (created, or
+/// resumed when it holds the same experiment); returns the store's path.
+#[pyfunction]
+#[pyo3(signature = (config, store=None, workers=None, progress=None))]
+pub fn explore(
+    py: Python<'_>,
+    config: PathBuf,
+    store: Option<PathBuf>,
+    workers: Option<usize>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PathBuf> {
+    let path = store.unwrap_or_else(|| pipeline::explore::default_store(&config));
+    let mut watch = Watch::new("explore", progress);
+    let result = py.detach(|| {
+        let prepared = pipeline::explore::job(&config, &path).map_err(errors::config)?;
+        let workers = self::workers(workers.or(prepared.workers))?;
+        let evaluator =
+            prepared.evaluator(workers).map_err(|e| errors::setup(e, ConfigError::new_err))?;
+        let experiment = prepared.input;
+        let mut store =
+            pipeline::explore::open_store(&path, &experiment).map_err(errors::pipeline)?;
+        let stored = store.run_totals().map_err(errors::store)?.trials;
+        let total = experiment.contexts.points.len() * experiment.trials_per_context();
+        watch.start(total, usize::try_from(stored).unwrap_or(0));
+        match pipeline::explore::run(&experiment, &mut store, evaluator.as_ref(), &mut watch)
+            .map_err(errors::pipeline)?
+        {
+            ExploreEnd::Complete(_) => Ok(()),
+            ExploreEnd::Stopped => Err(stopped("exploration")),
+        }
+    });
+    watch.outcome(result)?;
+    Ok(path)
+}
+
+/// The sensitivity analysis (D_s) of an explored store; returns its tables.
+#[pyfunction]
+#[pyo3(signature = (store, contexts=None, min_speed=None, workers=None, progress=None))]
+pub fn sensitivity(
+    py: Python<'_>,
+    store: PathBuf,
+    contexts: Option<String>,
+    min_speed: Option<f64>,
+    workers: Option<usize>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Vec<TableText>> {
+    if let Some(v) = min_speed.filter(|v| !v.is_finite()) {
+        return Err(usage(format!("min_speed = {v}: must be a finite number of m/s")));
+    }
+    let mut watch = Watch::new("sensitivity", progress);
+    let result = py.detach(|| {
+        let text = contexts.as_deref().unwrap_or_default();
+        let contexts = if text.is_empty() { Vec::new() } else { context_list(text, "contexts")? };
+        let plan = Plan { min_speed, contexts };
+        let prepared = pipeline::sensitivity::job(&store, plan, format!("contexts {text}"))
+            .map_err(errors::pipeline)?;
+        let evaluator =
+            prepared.evaluator(self::workers(workers)?).map_err(|e| errors::setup(e, usage))?;
+        let (mut store, plan) = prepared.input;
+        let summary = pipeline::sensitivity::run(&plan, &mut store, evaluator.as_ref(), &mut watch)
+            .map_err(errors::pipeline)?;
+        if !summary.complete {
+            return Err(stopped("sensitivity analysis"));
+        }
+        let input = pipeline::sensitivity::report_input(&store).map_err(errors::pipeline)?;
+        Ok(texts(&pipeline::sensitivity::tables::tables(&input)))
+    });
+    watch.outcome(result)
+}
+
+/// The identification's options for D_s over `variable`: the thesis's
+/// defaults, overridden (the stages check them).
+fn options(
+    variable: &str,
+    c_s: Option<usize>,
+    c_d: Option<f64>,
+    mode: Option<&str>,
+) -> PyResult<IdentificationOptions> {
+    let mut options = pipeline::adaptation::default_options(variable);
+    options.min_successes = c_s.unwrap_or(options.min_successes);
+    options.dispersion_ratio = c_d.unwrap_or(options.dispersion_ratio);
+    options.mode = match mode {
+        None | Some("thesis") => IdentificationMode::Thesis,
+        Some("normalized") => IdentificationMode::Normalized,
+        Some(other) => {
+            return Err(usage(format!("mode `{other}`: allowed: thesis, normalized")));
+        }
+    };
+    Ok(options)
+}
+
+/// One online adaptation to the unknown context `name = unknown`; returns
+/// `gaitlab adapt --json`'s report (JSON text).
+#[pyfunction]
+#[pyo3(signature = (store, name, unknown, requirements, naive, c_s, c_d, mode, workers=None, progress=None))]
+#[allow(clippy::too_many_arguments)] // the keywords of `gaitlab.adapt`
+pub fn adapt(
+    py: Python<'_>,
+    store: PathBuf,
+    name: String,
+    unknown: f64,
+    requirements: String,
+    naive: bool,
+    c_s: Option<usize>,
+    c_d: Option<f64>,
+    mode: Option<String>,
+    workers: Option<usize>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let mut watch = Watch::new("adapt", progress);
+    let result = py.detach(|| {
+        let given = format!("{name}={unknown}");
+        let workers = self::workers(workers)?;
+        let mut store = Store::open_existing(&store).map_err(errors::store)?;
+        let dataset = dataset::load(&store).map_err(errors::pipeline)?;
+        dataset.check_variable(&name, &given, "context").map_err(errors::pipeline)?;
+        let requirements = pipeline::adaptation::requirements::parse(&requirements, &dataset.data)
+            .map_err(errors::pipeline)?;
+        let options = options(&dataset.variable, c_s, c_d, mode.as_deref())?;
+        let backend = pipeline::setup::stored_backend(&store).map_err(errors::pipeline)?;
+        let context = Context::from([(name.clone(), unknown)]);
+        let evaluator = backend
+            .evaluator(&[context], &format!("context {given}"), workers)
+            .map_err(|e| errors::setup(e, usage))?;
+        let plan = AdaptPlan { dataset, unknown, options, requirements, naive };
+        let result = online::run(&plan, &mut store, evaluator.as_ref(), &mut watch)
+            .map_err(errors::pipeline)?;
+        let report = online::report(&store, &plan, &result).map_err(errors::pipeline)?;
+        Ok(report.to_string())
+    });
+    watch.outcome(result)
+}
+
+/// The evaluation of the adaptation at many unknown values (`gaitlab
+/// adapt-eval`); returns its tables.
+#[pyfunction]
+#[pyo3(signature = (store, unknown, requirements, reduced, oracle, c_s, c_d, mode, min_speed, workers=None, progress=None))]
+#[allow(clippy::too_many_arguments)] // the keywords of `gaitlab.adapt_eval`
+pub fn adapt_eval(
+    py: Python<'_>,
+    store: PathBuf,
+    unknown: String,
+    requirements: Vec<String>,
+    reduced: Option<String>,
+    oracle: bool,
+    c_s: Option<usize>,
+    c_d: Option<f64>,
+    mode: Option<String>,
+    min_speed: f64,
+    workers: Option<usize>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Vec<TableText>> {
+    if !min_speed.is_finite() {
+        return Err(usage(format!("min_speed = {min_speed}: must be a finite number of m/s")));
+    }
+    if requirements.is_empty() {
+        return Err(usage("requirements: give at least one"));
+    }
+    let mut watch = Watch::new("adapt-eval", progress);
+    let result = py.detach(|| {
+        let unknown_contexts = context_list(&unknown, "unknown")?;
+        let reduced = match &reduced {
+            Some(text) => Some(
+                pipeline::context_list::parse_values(text, &format!("reduced {text}"))
+                    .map_err(usage)?,
+            ),
+            None => None,
+        };
+        let mut store = Store::open_existing(&store).map_err(errors::store)?;
+        let dataset = dataset::load(&store).map_err(errors::pipeline)?;
+        let name = unknown_contexts[0].keys().next().expect("one variable").clone();
+        dataset.check_variable(&name, &unknown, "unknown").map_err(errors::pipeline)?;
+        let requirements = requirements
+            .iter()
+            .map(|r| pipeline::adaptation::requirements::parse(r, &dataset.data))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(errors::pipeline)?;
+        let options = options(&dataset.variable, c_s, c_d, mode.as_deref())?;
+        if let Some(values) = &reduced {
+            dataset.restricted(values).map_err(errors::pipeline)?;
+        }
+        let backend = pipeline::setup::stored_backend(&store).map_err(errors::pipeline)?;
+        let evaluator: Box<dyn Evaluator> = backend
+            .evaluator(&unknown_contexts, &format!("unknown {unknown}"), self::workers(workers)?)
+            .map_err(|e| errors::setup(e, usage))?;
+        let plan = EvalPlan {
+            dataset,
+            unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
+            requirements,
+            reduced,
+            options,
+            oracle,
+            min_speed,
+            seed: backend.setup.seed,
+        };
+        match evaluation::run(&plan, &mut store, evaluator.as_ref(), &mut watch)
+            .map_err(errors::pipeline)?
+        {
+            EvalEnd::Complete(result) => Ok(texts(&result.tables())),
+            EvalEnd::Stopped => Err(stopped("evaluation")),
+        }
+    });
+    watch.outcome(result)
+}

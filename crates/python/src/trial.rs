@@ -1,0 +1,225 @@
+//! `gaitlab.trial` and `gaitlab.trials`: walks on MuJoCo, as `gaitlab
+//! trial` runs them, with the GIL released while they simulate.
+
+use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use control::ControllerKind;
+use evaluate::ErrorShape;
+use features::{Context, PenaltyMode, TrialOutcome};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use sim::{Recorder, Robot, TrialSettings};
+
+use crate::errors::{self, usage};
+
+/// One trial as the Python layer passes it: every keyword of `gaitlab.trial`
+/// (None where the library's default applies).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub struct Request {
+    robot: String,
+    joint_map: Option<PathBuf>,
+    controller: String,
+    params: Option<BTreeMap<String, f64>>,
+    params_file: Option<PathBuf>,
+    context: Option<Context>,
+    duration: Option<f64>,
+    control_period: Option<f64>,
+    penalty: Option<String>,
+    record: bool,
+}
+
+/// A checked trial, ready to run.
+struct Spec {
+    robot: Arc<Robot>,
+    kind: &'static dyn ControllerKind,
+    params: Vec<f64>,
+    context: Context,
+    settings: TrialSettings,
+    record: bool,
+}
+
+/// What a trial gave.
+struct Walked {
+    outcome: TrialOutcome,
+    wall_time: f64,
+    /// The time series as CSV, when recorded.
+    series: Option<String>,
+}
+
+type Robots = HashMap<(String, Option<PathBuf>), Arc<Robot>>;
+
+impl Spec {
+    /// Checks everything `gaitlab trial` checks, with its messages; a robot
+    /// is loaded once per batch.
+    fn new(request: Request, robots: &mut Robots) -> PyResult<Spec> {
+        let key = (request.robot.clone(), request.joint_map.clone());
+        let robot = match robots.get(&key) {
+            Some(robot) => robot.clone(),
+            None => {
+                let robot = Arc::new(
+                    Robot::load(&request.robot, request.joint_map.as_deref()).map_err(usage)?,
+                );
+                robots.insert(key, robot.clone());
+                robot
+            }
+        };
+        let kind = control::controller(&request.controller).ok_or_else(|| {
+            let names: Vec<_> = control::controllers().iter().map(|k| k.name()).collect();
+            usage(format!(
+                "unknown controller `{}`; allowed: {}",
+                request.controller,
+                names.join(", ")
+            ))
+        })?;
+        robot.check_controller(kind).map_err(usage)?;
+        let params = params(kind, &request)?;
+        let context = request.context.unwrap_or_default();
+        robot.check_context(&context).map_err(usage)?;
+        let defaults = TrialSettings::default();
+        let penalty = match request.penalty.as_deref() {
+            None => defaults.penalty,
+            Some("fixed") => PenaltyMode::Fixed,
+            Some("time-scaled" | "time_scaled") => PenaltyMode::TimeScaled,
+            Some(other) => {
+                return Err(usage(format!("penalty `{other}`: allowed: fixed, time-scaled")));
+            }
+        };
+        let settings = TrialSettings {
+            duration: request.duration.unwrap_or(defaults.duration),
+            control_period: request.control_period.unwrap_or(defaults.control_period),
+            penalty,
+        };
+        settings.check(&robot).map_err(usage)?;
+        Ok(Spec { robot, kind, params, context, settings, record: request.record })
+    }
+
+    /// The walk; a panic of the controller or simulator is a failed trial.
+    fn run(&self) -> Walked {
+        let recorder = RefCell::new(self.record.then(Recorder::in_memory));
+        let walk = |params: &[f64], context: &Context| {
+            let mut recorder = recorder.borrow_mut();
+            sim::run_trial_recorded(
+                &self.robot,
+                self.kind,
+                params,
+                context,
+                &self.settings,
+                recorder.as_mut(),
+            )
+        };
+        let shape = ErrorShape::catalog(self.settings.duration, self.settings.penalty);
+        let result = evaluate::run_isolated(&walk, &self.params, &self.context, &shape);
+        let series = recorder.into_inner().and_then(Recorder::into_csv);
+        Walked { outcome: result.outcome, wall_time: result.wall_time, series }
+    }
+
+    /// The result as `gaitlab trial --json` reports it, plus the wall time
+    /// and the series.
+    fn result<'py>(&self, py: Python<'py>, walked: Walked) -> PyResult<Bound<'py, PyDict>> {
+        let outcome = walked.outcome;
+        let named: BTreeMap<&str, f64> =
+            self.kind.params().iter().map(|p| p.id).zip(self.params.iter().copied()).collect();
+        let result = PyDict::new(py);
+        result.set_item("robot", self.robot.name())?;
+        result.set_item("controller", self.kind.name())?;
+        result.set_item("success", outcome.success)?;
+        result.set_item("failure", outcome.failure.map(|f| f.as_str()))?;
+        result.set_item("reason", outcome.reason)?;
+        result.set_item("fall_time", outcome.fall_time)?;
+        result.set_item("duration", outcome.duration)?;
+        result.set_item("context", &self.context)?;
+        result.set_item("params", named)?;
+        result.set_item("features", outcome.features)?;
+        result.set_item("penalized", outcome.penalized)?;
+        result.set_item("wall_time", walked.wall_time)?;
+        result.set_item("series", walked.series)?;
+        Ok(result)
+    }
+}
+
+/// The full parameter vector: `params_file` (or the built-in set of the
+/// controller and robot), with `params` replacing its values; without
+/// either file, `params` must name every parameter.
+fn params(kind: &dyn ControllerKind, request: &Request) -> PyResult<Vec<f64>> {
+    let overrides = request.params.clone().unwrap_or_default();
+    let (source, text) = match &request.params_file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
+            (path.display().to_string(), Some(text))
+        }
+        None => (
+            format!("(built-in {}-{}-default.toml)", kind.name(), request.robot),
+            control::builtin_params(kind.name(), &request.robot).map(str::to_owned),
+        ),
+    };
+    match text {
+        Some(text) => control::file_params(kind, &text, &overrides)
+            .map_err(|e| usage(format!("{source}: {e}"))),
+        None => control::resolve_params(kind.params(), &overrides).map_err(|e| {
+            usage(format!(
+                "params: {e} (controller `{}` has no built-in parameters on robot `{}`: give them all, or params_file)",
+                kind.name(),
+                request.robot
+            ))
+        }),
+    }
+}
+
+/// One walk.
+#[pyfunction]
+pub fn trial(py: Python<'_>, request: Request) -> PyResult<Bound<'_, PyDict>> {
+    let spec = Spec::new(request, &mut Robots::new())?;
+    let walked = py.detach(|| spec.run());
+    spec.result(py, walked)
+}
+
+/// Walks in parallel on `workers` threads (default: every core), results
+/// in the order asked; each is what `trial` gives for it, whatever the
+/// number of workers. Signals are handled between rounds of trials, so
+/// Ctrl-C raises KeyboardInterrupt within a round.
+#[pyfunction]
+#[pyo3(signature = (requests, workers=None))]
+pub fn trials(
+    py: Python<'_>,
+    requests: Vec<Request>,
+    workers: Option<usize>,
+) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    let mut robots = Robots::new();
+    let specs =
+        requests.into_iter().map(|r| Spec::new(r, &mut robots)).collect::<PyResult<Vec<_>>>()?;
+    let workers = evaluate::workers(workers).map_err(|e| errors::setup(e, usage))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(workers)
+        .thread_name(|index| format!("gaitlab-trial-{index}"))
+        .build()
+        .map_err(|e| errors::Error::new_err(format!("cannot start {workers} threads: {e}")))?;
+    let round = 4 * workers;
+    let mut walked = Vec::with_capacity(specs.len());
+    for chunk in specs.chunks(round) {
+        let ran: Vec<Walked> =
+            py.detach(|| pool.install(|| chunk.par_iter().map(Spec::run).collect()));
+        walked.extend(ran);
+        py.check_signals()?;
+    }
+    specs.iter().zip(walked).map(|(spec, walked)| spec.result(py, walked)).collect()
+}
+
+/// For the overhead benchmark (python/bench/overhead.py): seconds that the
+/// same trial takes in Rust alone (checks, robot load and walk), without
+/// Python's argument and result conversions.
+#[pyfunction]
+#[pyo3(name = "_time_trial")]
+pub fn time_trial(py: Python<'_>, request: Request) -> PyResult<f64> {
+    py.detach(|| {
+        let start = std::time::Instant::now();
+        let spec = Spec::new(request, &mut Robots::new())?;
+        std::hint::black_box(spec.run());
+        Ok(start.elapsed().as_secs_f64())
+    })
+}
