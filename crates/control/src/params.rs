@@ -23,6 +23,9 @@ use crate::ControllerKind;
 const BUILT_IN: &[(&str, &str, &str)] = &[
     ("cpg", "darwin", include_str!("../../../params/cpg-darwin-default.toml")),
     ("zmp", "icub", include_str!("../../../params/zmp-icub-default.toml")),
+    ("zmp_fb", "icub", include_str!("../../../params/zmp_fb-icub-default.toml")),
+    ("wbc", "icub", include_str!("../../../params/wbc-icub-default.toml")),
+    ("wbc", "manikin", include_str!("../../../params/wbc-manikin-default.toml")),
 ];
 
 /// The parameter file shipped for `controller` on the built-in `robot`, if any.
