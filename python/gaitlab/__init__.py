@@ -144,7 +144,7 @@ def trial(
 ) -> TrialResult:
     """Runs one walking trial, as ``gaitlab trial`` does.
 
-    robot: a built-in robot's name (``darwin``, ``op3``, …), an MJCF file
+    robot: a built-in robot's name (``darwin``, ``icub``, ``manikin``), an MJCF file
         (with ``joint_map``), or a joint-map file naming its MJCF.
     controller: ``cpg``, ``zmp``, ``zmp_fb`` or ``wbc``.
     params: parameter values by id, replacing those of ``params_file`` (or

@@ -34,7 +34,7 @@ def test_bad_trial_input_of_python_only():
         gaitlab.trial(penalty="harsh")
     # No built-in set for cpg on icub: every parameter must be given.
     with pytest.raises(gaitlab.UsageError, match="missing parameters: "):
-        gaitlab.trial(robot="icub", controller="zmp_fb", params={})
+        gaitlab.trial(robot="icub", controller="cpg", params={})
     with pytest.raises(TypeError):
         gaitlab.trial(params={"period": "fast"})
     with pytest.raises(TypeError):
