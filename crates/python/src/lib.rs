@@ -22,7 +22,7 @@ fn _gaitlab(module: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(module)?;
     module.add_function(wrap_pyfunction!(trial::trial, module)?)?;
     module.add_function(wrap_pyfunction!(trial::trials, module)?)?;
-    module.add_function(wrap_pyfunction!(trial::time_trial, module)?)?;
+    module.add_function(wrap_pyfunction!(trial::last_rust_seconds, module)?)?;
     module.add_function(wrap_pyfunction!(store::store_info, module)?)?;
     module.add_function(wrap_pyfunction!(store::export, module)?)?;
     module.add_function(wrap_pyfunction!(store::dump, module)?)?;

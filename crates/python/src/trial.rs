@@ -5,6 +5,8 @@ use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 use control::ControllerKind;
 use evaluate::ErrorShape;
@@ -174,8 +176,13 @@ fn params(kind: &dyn ControllerKind, request: &Request) -> PyResult<Vec<f64>> {
 /// One walk.
 #[pyfunction]
 pub fn trial(py: Python<'_>, request: Request) -> PyResult<Bound<'_, PyDict>> {
-    let spec = Spec::new(request, &mut Robots::new())?;
-    let walked = py.detach(|| spec.run());
+    let start = Instant::now();
+    let (spec, walked) = py.detach(|| {
+        let spec = Spec::new(request, &mut Robots::new())?;
+        let walked = spec.run();
+        PyResult::Ok((spec, walked))
+    })?;
+    LAST_RUST_SECONDS.store(start.elapsed().as_secs_f64().to_bits(), Ordering::Relaxed);
     spec.result(py, walked)
 }
 
@@ -210,16 +217,15 @@ pub fn trials(
     specs.iter().zip(walked).map(|(spec, walked)| spec.result(py, walked)).collect()
 }
 
+/// Seconds the last [`trial`] spent in Rust (checks, robot load, walk),
+/// as f64 bits: the overhead benchmark compares it with the whole call.
+static LAST_RUST_SECONDS: AtomicU64 = AtomicU64::new(0);
+
 /// For the overhead benchmark (python/bench/overhead.py): seconds that the
-/// same trial takes in Rust alone (checks, robot load and walk), without
-/// Python's argument and result conversions.
+/// last `trial` call spent in Rust, without Python's argument and result
+/// conversions.
 #[pyfunction]
-#[pyo3(name = "_time_trial")]
-pub fn time_trial(py: Python<'_>, request: Request) -> PyResult<f64> {
-    py.detach(|| {
-        let start = std::time::Instant::now();
-        let spec = Spec::new(request, &mut Robots::new())?;
-        std::hint::black_box(spec.run());
-        Ok(start.elapsed().as_secs_f64())
-    })
+#[pyo3(name = "_last_rust_seconds")]
+pub fn last_rust_seconds() -> f64 {
+    f64::from_bits(LAST_RUST_SECONDS.load(Ordering::Relaxed))
 }
