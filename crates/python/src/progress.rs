@@ -56,15 +56,15 @@ impl Watch {
 
     fn report(&self) {
         let Some(callback) = &self.callback else { return };
-        let label = self.label.lock().unwrap_or_else(|p| p.into_inner()).clone();
-        let args = (
-            self.stage,
-            label,
-            self.done.load(Ordering::Relaxed),
-            self.total.load(Ordering::Relaxed),
-            self.failed.load(Ordering::Relaxed),
-        );
         Python::attach(|py| {
+            // Read under the GIL, so that successive calls see growing counts.
+            let args = (
+                self.stage,
+                self.label.lock().unwrap_or_else(|p| p.into_inner()).clone(),
+                self.done.load(Ordering::Relaxed),
+                self.total.load(Ordering::Relaxed),
+                self.failed.load(Ordering::Relaxed),
+            );
             if let Err(error) = callback.call1(py, args) {
                 self.keep(error);
             }
