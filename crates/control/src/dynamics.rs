@@ -47,9 +47,13 @@ pub struct Point {
     pub bias: [f64; 3],
 }
 
-/// A joint the controller drives (one per role of its kind, in order).
+/// A joint the controller drives (one per role of its kind that the robot
+/// has, in the kind's order).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrivenJoint {
+    /// Its role's index in [`ControllerKind::roles`](crate::ControllerKind::roles):
+    /// where its command goes in the controller's output.
+    pub role: usize,
     /// Its index among the `nv` generalized velocities.
     pub dof: usize,
     /// Role angle = `sign` · (model angle − offset); a role torque is
@@ -83,13 +87,15 @@ pub struct Dynamics {
     pub mass: f64,
     /// Physics timestep, s.
     pub timestep: f64,
-    /// The driven joints, one per role of the controller's kind.
+    /// The driven joints: one per role of the controller's kind that the
+    /// robot has (an optional role the joint map lacks has none).
     pub joints: Vec<DrivenJoint>,
     /// The torso (the body the trial tracks).
     pub torso: Frame,
     /// Each foot (left, right): the sole centre, oriented as the foot body.
     pub feet: [Frame; 2],
-    /// Each foot's contact points with the floor: the sole's corners.
+    /// Each foot's contact points with the floor: the corners of its sole
+    /// outline (3 or 4, from the collision shapes).
     pub contacts: [Vec<Point>; 2],
     /// The whole-body centre of mass.
     pub com: Point,
@@ -116,6 +122,7 @@ impl Dynamics {
             bias: [0.0; 3],
         };
         let joint = DrivenJoint {
+            role: 0,
             dof: 0,
             sign: 1.0,
             angle: 0.0,

@@ -13,6 +13,7 @@
 //! angles ([`ControllerKind::command`]).
 
 mod cpg;
+pub mod defaults;
 mod dynamics;
 mod params;
 mod role;
@@ -20,6 +21,7 @@ pub mod wbc;
 mod zmp;
 
 pub use cpg::Cpg;
+pub use defaults::Size;
 pub use dynamics::{DrivenJoint, Dynamics, Frame, Point};
 pub use params::{ParamError, ParamSpec, parse_param_file, resolve_params};
 pub use role::Role;
@@ -82,6 +84,15 @@ pub trait ControllerKind: Sync {
     fn name(&self) -> &'static str;
     /// The joint roles this controller drives, in the order of its targets.
     fn roles(&self) -> &'static [Role];
+    /// The roles of [`Self::roles`] it can do without: a robot whose joint
+    /// map lacks one still runs it (the trial shows the controller an angle
+    /// of 0 for it and drops its target). By default the hip yaws and ankle
+    /// rolls, so legs of 5 joints (no ankle roll, as on Unitree H1) or
+    /// without hip yaw walk with the joints they have; a controller that
+    /// truly needs them says so by returning fewer.
+    fn optional_roles(&self) -> &'static [Role] {
+        &OPTIONAL_LEG_ROLES
+    }
     /// The open parameters, in the controller's own (thesis) order.
     fn params(&self) -> &'static [ParamSpec];
     /// Builds a controller from one value per [`Self::params`] entry (natural
@@ -93,6 +104,11 @@ pub trait ControllerKind: Sync {
         Command::Angles
     }
 }
+
+/// The leg roles a controller can usually do without: hip yaw (walking
+/// straight, it stays 0) and ankle roll (the sole then rolls with the leg).
+pub const OPTIONAL_LEG_ROLES: [Role; 4] =
+    [Role::LHipYaw, Role::LAnkleRoll, Role::RHipYaw, Role::RAnkleRoll];
 
 /// What a controller's outputs are, one per role.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -116,8 +132,11 @@ pub struct Body {
     /// Whole-body centre of mass in the initial pose, in the torso frame
     /// (x forward, y left, z up), m.
     pub com: [f64; 3],
-    /// The legs (left, right), when the joint map has every leg role.
+    /// The legs (left, right), when the joint map has each leg's hip pitch,
+    /// knee and ankle pitch.
     pub legs: Option<[Leg; 2]>,
+    /// Sole length (along x) and width (along y), m, the mean of both feet.
+    pub foot: [f64; 2],
 }
 
 /// One leg at the role-zero pose (all role angles 0: legs straight), as
@@ -126,10 +145,18 @@ pub struct Body {
 pub struct Leg {
     /// Where the hip pitch axis crosses the leg.
     pub hip: [f64; 3],
+    /// A point of the hip yaw axis and one of the hip roll axis (`hip` on
+    /// legs whose hip axes meet there, or that lack those joints): on
+    /// Unitree H1 the roll axis passes 0.115 m inside the pitch point.
+    pub hip_yaw: [f64; 3],
+    pub hip_roll: [f64; 3],
     /// The knee axis.
     pub knee: [f64; 3],
     /// The ankle pitch axis.
     pub ankle: [f64; 3],
+    /// A point of the ankle roll axis (`ankle` where it crosses there, or
+    /// the leg has no ankle roll).
+    pub ankle_roll: [f64; 3],
     /// Centre of the sole.
     pub sole: [f64; 3],
 }

@@ -55,6 +55,20 @@ impl ParamSpec {
         (self.min..=self.max).contains(&value)
     }
 
+    /// Whether a controller can be built with `value`: finite, and of the
+    /// sign of the range (positive where the range is, not negative where it
+    /// starts at 0). The range itself is what the optimizer searches, which
+    /// the simulator scales to each robot's body ([`crate::defaults`]), so a
+    /// controller does not refuse values outside this table.
+    pub fn admits(&self, value: f64) -> bool {
+        value.is_finite() && (self.min < 0.0 || value >= 0.0) && (self.min <= 0.0 || value > 0.0)
+    }
+
+    /// A copy with the range `[min, max]`.
+    pub fn with_range(&self, min: f64, max: f64) -> ParamSpec {
+        ParamSpec { min, max, ..*self }
+    }
+
     /// The range as written in messages, e.g. `0.1..=1.5 s`.
     fn range_text(&self) -> String {
         let range = format!("{:?}..={:?}", self.min, self.max);

@@ -79,9 +79,9 @@
 //!   at every physics step (sim's torque path).
 //!
 //! The controller needs no particular joint: it works on whatever joints
-//! its roles map to (a leg without an ankle roll has simply one driven
-//! joint fewer; build a [`Wbc`] for such a role list with a kind of your
-//! own) and on any actuator the simulator can turn a torque into (motors
+//! its roles map to (a leg without an ankle roll, like Unitree H1's, has
+//! simply one driven joint fewer: hip yaws and ankle rolls are optional
+//! roles) and on any actuator the simulator can turn a torque into (motors
 //! and position or velocity servos).
 
 mod cholesky;
@@ -470,7 +470,10 @@ impl Controller for Wbc {
         dt: f64,
         torques: &mut [f64],
     ) {
-        assert_eq!(torques.len(), dynamics.joints.len(), "one torque per driven joint");
+        assert!(
+            dynamics.joints.iter().all(|joint| joint.role < torques.len()),
+            "one torque per role of the kind"
+        );
         assert!(
             dt >= 0.0 && dt.is_finite(),
             "control step dt = {dt} s must be finite and not negative"
@@ -504,8 +507,10 @@ impl Controller for Wbc {
                 self.torques.resize(joints, 0.0);
             }
         }
-        for ((out, tau), joint) in torques.iter_mut().zip(&self.torques).zip(&dynamics.joints) {
-            *out = joint.sign * tau;
+        // Roles the robot lacks get no torque.
+        torques.fill(0.0);
+        for (tau, joint) in self.torques.iter().zip(&dynamics.joints) {
+            torques[joint.role] = joint.sign * tau;
         }
         self.walk = Some(walk);
         self.stats.seconds += clock.elapsed().as_secs_f64();

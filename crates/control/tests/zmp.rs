@@ -10,8 +10,11 @@ const PERIOD: f64 = 0.008;
 fn body() -> Body {
     let leg = |y: f64| Leg {
         hip: [0.0, y, -0.12],
+        hip_yaw: [0.0, y, -0.12],
+        hip_roll: [0.0, y, -0.12],
         knee: [0.0, y, -0.3436],
         ankle: [0.0, y, -0.5566],
+        ankle_roll: [0.0, y, -0.5566],
         sole: [0.02, y, -0.5976],
     };
     Body {
@@ -19,6 +22,7 @@ fn body() -> Body {
         torso_height: 0.57,
         com: [0.015, 0.0, -0.04],
         legs: Some([leg(0.068), leg(-0.068)]),
+        foot: [0.15, 0.08],
     }
 }
 

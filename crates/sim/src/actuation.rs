@@ -1,9 +1,31 @@
-//! The trial's low-level layer for controllers that command joint torques
-//! ([`control::Command::Torques`]): each driven joint's actuator, read from
-//! the compiled model, turns the commanded torque into its `ctrl` at every
-//! physics step.
+//! The trial's low-level layer: how controller commands reach each joint's
+//! actuator, whatever kind it is.
 //!
-//! Any actuator whose force is affine in its control and its state is
+//! **Actuators** are read from the compiled model ([`ActuatorKind`]): a
+//! position servo (MuJoCo's `gain·ctrl + b₁·length + b₂·velocity` with
+//! b₁ = −gain: `<position>`, kp = gain, kv = −b₂), a torque motor (gain,
+//! no bias: `<motor>`), a velocity servo (b₂ = −gain: `<velocity>`), or
+//! another actuator whose force is affine in its control.
+//!
+//! **Angle commands** (controllers that write joint targets): a position
+//! servo gets the target as its control (times the gear) at each control
+//! step and tracks it with its own kp and kv. Every other actuator gets a
+//! joint PD that the trial closes at the physics rate,
+//! `τ = kp·(target − q) − kd·q̇`, turned into the control that applies τ
+//! (see below); its gains come from the joint map's `[gains]`, else from
+//! the body ([`derived_gains`]). Joints no controller drives hold their
+//! initial (or `fixed`) angle the same way.
+//!
+//! **Gravity feed-forward** (joint map `feed_forward = true`, off by
+//! default): at each control step every joint held at an angle also gets
+//! the static torque that holds the present pose with the robot's weight on
+//! its feet ([`GravityFeedForward`]); a servo gets it as a target offset
+//! τ/(gear·kp), a PD joint adds it. A soft servo then holds a pose its
+//! stiffness alone cannot (stiffness below m·g·h).
+//!
+//! **Torque commands** ([`control::Command::Torques`]): each driven joint's
+//! actuator turns the commanded torque into its `ctrl` at every physics
+//! step. Any actuator whose force is affine in its control and state is
 //! driven exactly: MuJoCo's `gain·ctrl + b₀ + b₁·length + b₂·velocity`
 //! (fixed gain, affine or no bias, no activation dynamics), which covers
 //! torque motors (`<motor>`: gain 1, no bias) and position and velocity
@@ -12,14 +34,23 @@
 //! `(F − b₀ − b₁·length − b₂·velocity) / gain`, recomputed every physics
 //! step from the current joint state, so a servo's stiffness and damping
 //! are cancelled and it applies the torque (ctrl = q + (τ + kv·q̇)/kp for a
-//! position servo with gear 1). Clamping to `ctrlrange` and `forcerange`
-//! (MuJoCo's own) bound what it can apply; [`TorqueActuator::range`] tells
-//! the controller those bounds in advance.
+//! position servo with gear 1).
+//!
+//! **Limits**: clamping to `ctrlrange` and `forcerange` (MuJoCo's own) and
+//! the joint's `actuatorfrcrange` bound what any actuator applies
+//! ([`TorqueActuator::range`] tells a controller in advance); the torque
+//! features count the joint torque actually applied ([`TorqueMeter`]).
 
+mod feed_forward;
+
+use control::Command;
 use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
 
-use crate::robot::RoleJoint;
+pub(crate) use feed_forward::GravityFeedForward;
+
+use crate::joint_map::Gains;
+use crate::robot::{Robot, RoleJoint};
 use crate::workspace::Physics;
 
 /// One driven joint's actuator, as a torque source.
@@ -127,43 +158,310 @@ impl TorqueActuator {
     }
 }
 
-/// The torques commanded to the driven joints, applied every physics step.
-#[derive(Debug, Clone)]
-pub(crate) struct TorqueDrive {
-    actuators: Vec<TorqueActuator>,
-    signs: Vec<f64>,
-    /// Model convention, N·m.
-    torques: Vec<f64>,
+/// What an actuator is, read from the compiled model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ActuatorKind {
+    /// A position servo: force = kp·(ctrl − length) − kv·velocity.
+    Position { kp: f64, kv: f64 },
+    /// A torque motor: force = gain·ctrl.
+    Motor { gain: f64 },
+    /// A velocity servo: force = kv·(ctrl − velocity).
+    Velocity { kv: f64 },
+    /// Another actuator whose force is affine in its control.
+    Affine,
+    /// One the trial cannot drive (activation dynamics on an actuator that
+    /// is not a position servo, a gain that is not fixed, …).
+    Unsupported,
 }
 
-impl TorqueDrive {
-    /// The drive of `joints` (one per role), or why one cannot take torques.
-    pub fn new(model: &MjModel, joints: &[&RoleJoint]) -> Result<TorqueDrive, String> {
-        let actuators = joints
+impl ActuatorKind {
+    /// Actuator `a` of `model`.
+    pub fn of(model: &MjModel, a: usize) -> ActuatorKind {
+        let gain = model.actuator_gainprm()[a][0];
+        let fixed = model.actuator_gaintype()[a] == mjtGain::mjGAIN_FIXED && gain != 0.0;
+        let no_dynamics = model.actuator_dyntype()[a] == mjtDyn::mjDYN_NONE;
+        let bias = match model.actuator_biastype()[a] {
+            mjtBias::mjBIAS_NONE => Some([0.0; 3]),
+            mjtBias::mjBIAS_AFFINE => {
+                let b = model.actuator_biasprm()[a];
+                Some([b[0], b[1], b[2]])
+            }
+            _ => None,
+        };
+        let same = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs();
+        match bias {
+            Some([b0, b1, b2]) if fixed && b0 == 0.0 && same(-b1, gain) && b2 <= 0.0 => {
+                // −0.0 for a servo without damping reads as 0.
+                ActuatorKind::Position { kp: gain, kv: 0.0 - b2 }
+            }
+            Some([0.0, 0.0, 0.0]) if fixed && no_dynamics => ActuatorKind::Motor { gain },
+            Some([0.0, 0.0, b2]) if fixed && no_dynamics && same(-b2, gain) => {
+                ActuatorKind::Velocity { kv: gain }
+            }
+            _ if TorqueActuator::new(model, a).is_ok() => ActuatorKind::Affine,
+            _ => ActuatorKind::Unsupported,
+        }
+    }
+
+    /// Its name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            ActuatorKind::Position { .. } => "position servo",
+            ActuatorKind::Motor { .. } => "torque motor",
+            ActuatorKind::Velocity { .. } => "velocity servo",
+            ActuatorKind::Affine => "affine actuator",
+            ActuatorKind::Unsupported => "unsupported actuator",
+        }
+    }
+}
+
+/// How the trial holds one actuated joint at an angle (resolved once per
+/// robot).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct JointDrive {
+    pub actuator: usize,
+    pub joint: usize,
+    pub qpos: usize,
+    pub dof: usize,
+    /// Joint torque = gear · actuator force; length = gear · angle.
+    pub gear: f64,
+    pub kind: ActuatorKind,
+    /// The PD the trial closes, for every actuator but a position servo.
+    pub pd: Option<JointLoop>,
+    /// The angle held when no controller drives the joint (model, rad).
+    pub hold: f64,
+    /// Joint limits (model angles), when the joint is limited.
+    pub range: Option<[f64; 2]>,
+}
+
+/// A joint PD closed by the trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct JointLoop {
+    pub gains: Gains,
+    /// Whether the gains were derived from the body (else the joint map's).
+    pub derived: bool,
+    pub torque: TorqueActuator,
+}
+
+impl JointDrive {
+    /// The joint's stiffness about its target, N·m/rad: the servo's
+    /// gear²·kp or the PD's kp.
+    pub fn stiffness(&self) -> f64 {
+        match (self.kind, &self.pd) {
+            (ActuatorKind::Position { kp, .. }, _) => self.gear * self.gear * kp,
+            (_, Some(pd)) => pd.gains.kp,
+            _ => 0.0,
+        }
+    }
+
+    /// The servo's joint stiffness, when it is a position servo.
+    fn servo_stiffness(&self) -> Option<f64> {
+        match self.kind {
+            ActuatorKind::Position { kp, .. } if self.pd.is_none() => {
+                Some(self.gear * self.gear * kp)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// Joint-loop gains derived from the body, for an actuator that is not a
+/// position servo and has no `[gains]` entry:
+///
+/// - stiffness `kp = max(2·L, I·ω²)`: twice the gravity stiffness L the
+///   joint works against (m·g·h for a joint between the torso and a foot,
+///   m the robot's mass and h its CoM height: the whole robot toppling over
+///   the stance leg; for any other joint the static moment m_s·g·r_s of the
+///   bodies it moves, r_s the distance of their CoM from its axis), and at
+///   least what moves its own inertia I (M's diagonal entry at the initial
+///   pose, armature included) at ω = 4/√(h/g), four times the pendulum
+///   frequency;
+/// - damping `kd = 2·√(kp·I)`: the joint's own motion critically damped;
+/// - both capped where the explicit loop at the physics step `dt` stays
+///   stable: `kp ≤ I/(4·dt²)`, `kd ≤ I/dt`.
+pub(crate) fn derived_gains(load: f64, inertia: f64, pendulum_time: f64, dt: f64) -> Gains {
+    let omega = 4.0 / pendulum_time;
+    let kp = (2.0 * load).max(inertia * omega * omega).min(inertia / (4.0 * dt * dt));
+    let kd = (2.0 * (kp * inertia).sqrt()).min(inertia / dt);
+    Gains { kp, kd }
+}
+
+/// What one actuated joint follows during a trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Goal {
+    /// A model angle, rad.
+    Angle(f64),
+    /// A joint torque, N·m (model convention).
+    Torque(f64),
+}
+
+/// One actuated joint during a trial.
+#[derive(Debug, Clone)]
+struct Joint {
+    drive: JointDrive,
+    /// The actuator as a torque source, for PD joints and torque commands.
+    torque: Option<TorqueActuator>,
+    goal: Goal,
+    /// Feed-forward torque, N·m (model convention).
+    feed_forward: f64,
+}
+
+/// The low-level layer of one trial (see the module docs).
+#[derive(Debug, Clone)]
+pub(crate) struct LowLevel {
+    joints: Vec<Joint>,
+    /// Per role of the controller: its joint (index in `joints`), sign and
+    /// offset, or `None` where the robot lacks the role.
+    roles: Vec<Option<(usize, f64, f64)>>,
+    command: Command,
+    /// Joints set every physics step (PDs, torques).
+    stepped: Vec<usize>,
+    feed_forward: Option<GravityFeedForward>,
+}
+
+impl LowLevel {
+    /// The layer for `roles` (one per controller role; `None` where the
+    /// robot lacks it) commanded as `command`, on `model` (the trial's copy),
+    /// or why a commanded actuator cannot follow the command.
+    pub fn new(
+        model: &MjModel,
+        robot: &Robot,
+        roles: &[Option<&RoleJoint>],
+        command: Command,
+    ) -> Result<LowLevel, String> {
+        let mut joints: Vec<Joint> = robot
+            .drives
             .iter()
-            .map(|joint| TorqueActuator::new(model, joint.actuator))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(TorqueDrive {
-            signs: joints.iter().map(|joint| joint.sign).collect(),
-            torques: vec![0.0; actuators.len()],
-            actuators,
-        })
+            .map(|drive| Joint {
+                torque: drive.pd.map(|pd| pd.torque),
+                goal: Goal::Angle(drive.hold),
+                drive: drive.clone(),
+                feed_forward: 0.0,
+            })
+            .collect();
+        let mut mapped = Vec::with_capacity(roles.len());
+        for joint in roles {
+            let Some(joint) = joint else {
+                mapped.push(None);
+                continue;
+            };
+            let index = robot.drives.iter().position(|d| d.actuator == joint.actuator).ok_or_else(
+                || format!("joint {} has no actuator the trial can drive", joint.qpos),
+            )?;
+            if command == Command::Torques {
+                let entry = &mut joints[index];
+                entry.torque = Some(TorqueActuator::new(model, joint.actuator)?);
+                entry.goal = Goal::Torque(0.0);
+            }
+            mapped.push(Some((index, joint.sign, joint.offset)));
+        }
+        let stepped = (0..joints.len()).filter(|&j| joints[j].torque.is_some()).collect::<Vec<_>>();
+        let feed_forward = robot.feed_forward.then(|| GravityFeedForward::new(model, robot));
+        Ok(LowLevel { joints, roles: mapped, command, stepped, feed_forward })
     }
 
-    /// Takes the controller's torques (controller convention, one per role).
-    pub fn command(&mut self, torques: &[f64]) {
-        for ((torque, sign), commanded) in self.torques.iter_mut().zip(&self.signs).zip(torques) {
-            *torque = sign * commanded;
+    /// Takes the controller's outputs (one per role, controller convention);
+    /// position servos get their new targets at once.
+    pub fn command(&mut self, outputs: &[f64], data: &mut Physics) {
+        for (output, role) in outputs.iter().zip(&self.roles) {
+            let Some((j, sign, offset)) = *role else { continue };
+            let joint = &mut self.joints[j];
+            match self.command {
+                Command::Angles => {
+                    let mut angle = offset + sign * output;
+                    if let Some([low, high]) = joint.drive.range {
+                        angle = angle.clamp(low, high);
+                    }
+                    joint.goal = Goal::Angle(angle);
+                    if joint.torque.is_none() {
+                        data.ctrl_mut()[joint.drive.actuator] = servo_ctrl(joint, angle);
+                    }
+                }
+                Command::Torques => joint.goal = Goal::Torque(sign * output),
+            }
         }
     }
 
-    /// Sets each actuator's control for the commanded torque at the current
-    /// state; call before every physics step.
+    /// Updates the gravity feed-forward, if on, from the state and the
+    /// floor's normal force on each foot; held servos get their offset
+    /// targets at once. Call at each control step, before [`Self::command`].
+    pub fn update_feed_forward(&mut self, data: &mut Physics, foot_force: [f64; 2]) {
+        let Some(feed_forward) = self.feed_forward.as_mut() else { return };
+        let torques = feed_forward.update(data, foot_force);
+        for joint in &mut self.joints {
+            joint.feed_forward = torques[joint.drive.dof];
+            if let (Goal::Angle(angle), None) = (joint.goal, joint.torque) {
+                data.ctrl_mut()[joint.drive.actuator] = servo_ctrl(joint, angle);
+            }
+        }
+    }
+
+    /// Sets the controls of the PD joints and torque-commanded joints for
+    /// the present state; call before every physics step.
     pub fn apply(&self, data: &mut Physics) {
-        for (actuator, &torque) in self.actuators.iter().zip(&self.torques) {
-            let (q, qd) = (data.qpos()[actuator.qpos], data.qvel()[actuator.dof]);
-            data.ctrl_mut()[actuator.actuator] = actuator.ctrl(torque, q, qd);
+        for &j in &self.stepped {
+            let joint = &self.joints[j];
+            let Some(actuator) = &joint.torque else { continue };
+            let (q, qd) = (data.qpos()[joint.drive.qpos], data.qvel()[joint.drive.dof]);
+            let torque = match (joint.goal, joint.drive.pd) {
+                (Goal::Torque(torque), _) => torque,
+                (Goal::Angle(angle), Some(pd)) => {
+                    pd.gains.kp * (angle - q) - pd.gains.kd * qd + joint.feed_forward
+                }
+                (Goal::Angle(_), None) => continue,
+            };
+            data.ctrl_mut()[joint.drive.actuator] = actuator.ctrl(torque, q, qd);
         }
+    }
+}
+
+/// A position servo's control for `angle`, with its feed-forward as a
+/// target offset.
+fn servo_ctrl(joint: &Joint, angle: f64) -> f64 {
+    let target = joint.drive.gear * angle;
+    match joint.drive.servo_stiffness() {
+        Some(stiffness) if joint.feed_forward != 0.0 => {
+            target + joint.feed_forward * joint.drive.gear / stiffness
+        }
+        _ => target,
+    }
+}
+
+/// The joint torque each actuator applies, for the torque features: gear ×
+/// actuator force (MuJoCo clamps the force to `forcerange`), clamped to the
+/// joint's `actuatorfrcrange`.
+#[derive(Debug, Clone)]
+pub(crate) struct TorqueMeter {
+    /// Per actuator: gear and the joint's range (joint transmissions only).
+    terms: Vec<(f64, Option<[f64; 2]>)>,
+}
+
+impl TorqueMeter {
+    pub fn new(model: &MjModel) -> TorqueMeter {
+        let terms = (0..model.ffi().nu as usize)
+            .map(|a| {
+                if model.actuator_trntype()[a] != mjtTrn::mjTRN_JOINT {
+                    return (1.0, None);
+                }
+                let joint = model.actuator_trnid()[a][0] as usize;
+                let limited = model.jnt_actfrclimited()[joint];
+                (model.actuator_gear()[a][0], limited.then(|| model.jnt_actfrcrange()[joint]))
+            })
+            .collect();
+        TorqueMeter { terms }
+    }
+
+    /// τᵀτ over the actuators, N²·m².
+    pub fn squared(&self, data: &Physics) -> f64 {
+        data.actuator_force()
+            .iter()
+            .zip(&self.terms)
+            .map(|(force, (gear, range))| {
+                let torque = gear * force;
+                let torque = range.map_or(torque, |[low, high]| torque.clamp(low, high));
+                torque * torque
+            })
+            .sum()
     }
 }
 

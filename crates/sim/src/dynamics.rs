@@ -31,6 +31,8 @@ use crate::workspace::Physics;
 /// A driven joint as the probe reads it.
 #[derive(Debug, Clone)]
 struct Joint {
+    /// Its role's index among the controller's roles.
+    role: usize,
     qpos: usize,
     dof: usize,
     sign: f64,
@@ -51,8 +53,8 @@ pub(crate) struct Probe {
     /// Bodies with mass, for the CoM's J̇q̇.
     masses: Vec<(usize, f64)>,
     torso: usize,
-    /// Foot bodies, sole centres and corners in their frames.
-    feet: [(usize, [f64; 3], [[f64; 3]; 4]); 2],
+    /// Foot bodies, sole centres and contact points in their frames.
+    feet: [(usize, [f64; 3], Vec<[f64; 3]>); 2],
     dynamics: Dynamics,
     /// Scratch Jacobians, 3×nv each.
     jacp: Vec<f64>,
@@ -61,15 +63,17 @@ pub(crate) struct Probe {
 
 impl Probe {
     /// A probe for `robot` on `model` (the trial's own copy, context
-    /// applied), with `joints` driven (one per role).
-    pub fn new(model: &MjModel, robot: &Robot, joints: &[&RoleJoint]) -> Probe {
+    /// applied), with `joints` driven: (index of its role among the
+    /// controller's roles, joint), for each role the robot has.
+    pub fn new(model: &MjModel, robot: &Robot, joints: &[(usize, &RoleJoint)]) -> Probe {
         let nv = model.ffi().nv as usize;
         let dt = model.opt().timestep;
         let joints: Vec<Joint> = joints
             .iter()
-            .map(|joint| {
+            .map(|&(role, joint)| {
                 let id = model.actuator_trnid()[joint.actuator][0] as usize;
                 Joint {
+                    role,
                     qpos: joint.qpos,
                     dof: model.jnt_dofadr()[id] as usize,
                     sign: joint.sign,
@@ -105,10 +109,10 @@ impl Probe {
             .collect();
         let feet = [0, 1].map(|side| {
             let foot = &robot.feet[side];
-            let centre = std::array::from_fn(|k| foot.sole.iter().map(|c| c[k]).sum::<f64>() / 4.0);
-            (foot.body, centre, foot.sole)
+            (foot.body, foot.centre(), foot.sole.corners().to_vec())
         });
-        let mut dynamics = Dynamics::zeroed(nv, joints.len(), [4, 4]);
+        let contacts = [0, 1].map(|side| feet[side].2.len());
+        let mut dynamics = Dynamics::zeroed(nv, joints.len(), contacts);
         // What the trial's model copy fixes.
         dynamics.gravity = model.opt().gravity;
         dynamics.mass = model.body_mass().iter().sum();
@@ -152,6 +156,7 @@ impl Probe {
             dynamics.bias[joint.dof] += joint.gear * data.actuator_force()[joint.actuator];
             let (angle, velocity) = (data.qpos()[joint.qpos], data.qvel()[joint.dof]);
             *out = DrivenJoint {
+                role: joint.role,
                 dof: joint.dof,
                 sign: joint.sign,
                 angle,
@@ -312,7 +317,8 @@ mod tests {
         let robot = Robot::load("icub", None).unwrap();
         let model = robot.model.clone();
         let mut data = start(&robot);
-        let joints: Vec<&RoleJoint> = Role::LEGS.iter().map(|role| &robot.roles[role]).collect();
+        let joints: Vec<(usize, &RoleJoint)> =
+            Role::LEGS.iter().enumerate().map(|(k, role)| (k, &robot.roles[role])).collect();
         let mut probe = Probe::new(&model, &robot, &joints);
         let d = probe.update(&mut data).clone();
         // SAFETY: the model is the data's own.
@@ -348,7 +354,8 @@ mod tests {
     fn velocities_are_the_jacobians_times_the_joint_velocities() {
         let robot = Robot::load("icub", None).unwrap();
         let mut data = start(&robot);
-        let joints: Vec<&RoleJoint> = Role::LEGS.iter().map(|role| &robot.roles[role]).collect();
+        let joints: Vec<(usize, &RoleJoint)> =
+            Role::LEGS.iter().enumerate().map(|(k, role)| (k, &robot.roles[role])).collect();
         let mut probe = Probe::new(&robot.model, &robot, &joints);
         let before = probe.update(&mut data).clone();
         // Move the state along q̇ for a short time and compare positions.

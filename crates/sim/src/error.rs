@@ -29,6 +29,8 @@ pub enum SimError {
         "controller `{controller}` drives role `{role}`, which the joint map of robot `{robot}` does not map"
     )]
     MissingRole { controller: String, robot: String, role: &'static str },
+    #[error("{origin}: {message}")]
+    Params { origin: String, message: String },
     #[error("{0}")]
     Settings(String),
 }

@@ -4,6 +4,7 @@
 
 mod actuation;
 mod bench;
+mod check;
 mod context;
 mod dynamics;
 mod error;
@@ -14,16 +15,21 @@ mod push;
 mod record;
 mod replay;
 mod robot;
+mod sole;
 mod trial;
 mod workspace;
 
 pub use bench::{TrialCost, trial_cost};
+pub use check::{
+    ControllerLine, Direction, HeldLine, Margin, RobotCheck, RoleLine, STAND_SECONDS, Stand,
+    Verdict, check_robot,
+};
 pub use context::{ContextVariable, check_context, context_names, context_variables};
 pub use error::SimError;
 pub use push::{Push, run_trial_pushed};
 pub use record::Recorder;
 pub use replay::{ReplayGeom, ReplayRecording, ReplayShape, run_trial_replay};
-pub use robot::{ContextRobot, Robot, robot_names};
+pub use robot::{ContextRobot, ParamRanges, ParamSource, Robot, StartPose, robot_names};
 pub use trial::{
     CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, TrialSettings,
     run_trial, run_trial_recorded,

@@ -173,6 +173,7 @@ pub(crate) fn joint_map() -> (JointMap, BTreeMap<Role, RoleJoint>) {
         roles: roles.iter().map(|(role, joint)| (role.name().to_string(), joint.clone())).collect(),
         feet: Feet { left: "l_foot".into(), right: "r_foot".into() },
         torso: Torso { body: "torso".into() },
+        ..JointMap::default()
     };
     (map, roles)
 }

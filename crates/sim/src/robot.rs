@@ -7,13 +7,15 @@ use std::ops::Deref;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use control::{Body, ControllerKind, Leg, Role};
+use control::{Body, ControllerKind, Leg, ParamSpec, Role, Size, defaults};
 use features::Context;
-use mujoco_rs::mujoco_c::{mjtJoint, mjtTrn};
+use mujoco_rs::mujoco_c::{mj_fullM, mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
 
+use crate::actuation::{ActuatorKind, JointDrive, JointLoop, TorqueActuator, derived_gains};
 use crate::joint_map::{self, JointMap};
 use crate::manikin::{self, Variants};
+use crate::sole::{self, Sole};
 use crate::workspace::Pool;
 use crate::{SimError, context, hooks};
 
@@ -37,6 +39,32 @@ const BUILT_IN: &[BuiltIn] = &[
     },
 ];
 
+/// The parameter files shipped for the built-in robots: (robot,
+/// controller, file name, text). They stay these robots' defaults, so runs
+/// made with them read and resume unchanged.
+const BUILT_IN_PARAMS: &[(&str, &str, &str, &str)] = &[
+    (
+        "darwin",
+        "cpg",
+        "cpg-darwin-default.toml",
+        include_str!("../../../params/cpg-darwin-default.toml"),
+    ),
+    ("icub", "zmp", "zmp-icub-default.toml", include_str!("../../../params/zmp-icub-default.toml")),
+    (
+        "icub",
+        "zmp_fb",
+        "zmp_fb-icub-default.toml",
+        include_str!("../../../params/zmp_fb-icub-default.toml"),
+    ),
+    ("icub", "wbc", "wbc-icub-default.toml", include_str!("../../../params/wbc-icub-default.toml")),
+    (
+        manikin::NAME,
+        "wbc",
+        "wbc-manikin-default.toml",
+        include_str!("../../../params/wbc-manikin-default.toml"),
+    ),
+];
+
 /// Names of the built-in robots: those with a fixed MJCF, then the
 /// generated `manikin`.
 pub fn robot_names() -> Vec<&'static str> {
@@ -46,6 +74,7 @@ pub fn robot_names() -> Vec<&'static str> {
 /// How a controller role reaches the model.
 #[derive(Debug, Clone)]
 pub(crate) struct RoleJoint {
+    pub joint: usize,
     pub qpos: usize,
     pub actuator: usize,
     pub sign: f64,
@@ -65,8 +94,55 @@ pub(crate) enum GeomKind {
 #[derive(Debug, Clone)]
 pub(crate) struct Foot {
     pub body: usize,
-    /// Sole corners in the foot body's frame.
-    pub sole: [[f64; 3]; 4],
+    /// The sole, in the foot body's frame.
+    pub sole: Sole,
+}
+
+impl Foot {
+    /// The sole's centre in the foot body's frame.
+    pub fn centre(&self) -> [f64; 3] {
+        self.sole.centre
+    }
+}
+
+/// The pose a robot starts in.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum StartPose {
+    /// A keyframe: the joint map's `keyframe`, else `stand`; `fallback` when
+    /// neither was there and it is the model's first keyframe.
+    Keyframe { name: String, fallback: bool },
+    /// The model's reference pose `qpos0` (no keyframe at all).
+    Reference,
+}
+
+/// Where a robot's default parameters for a controller come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamSource {
+    /// A parameter file: the joint map's, a shipped one, or `--params`.
+    File(String),
+    /// Derived from the body (control's `defaults`).
+    Derived,
+}
+
+impl std::fmt::Display for ParamSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            ParamSource::File(file) => f.write_str(file),
+            ParamSource::Derived => f.write_str("(derived from the robot's body)"),
+        }
+    }
+}
+
+/// The parameter table of a controller on a robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamRanges {
+    /// What an optimizer searches when an experiment gives no range: the
+    /// controller's table on the robots it was written for (the built-in
+    /// ones), else the table scaled to the robot's body.
+    pub search: Vec<ParamSpec>,
+    /// What parameter files and explicit ranges may use: the union of the
+    /// table and `search`.
+    pub allowed: Vec<ParamSpec>,
 }
 
 /// A loaded robot, shared read-only by all trials (and threads).
@@ -74,6 +150,14 @@ pub struct Robot {
     pub(crate) name: String,
     pub(crate) model: MjModel,
     pub(crate) roles: BTreeMap<Role, RoleJoint>,
+    /// Every actuated joint the trial can hold at an angle, in actuator
+    /// order.
+    pub(crate) drives: Vec<JointDrive>,
+    /// Joints held at the joint map's `fixed` angle: (joint id, angle).
+    pub(crate) fixed: Vec<(usize, f64)>,
+    /// Whether position-held joints get the gravity feed-forward.
+    pub(crate) feed_forward: bool,
+    pub(crate) start: StartPose,
     pub(crate) geoms: Vec<GeomKind>,
     pub(crate) feet: [Foot; 2],
     pub(crate) torso: usize,
@@ -86,6 +170,11 @@ pub struct Robot {
     pub(crate) standing_height: f64,
     /// What controllers may know of the body.
     pub(crate) body: Body,
+    /// Parameter files by controller name: (what to call it, its text).
+    param_files: BTreeMap<String, (String, String)>,
+    /// Whether the controllers' tables were written for this robot (the
+    /// built-in ones): it then searches them unscaled.
+    reference: bool,
     /// For a robot whose model depends on the context (the manikin): the
     /// models compiled per size. `None` for a fixed model.
     variants: Option<Variants>,
@@ -120,6 +209,15 @@ impl Robot {
     /// the default size, and [`Robot::for_context`] gives the one of a
     /// context's `height` and `mass`.
     pub fn load(robot: &str, joint_map: Option<&Path>) -> Result<Robot, SimError> {
+        let built_in_params = |name: &str| {
+            BUILT_IN_PARAMS
+                .iter()
+                .filter(|(robot, ..)| *robot == name)
+                .map(|(_, controller, file, text)| {
+                    (controller.to_string(), (format!("(built-in {file})"), text.to_string()))
+                })
+                .collect::<BTreeMap<_, _>>()
+        };
         if robot == manikin::NAME {
             if let Some(path) = joint_map {
                 return Err(SimError::JointMap {
@@ -130,6 +228,8 @@ impl Robot {
             }
             let mut base = manikin::build(manikin::Size::of(&Context::new()))?;
             base.variants = Some(Variants::default());
+            base.param_files = built_in_params(robot);
+            base.reference = true;
             return Ok(base);
         }
         if let Some(built_in) = BUILT_IN.iter().find(|b| b.name == robot) {
@@ -141,7 +241,12 @@ impl Robot {
                 model: robot.to_string(),
                 message: e.to_string(),
             })?;
-            return Robot::bind_text(robot.to_string(), model, &map_text, &map_name);
+            let mut loaded = Robot::bind_text(robot.to_string(), model, &map_text, &map_name)?;
+            let mut files = built_in_params(robot);
+            files.extend(param_files(&map_text, &map_name, joint_map)?);
+            loaded.param_files = files;
+            loaded.reference = true;
+            return Ok(loaded);
         }
         let path = PathBuf::from(robot);
         let is_file =
@@ -177,7 +282,10 @@ impl Robot {
             model: mjcf.display().to_string(),
             message: e.to_string(),
         })?;
-        Robot::bind_text(robot.to_string(), model, &map_text, &map_path.display().to_string())
+        let map_name = map_path.display().to_string();
+        let mut loaded = Robot::bind_text(robot.to_string(), model, &map_text, &map_name)?;
+        loaded.param_files = param_files(&map_text, &map_name, Some(&map_path))?;
+        Ok(loaded)
     }
 
     /// The robot's name (built-in name or MJCF path).
@@ -205,9 +313,22 @@ impl Robot {
         &self.body
     }
 
-    /// Checks that the joint map gives every role `controller` drives.
+    /// The body's measures that parameters scale with (`None` without leg
+    /// geometry).
+    pub fn size(&self) -> Option<Size> {
+        Size::of(&self.body)
+    }
+
+    /// The pose trials start in.
+    pub fn start_pose(&self) -> &StartPose {
+        &self.start
+    }
+
+    /// Checks that the joint map gives every role `controller` drives and
+    /// cannot do without ([`ControllerKind::optional_roles`]).
     pub fn check_controller(&self, controller: &dyn ControllerKind) -> Result<(), SimError> {
-        match controller.roles().iter().find(|role| !self.roles.contains_key(role)) {
+        let needed = |role: &&Role| !controller.optional_roles().contains(role);
+        match controller.roles().iter().filter(needed).find(|role| !self.roles.contains_key(role)) {
             Some(role) => Err(SimError::MissingRole {
                 controller: controller.name().to_string(),
                 robot: self.name.clone(),
@@ -215,6 +336,96 @@ impl Robot {
             }),
             None => Ok(()),
         }
+    }
+
+    /// The parameter ranges of controller `kind` on this robot.
+    pub fn param_ranges(&self, kind: &dyn ControllerKind) -> ParamRanges {
+        match self.size().filter(|_| !self.reference) {
+            Some(size) => ParamRanges {
+                search: defaults::search_ranges(kind, &size),
+                allowed: defaults::allowed_ranges(kind, &size),
+            },
+            None => ParamRanges { search: kind.params().to_vec(), allowed: kind.params().to_vec() },
+        }
+    }
+
+    /// The default parameters of controller `kind` on this robot: the joint
+    /// map's file for it (or a built-in robot's shipped file), else values
+    /// derived from the body within the search ranges.
+    pub fn default_params(
+        &self,
+        kind: &dyn ControllerKind,
+    ) -> Result<(ParamSource, Vec<f64>), SimError> {
+        if let Some((label, text)) = self.param_files.get(kind.name()) {
+            let values = self.param_values(kind, label, text, &[])?;
+            return Ok((ParamSource::File(label.clone()), values));
+        }
+        let size = self.size().ok_or_else(|| SimError::Params {
+            origin: format!("robot `{}`", self.name),
+            message: format!(
+                "no parameter file for controller `{}`, and no leg geometry (hip pitch, knee and \
+                 ankle pitch roles) to derive parameters from; give a parameter file",
+                kind.name()
+            ),
+        })?;
+        let search = self.param_ranges(kind).search;
+        let values = defaults::default_values(kind, &size)
+            .into_iter()
+            .zip(&search)
+            .map(|(value, spec)| value.clamp(spec.min, spec.max))
+            .collect();
+        Ok((ParamSource::Derived, values))
+    }
+
+    /// The parameters of controller `kind` for a trial: the parameter file
+    /// `file` (else [`Robot::default_params`]), then the `overrides` (id,
+    /// value), checked against the allowed ranges.
+    pub fn load_params(
+        &self,
+        kind: &dyn ControllerKind,
+        file: Option<&Path>,
+        overrides: &[(String, f64)],
+    ) -> Result<(ParamSource, Vec<f64>), SimError> {
+        let (source, text) = match file {
+            Some(path) => (path.display().to_string(), read(path)?),
+            None if overrides.is_empty() => return self.default_params(kind),
+            None => {
+                let (source, values) = self.default_params(kind)?;
+                let specs = kind.params().iter();
+                let named = specs.map(|s| s.id.to_string()).zip(values).chain(overrides.to_vec());
+                let values = named.collect();
+                let allowed = self.param_ranges(kind).allowed;
+                let values = control::resolve_params(&allowed, &values).map_err(|e| {
+                    SimError::Params { origin: source.to_string(), message: e.to_string() }
+                })?;
+                return Ok((source, values));
+            }
+        };
+        let values = self.param_values(kind, &source, &text, overrides)?;
+        Ok((ParamSource::File(source), values))
+    }
+
+    /// A parameter file's values for `kind` with `overrides`, checked
+    /// against the allowed ranges.
+    fn param_values(
+        &self,
+        kind: &dyn ControllerKind,
+        source: &str,
+        text: &str,
+        overrides: &[(String, f64)],
+    ) -> Result<Vec<f64>, SimError> {
+        let error = |message: String| SimError::Params { origin: source.to_string(), message };
+        let (controller, mut values) =
+            control::parse_param_file(text).map_err(|e| error(e.to_string()))?;
+        if controller != kind.name() {
+            return Err(error(format!(
+                "parameters are for controller `{controller}`, not `{}`",
+                kind.name()
+            )));
+        }
+        values.extend(overrides.iter().cloned());
+        control::resolve_params(&self.param_ranges(kind).allowed, &values)
+            .map_err(|e| error(e.to_string()))
     }
 
     /// Checks every context variable: known, in range, and meant for this
@@ -300,6 +511,7 @@ impl Robot {
             foot_bodies[0].clone().map_err(map_error)?,
             foot_bodies[1].clone().map_err(map_error)?,
         ];
+        check_bodies(&model, &map, foot_bodies, torso).map_err(map_error)?;
 
         let geoms = classify_geoms(&model, foot_bodies);
         if !geoms.contains(&GeomKind::Floor) {
@@ -310,28 +522,75 @@ impl Robot {
         }
         give_floor_priority(&mut model, &geoms);
 
-        let qpos0 = initial_pose(&model);
+        let (mut qpos0, start) =
+            initial_pose(&model, map.keyframe.as_deref()).map_err(map_error)?;
+        let mut fixed = Vec::new();
+        for (joint_name, &angle) in &map.fixed {
+            let joint = find(&model, MjtObjBase::mjOBJ_JOINT, joint_name, "joint")
+                .map_err(|m| map_error(format!("fixed.{joint_name}: {m}")))?;
+            qpos0[model.jnt_qposadr()[joint] as usize] = angle;
+            fixed.push((joint, angle));
+        }
         let mut data = MjData::new(&model);
         data.qpos_mut().copy_from_slice(&qpos0);
         data.forward();
-        let hold = holding_controls(&model, &qpos0);
         let standing_height = data.xpos()[torso][2];
         let feet = [0, 1].map(|side| {
             let body = foot_bodies[side];
-            Foot { body, sole: sole_outline(&model, &data, &geoms, side, body) }
+            Foot { body, sole: sole::sole(&model, &data, &geoms, side, body) }
         });
         let sole_height = [0, 1]
             .map(|side| sole_world(&data, &feet[side]).iter().map(|c| c[2]).sum::<f64>() / 4.0);
         let torso_height = standing_height - (sole_height[0] + sole_height[1]) / 2.0;
         // The world body's subtree is the whole robot (the world has no mass).
         let com = to_frame(&data, torso, data.subtree_com()[0]);
-        let legs = measure_legs(&model, &mut data, &roles, &feet, torso);
+        let extent = |foot: &Foot, axis: usize| {
+            let values = foot.sole.outline.iter().map(|c| c[axis]);
+            values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min)
+        };
+        let foot = [0, 1].map(|axis| (extent(&feet[0], axis) + extent(&feet[1], axis)) / 2.0);
+        let drives =
+            resolve_drives(&model, &mut data, &map, &qpos0, foot_bodies, torso_height, com)
+                .map_err(map_error)?;
+        for (role, joint) in &roles {
+            if !drives.iter().any(|drive| drive.actuator == joint.actuator) {
+                let kind = ActuatorKind::of(&model, joint.actuator);
+                return Err(map_error(format!(
+                    "role `{}`: its joint's actuator is an {}, which the trial cannot drive \
+                     (position servos, motors, velocity servos and actuators affine in their \
+                     control without activation dynamics)",
+                    role.name(),
+                    kind.name()
+                )));
+            }
+        }
+        for &(joint, _) in &fixed {
+            if !drives.iter().any(|drive| drive.joint == joint) {
+                return Err(map_error(format!(
+                    "fixed.{}: the joint has no actuator the trial can hold it with",
+                    model.id_to_name(MjtObjBase::mjOBJ_JOINT, joint).unwrap_or("?")
+                )));
+            }
+        }
+        let mut feet = feet;
+        let weight = model.body_mass().iter().sum::<f64>() * norm(model.opt().gravity);
+        for (side, role) in [Role::LAnklePitch, Role::RAnklePitch].into_iter().enumerate() {
+            if let Some(joint) = roles.get(&role) {
+                hold_with_ankle(&model, &data, &mut feet[side], joint, weight);
+            }
+        }
+        let hold = holding_controls(&model, &drives);
+        let legs = measure_legs(&mut data, &roles, &feet, torso);
         drop(data);
-        let body = Body { mass: model.body_mass().iter().sum(), torso_height, com, legs };
+        let body = Body { mass: model.body_mass().iter().sum(), torso_height, com, legs, foot };
         Ok(Robot {
             name,
             model,
             roles,
+            drives,
+            fixed,
+            feed_forward: map.feed_forward,
+            start,
             geoms,
             feet,
             torso,
@@ -339,10 +598,196 @@ impl Robot {
             hold,
             standing_height,
             body,
+            param_files: BTreeMap::new(),
+            reference: false,
             variants: None,
             workspaces: Pool::default(),
         })
     }
+}
+
+/// The parameter files a joint map names (`params`), read relative to it:
+/// controller name → (path, text). `map_path` is `None` for a built-in map.
+fn param_files(
+    map_text: &str,
+    map_name: &str,
+    map_path: Option<&Path>,
+) -> Result<BTreeMap<String, (String, String)>, SimError> {
+    let map_error = |message: String| SimError::JointMap { path: map_name.to_string(), message };
+    let (map, _) = JointMap::parse(map_text).map_err(map_error)?;
+    let folder = map_path.and_then(Path::parent).unwrap_or(Path::new("."));
+    map.params
+        .into_iter()
+        .map(|(controller, file)| {
+            let path = folder.join(&file);
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                map_error(format!("params.{controller}: cannot read {}: {e}", path.display()))
+            })?;
+            Ok((controller, (path.display().to_string(), text)))
+        })
+        .collect()
+}
+
+/// Refuses feet and torso that cannot be: one foot inside the other's
+/// subtree, or a foot whose subtree holds the torso (the whole robot would
+/// be a foot).
+fn check_bodies(
+    model: &MjModel,
+    map: &JointMap,
+    feet: [usize; 2],
+    torso: usize,
+) -> Result<(), String> {
+    let names = [&map.feet.left, &map.feet.right];
+    for side in 0..2 {
+        if in_subtree(model, feet[1 - side], feet[side]) {
+            return Err(format!(
+                "foot `{}` is inside foot `{}`'s subtree; the feet are two separate bodies",
+                names[1 - side],
+                names[side]
+            ));
+        }
+        if in_subtree(model, torso, feet[side]) {
+            return Err(format!(
+                "the torso `{}` is inside foot `{}`'s subtree: the foot would be the whole robot",
+                map.torso.body, names[side]
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Whether `body` is `root` or below it.
+fn in_subtree(model: &MjModel, mut body: usize, root: usize) -> bool {
+    let parents = model.body_parentid();
+    loop {
+        if body == root {
+            return true;
+        }
+        if body == 0 {
+            return false;
+        }
+        body = parents[body] as usize;
+    }
+}
+
+/// Every actuated hinge or slide joint's drive (see [`JointDrive`]), with
+/// the joint loop's gains from the map's `[gains]` or derived from the body
+/// ([`derived_gains`]); `data` is at the initial pose `qpos0`.
+fn resolve_drives(
+    model: &MjModel,
+    data: &mut MjData<&MjModel>,
+    map: &JointMap,
+    qpos0: &[f64],
+    feet: [usize; 2],
+    torso_height: f64,
+    com: [f64; 3],
+) -> Result<Vec<JointDrive>, String> {
+    let nv = model.ffi().nv as usize;
+    let mut inertia = vec![0.0; nv * nv];
+    // SAFETY: the model is the data's own; the buffer holds nv² numbers.
+    unsafe { mj_fullM(model.ffi(), data.ffi(), inertia.as_mut_ptr()) };
+    let mass: f64 = model.body_mass().iter().sum();
+    let gravity = model.opt().gravity;
+    let g = gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let com_height = torso_height + com[2];
+    let pendulum_time = (com_height.max(1e-3) / g.max(1e-9)).sqrt();
+    let dt = model.opt().timestep;
+    let mut gains: BTreeMap<usize, joint_map::Gains> = BTreeMap::new();
+    for (joint_name, entry) in &map.gains {
+        let joint = find(model, MjtObjBase::mjOBJ_JOINT, joint_name, "joint")
+            .map_err(|m| format!("gains.{joint_name}: {m}"))?;
+        gains.insert(joint, *entry);
+    }
+    let mut drives = Vec::new();
+    for a in 0..model.ffi().nu as usize {
+        if model.actuator_trntype()[a] != mjtTrn::mjTRN_JOINT {
+            continue;
+        }
+        let joint = model.actuator_trnid()[a][0] as usize;
+        if !matches!(model.jnt_type()[joint], mjtJoint::mjJNT_HINGE | mjtJoint::mjJNT_SLIDE) {
+            continue;
+        }
+        let kind = ActuatorKind::of(model, a);
+        let name = || model.id_to_name(MjtObjBase::mjOBJ_JOINT, joint).unwrap_or("?");
+        let (qpos, dof) = (model.jnt_qposadr()[joint] as usize, model.jnt_dofadr()[joint] as usize);
+        let pd = match kind {
+            ActuatorKind::Unsupported => continue,
+            ActuatorKind::Position { kp, .. } => {
+                if gains.contains_key(&joint) {
+                    return Err(format!(
+                        "gains.{}: the joint has a position servo (kp {kp}), which holds it with \
+                         its own gains; [gains] is for motors and velocity servos",
+                        name()
+                    ));
+                }
+                None
+            }
+            _ => {
+                let torque = TorqueActuator::new(model, a)?;
+                let (gains, derived) = match gains.get(&joint) {
+                    Some(entry) => (*entry, false),
+                    None => {
+                        let body = model.jnt_bodyid()[joint] as usize;
+                        let leg = feet.iter().any(|&foot| in_subtree(model, foot, body));
+                        let load = if leg {
+                            mass * g * com_height
+                        } else {
+                            g * model.body_subtreemass()[body]
+                                * axis_distance(data, joint, data.subtree_com()[body])
+                        };
+                        (derived_gains(load, inertia[dof * nv + dof], pendulum_time, dt), true)
+                    }
+                };
+                Some(JointLoop { gains, derived, torque })
+            }
+        };
+        drives.push(JointDrive {
+            actuator: a,
+            joint,
+            qpos,
+            dof,
+            gear: model.actuator_gear()[a][0],
+            kind,
+            pd,
+            hold: qpos0[qpos],
+            range: model.jnt_limited()[joint].then(|| model.jnt_range()[joint]),
+        });
+    }
+    Ok(drives)
+}
+
+/// Moves `foot`'s sole centre to where its ankle pitch `joint` can hold the
+/// robot's `weight` ([`Sole::hold_with_ankle`]), from the actuator's torque
+/// range at the initial pose (`data`).
+fn hold_with_ankle(
+    model: &MjModel,
+    data: &MjData<&MjModel>,
+    foot: &mut Foot,
+    joint: &RoleJoint,
+    weight: f64,
+) {
+    let Ok(actuator) = TorqueActuator::new(model, joint.actuator) else { return };
+    let [low, high] = actuator.range(data.qpos()[joint.qpos], 0.0);
+    let reach = low.abs().min(high.abs()) / weight;
+    let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
+    let rotate = |v: [f64; 3]| -> [f64; 3] {
+        std::array::from_fn(|c| (0..3).map(|r| mat[3 * r + c] * v[r]).sum())
+    };
+    let anchor = data.xanchor()[joint.joint];
+    let anchor = rotate(std::array::from_fn(|k| anchor[k] - pos[k]));
+    foot.sole.hold_with_ankle(anchor, rotate(data.xaxis()[joint.joint]), reach);
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The distance of world point `p` from `joint`'s axis.
+fn axis_distance(data: &MjData<&MjModel>, joint: usize, p: [f64; 3]) -> f64 {
+    let (anchor, axis) = (data.xanchor()[joint], data.xaxis()[joint]);
+    let d: [f64; 3] = std::array::from_fn(|k| p[k] - anchor[k]);
+    let along: f64 = (0..3).map(|k| d[k] * axis[k]).sum();
+    (0..3).map(|k| (d[k] - along * axis[k]).powi(2)).sum::<f64>().sqrt()
 }
 
 fn read(path: &Path) -> Result<String, SimError> {
@@ -354,8 +799,7 @@ fn find(model: &MjModel, kind: MjtObjBase, name: &str, what: &str) -> Result<usi
     model.name_to_id(kind, name).ok_or_else(|| format!("the model has no {what} named `{name}`"))
 }
 
-/// The addresses, actuator and limits of a hinge joint driven by a position
-/// actuator.
+/// The addresses, actuator and limits of a hinge joint with an actuator.
 fn resolve_joint(
     model: &MjModel,
     joint: usize,
@@ -373,27 +817,24 @@ fn resolve_joint(
         })
         .ok_or("has no actuator driving it")?;
     let range = model.jnt_limited()[joint].then(|| model.jnt_range()[joint]);
-    Ok(RoleJoint { qpos: model.jnt_qposadr()[joint] as usize, actuator, sign, offset, range })
+    Ok(RoleJoint {
+        joint,
+        qpos: model.jnt_qposadr()[joint] as usize,
+        actuator,
+        sign,
+        offset,
+        range,
+    })
 }
 
 /// Floor = collision geoms of the world body; foot = collision geoms in each
 /// foot body's subtree.
 fn classify_geoms(model: &MjModel, foot_bodies: [usize; 2]) -> Vec<GeomKind> {
-    let parents = model.body_parentid();
-    let in_subtree = |mut body: usize, root: usize| loop {
-        if body == root {
-            return true;
-        }
-        if body == 0 {
-            return false;
-        }
-        body = parents[body] as usize;
-    };
     (0..model.ffi().ngeom as usize)
         .map(|g| {
             let body = model.geom_bodyid()[g] as usize;
             let collides = model.geom_contype()[g] != 0 || model.geom_conaffinity()[g] != 0;
-            match (0..2).find(|&side| in_subtree(body, foot_bodies[side])) {
+            match (0..2).find(|&side| in_subtree(model, body, foot_bodies[side])) {
                 _ if !collides => GeomKind::Other,
                 _ if body == 0 => GeomKind::Floor,
                 Some(side) => GeomKind::Foot(side),
@@ -415,86 +856,53 @@ fn give_floor_priority(model: &mut MjModel, geoms: &[GeomKind]) {
     }
 }
 
-fn initial_pose(model: &MjModel) -> Vec<f64> {
+/// The initial generalized positions: the keyframe the map names, else
+/// `stand`, else the first keyframe, else the model's reference pose.
+fn initial_pose(model: &MjModel, named: Option<&str>) -> Result<(Vec<f64>, StartPose), String> {
     let nkey = model.ffi().nkey as usize;
-    let key = model.name_to_id(MjtObjBase::mjOBJ_KEY, "stand").or((nkey > 0).then_some(0));
-    match key {
-        Some(k) => {
-            let nq = model.ffi().nq as usize;
-            model.key_qpos()[k * nq..(k + 1) * nq].to_vec()
+    let nq = model.ffi().nq as usize;
+    let key_name =
+        |k: usize| model.id_to_name(MjtObjBase::mjOBJ_KEY, k).unwrap_or_default().to_string();
+    let (key, fallback) = match named {
+        Some(name) => {
+            let key = model.name_to_id(MjtObjBase::mjOBJ_KEY, name).ok_or_else(|| {
+                let names: Vec<String> = (0..nkey).map(key_name).collect();
+                format!(
+                    "keyframe = \"{name}\": the model has no such keyframe (it has: {})",
+                    if names.is_empty() { "none".to_string() } else { names.join(", ") }
+                )
+            })?;
+            (Some(key), false)
         }
-        None => model.qpos0().to_vec(),
-    }
-}
-
-/// Position servos hold the initial joint angles; other actuators get 0.
-fn holding_controls(model: &MjModel, qpos0: &[f64]) -> Vec<f64> {
-    (0..model.ffi().nu as usize)
-        .map(|a| {
-            let joint = model.actuator_trnid()[a][0] as usize;
-            let is_hinge = model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT
-                && model.jnt_type()[joint] == mjtJoint::mjJNT_HINGE;
-            if is_hinge { qpos0[model.jnt_qposadr()[joint] as usize] } else { 0.0 }
-        })
-        .collect()
-}
-
-/// The sole of a foot, in its body frame: the bounding rectangle of its
-/// collision geoms, seen along the body axis that points down in the initial
-/// pose, at the lowest level along that axis.
-fn sole_outline(
-    model: &MjModel,
-    data: &MjData<&MjModel>,
-    geoms: &[GeomKind],
-    side: usize,
-    body: usize,
-) -> [[f64; 3]; 4] {
-    let body_pos = data.xpos()[body];
-    let body_mat = data.xmat()[body];
-    // Points of the foot's geom bounding boxes, in the foot body frame.
-    let mut points = Vec::new();
-    for (g, kind) in geoms.iter().enumerate() {
-        if *kind != GeomKind::Foot(side) {
-            continue;
-        }
-        let aabb = model.geom_aabb()[g];
-        let (pos, mat) = (data.geom_xpos()[g], data.geom_xmat()[g]);
-        for corner in 0..8 {
-            let local: [f64; 3] = std::array::from_fn(|i| {
-                aabb[i] + if corner >> i & 1 == 1 { aabb[i + 3] } else { -aabb[i + 3] }
-            });
-            let world: [f64; 3] = std::array::from_fn(|r| {
-                pos[r] + (0..3).map(|c| mat[3 * r + c] * local[c]).sum::<f64>()
-            });
-            points.push(std::array::from_fn(|c| {
-                (0..3).map(|r| body_mat[3 * r + c] * (world[r] - body_pos[r])).sum::<f64>()
-            }));
-        }
-    }
-    // The body axis closest to world −z (row 2 of the rotation, negated).
-    let down_axis =
-        (0..3).max_by(|&a, &b| body_mat[6 + a].abs().total_cmp(&body_mat[6 + b].abs())).unwrap();
-    let down_sign = -body_mat[6 + down_axis].signum();
-    let [u, v] = [(down_axis + 1) % 3, (down_axis + 2) % 3];
-    let extent = |axis: usize| {
-        let values = points.iter().map(|p: &[f64; 3]| p[axis]);
-        (values.clone().fold(f64::INFINITY, f64::min), values.fold(f64::NEG_INFINITY, f64::max))
+        None => match model.name_to_id(MjtObjBase::mjOBJ_KEY, "stand") {
+            Some(key) => (Some(key), false),
+            None => ((nkey > 0).then_some(0), true),
+        },
     };
-    let ((u0, u1), (v0, v1), (d0, d1)) = (extent(u), extent(v), extent(down_axis));
-    let level = if down_sign > 0.0 { d1 } else { d0 };
-    [(u0, v0), (u1, v0), (u1, v1), (u0, v1)].map(|(a, b)| {
-        let mut corner = [0.0; 3];
-        corner[u] = a;
-        corner[v] = b;
-        corner[down_axis] = level;
-        corner
+    Ok(match key {
+        Some(k) => (
+            model.key_qpos()[k * nq..(k + 1) * nq].to_vec(),
+            StartPose::Keyframe { name: key_name(k), fallback },
+        ),
+        None => (model.qpos0().to_vec(), StartPose::Reference),
     })
+}
+
+/// The controls that hold the initial pose: a position servo's is its
+/// joint's initial angle (times the gear); every other actuator starts at 0
+/// (the trial's joint loops set the others' at each physics step).
+fn holding_controls(model: &MjModel, drives: &[JointDrive]) -> Vec<f64> {
+    let mut controls = vec![0.0; model.ffi().nu as usize];
+    for drive in drives.iter().filter(|drive| drive.pd.is_none()) {
+        controls[drive.actuator] = drive.gear * drive.hold;
+    }
+    controls
 }
 
 /// A foot's sole corners in world coordinates.
 fn sole_world(data: &MjData<&MjModel>, foot: &Foot) -> [[f64; 3]; 4] {
     let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
-    foot.sole.map(|c| {
+    foot.sole.outline.map(|c| {
         std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * c[k]).sum::<f64>())
     })
 }
@@ -508,7 +916,6 @@ fn to_frame(data: &MjData<&MjModel>, body: usize, p: [f64; 3]) -> [f64; 3] {
 /// The legs at the role-zero pose (every role angle 0), in the torso frame;
 /// `None` unless the joint map has each leg's hip pitch, knee and ankle pitch.
 fn measure_legs(
-    model: &MjModel,
     data: &mut MjData<&MjModel>,
     roles: &BTreeMap<Role, RoleJoint>,
     feet: &[Foot; 2],
@@ -531,16 +938,29 @@ fn measure_legs(
     }
     data.forward();
     let local = |p: [f64; 3]| to_frame(data, torso, p);
-    let anchor = |joint: &RoleJoint| {
-        let id = (0..model.ffi().njnt as usize)
-            .find(|&j| model.jnt_qposadr()[j] as usize == joint.qpos)
-            .unwrap();
-        local(data.xanchor()[id])
-    };
+    let anchor = |joint: &RoleJoint| local(data.xanchor()[joint.joint]);
     Some([0, 1].map(|side| {
         let [hip, knee, ankle] = joints[side];
-        let corners = sole_world(data, &feet[side]);
-        let centre = std::array::from_fn(|k| corners.iter().map(|c| c[k]).sum::<f64>() / 4.0);
-        Leg { hip: anchor(hip), knee: anchor(knee), ankle: anchor(ankle), sole: local(centre) }
+        let foot = &feet[side];
+        let centre = if foot.sole.rectangle && !foot.sole.held {
+            let corners = sole_world(data, foot);
+            std::array::from_fn(|k| corners.iter().map(|c| c[k]).sum::<f64>() / 4.0)
+        } else {
+            let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
+            let c = foot.centre();
+            std::array::from_fn(|r| pos[r] + (0..3).map(|k| mat[3 * r + k] * c[k]).sum::<f64>())
+        };
+        let axis_point = |role: Role| roles.get(&role).map_or(anchor(hip), anchor);
+        let (yaw, roll, ankle_roll) =
+            [(LHipYaw, LHipRoll, LAnkleRoll), (RHipYaw, RHipRoll, RAnkleRoll)][side];
+        Leg {
+            hip: anchor(hip),
+            hip_yaw: axis_point(yaw),
+            hip_roll: axis_point(roll),
+            knee: anchor(knee),
+            ankle: anchor(ankle),
+            ankle_roll: roles.get(&ankle_roll).map_or(anchor(ankle), anchor),
+            sole: local(centre),
+        }
     }))
 }

@@ -1,14 +1,14 @@
 //! One walking trial: a robot, a controller with its parameters and a
 //! context → a simulated forward walk → features and outcome.
 
-use control::{Command, ControllerKind, Observation};
+use control::{ControllerKind, Observation};
 use features::{
     ContactPoint, Context, Failure, FeatureAccumulator, PenaltyMode, Sample, TrialOutcome, catalog,
 };
 use mujoco_rs::mujoco_c::{mj_contactForce, mj_objectVelocity, mjtWarning};
 use mujoco_rs::prelude::*;
 
-use crate::actuation::TorqueDrive;
+use crate::actuation::{LowLevel, TorqueMeter};
 use crate::dynamics::Probe;
 use crate::push::Push;
 use crate::record::Recorder;
@@ -173,16 +173,24 @@ fn walk(
     data.forward();
 
     let roles = kind.roles();
-    let joints: Vec<_> = roles.iter().map(|role| &robot.roles[role]).collect();
+    // Optional roles the robot lacks have no joint: the controller sees 0
+    // and its output is dropped.
+    let joints: Vec<_> = roles.iter().map(|role| robot.roles.get(role)).collect();
+    let driven: Vec<_> =
+        joints.iter().enumerate().filter_map(|(k, joint)| joint.map(|j| (k, j))).collect();
     let mut controller = kind.build(params, settings.control_period, &robot.body);
     let mut angles = vec![0.0; roles.len()];
     let mut targets = vec![0.0; roles.len()];
-    // Model-based controllers read the dynamics; torque commands go
+    // Model-based controllers read the dynamics; every command goes
     // through the actuators' low-level layer.
-    let mut probe = controller.uses_dynamics().then(|| Probe::new(data.model(), robot, &joints));
-    let mut torque_drive = match kind.command() {
-        Command::Angles => None,
-        Command::Torques => Some(TorqueDrive::new(data.model(), &joints)?),
+    let mut probe = controller.uses_dynamics().then(|| Probe::new(data.model(), robot, &driven));
+    let mut low_level = LowLevel::new(data.model(), robot, &joints, kind.command())?;
+    let torque_meter = TorqueMeter::new(data.model());
+    // The feed-forward's weight on each foot at the start (the controller's
+    // first observation sees no foot force, as before any step).
+    let first_support = match robot.feed_forward {
+        true => contact_points(data, &robot.geoms, &mut [Vec::new(), Vec::new()]),
+        false => [0.0; 2],
     };
 
     let dt = data.model().opt().timestep;
@@ -202,8 +210,8 @@ fn walk(
 
     for step in 0..steps {
         if step % steps_per_control == 0 {
-            for (angle, joint) in angles.iter_mut().zip(&joints) {
-                *angle = joint.sign * (data.qpos()[joint.qpos] - joint.offset);
+            for &(k, joint) in &driven {
+                angles[k] = joint.sign * (data.qpos()[joint.qpos] - joint.offset);
             }
             let dynamics = probe.as_mut().map(|probe| probe.update(data));
             let observation = Observation {
@@ -220,18 +228,9 @@ fn walk(
                 }
                 None => controller.step(&observation, period, &mut targets),
             }
-            match torque_drive.as_mut() {
-                Some(drive) => drive.command(&targets),
-                None => {
-                    for (target, joint) in targets.iter().zip(&joints) {
-                        let mut ctrl = joint.offset + joint.sign * target;
-                        if let Some([low, high]) = joint.range {
-                            ctrl = ctrl.clamp(low, high);
-                        }
-                        data.ctrl_mut()[joint.actuator] = ctrl;
-                    }
-                }
-            }
+            let support = if step == 0 { first_support } else { foot_force };
+            low_level.update_feed_forward(data, support);
+            low_level.command(&targets, data);
             observe(&Frame {
                 model: data.model(),
                 data,
@@ -241,9 +240,7 @@ fn walk(
             });
         }
 
-        if let Some(drive) = &torque_drive {
-            drive.apply(data);
-        }
+        low_level.apply(data);
         if let Some(push) = push {
             push.apply(data, robot.torso);
         }
@@ -260,7 +257,7 @@ fn walk(
             Some([x, y]) => [start[0] + x, start[1] + y],
             None => [torso[0], start[1]],
         };
-        let torque_sq = data.actuator_force().iter().map(|f| f * f).sum();
+        let torque_sq = torque_meter.squared(data);
         let soles = [0, 1].map(|side| sole_outline(data, robot, side));
         accumulator.push(&Sample {
             time,
@@ -338,7 +335,7 @@ fn contact_points(
 pub(crate) fn sole_outline(data: &Physics, robot: &Robot, side: usize) -> [[f64; 2]; 4] {
     let foot = &robot.feet[side];
     let (pos, mat) = (data.xpos()[foot.body], data.xmat()[foot.body]);
-    foot.sole.map(|c| {
+    foot.sole.outline.map(|c| {
         std::array::from_fn(|r| {
             pos[r] + mat[3 * r] * c[0] + mat[3 * r + 1] * c[1] + mat[3 * r + 2] * c[2]
         })

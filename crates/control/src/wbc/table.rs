@@ -191,12 +191,12 @@ pub struct Task {
 }
 
 impl WbcParams {
-    /// Names the values of a vector in [`PARAMS`] order, checking each
-    /// against its range.
+    /// Names the values of a vector in [`PARAMS`] order, checking each is
+    /// admissible ([`ParamSpec::admits`]: finite, of its range's sign).
     ///
     /// # Panics
-    /// If `values` does not hold one value per parameter or one is outside
-    /// its range.
+    /// If `values` does not hold one value per parameter or one is not
+    /// admissible.
     pub fn from_values(values: &[f64]) -> WbcParams {
         assert_eq!(
             values.len(),
@@ -207,11 +207,9 @@ impl WbcParams {
         );
         for (spec, &value) in PARAMS.iter().zip(values) {
             assert!(
-                spec.contains(value),
-                "wbc parameter `{}` = {value:?} is outside {:?}..={:?}",
-                spec.id,
-                spec.min,
-                spec.max
+                spec.admits(value),
+                "wbc parameter `{}` = {value:?} is not admissible",
+                spec.id
             );
         }
         let (pattern, own) = values.split_at(PATTERN.len());

@@ -4,12 +4,17 @@
 //! line at the zero pose).
 //!
 //! **Geometry** comes from the model ([`Leg`], measured by the simulator at
-//! the role-zero pose, torso frame): hip, knee and ankle pitch-axis points
-//! and the sole centre. Assumed, as on the robots it drives: the hip yaw
-//! axis is vertical through the hip point and the hip roll axis crosses it;
-//! the ankle roll axis crosses the ankle point; thigh and shin lie in the
-//! leg's sagittal plane (their lateral components are ignored by [`solve`]
-//! but kept by [`forward`]).
+//! the role-zero pose, torso frame): hip, knee and ankle pitch-axis points,
+//! points of the hip yaw and roll axes, and the sole centre. Assumed: the
+//! hip yaw axis is vertical and the roll axis along x at the zero pose; the
+//! ankle roll axis crosses the ankle point; thigh and shin lie in the leg's
+//! sagittal plane (their lateral components are ignored by [`solve`] but
+//! kept by [`forward`]). Where the yaw and roll axes pass through the hip
+//! and ankle pitch points (darwin, icub) the solution is closed-form; where
+//! they do not (OP3's roll axes pass 1.9 cm inside both pitch points,
+//! Unitree H1's hip roll axis 0.115 m inside, so rolling the leg lifts or
+//! lowers the pitch joint), the closed form is iterated on the pitch points
+//! that the rolls and yaw of the previous iterate put them at.
 //!
 //! **Angles** are in the role convention (see [`crate::Role`]). Internally
 //! the chain is written in rotations about the torso-frame axes of the zero
@@ -53,10 +58,22 @@ pub(crate) struct Unreachable {
     pub max: f64,
 }
 
+/// Points of the hip yaw and roll axes (zero pose, torso frame), and the
+/// ankle roll axis's offset from the ankle pitch point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pivots {
+    yaw: Vec3,
+    roll: Vec3,
+    ankle_roll: Vec3,
+}
+
 /// One leg's kinematic chain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct LegChain {
     hip: Vec3,
+    /// Points of the hip yaw, hip roll and ankle roll axes, when one of
+    /// them misses its pitch point.
+    pivots: Option<Pivots>,
     /// Hip → knee at the zero pose.
     thigh: Vec3,
     /// Knee → ankle at the zero pose.
@@ -72,8 +89,22 @@ impl LegChain {
     /// The chain of the leg on `side` (0 = left).
     pub fn new(leg: &Leg, side: usize) -> Self {
         let mirror = if side == LEFT { 1.0 } else { -1.0 };
+        let misses = |p: Vec3, axis: usize| {
+            let d = minus(leg.hip, p);
+            (0..3).filter(|&k| k != axis).any(|k| d[k].abs() > 1e-6)
+        };
+        let pivots = (misses(leg.hip_yaw, 2) || misses(leg.hip_roll, 0) || {
+            let d = minus(leg.ankle, leg.ankle_roll);
+            d[1].abs() > 1e-6 || d[2].abs() > 1e-6
+        })
+        .then_some(Pivots {
+            yaw: leg.hip_yaw,
+            roll: leg.hip_roll,
+            ankle_roll: minus(leg.ankle_roll, leg.ankle),
+        });
         let chain = LegChain {
             hip: leg.hip,
+            pivots,
             thigh: minus(leg.knee, leg.hip),
             shin: minus(leg.ankle, leg.knee),
             foot: minus(leg.sole, leg.ankle),
@@ -110,8 +141,75 @@ impl LegChain {
 
     /// Role angles that put the sole centre at `sole` with orientation
     /// `rotation` (both in the torso frame).
+    #[cfg(test)]
     pub fn solve(&self, sole: Vec3, rotation: &Mat3) -> Result<LegAngles, Unreachable> {
-        let q = self.ankle_from_hip(sole, rotation);
+        self.solve_from(self.points(sole, rotation), sole, rotation)
+    }
+
+    /// The hip pitch point and the ankle-to-sole vector (foot frame) for
+    /// the sole pose: fixed where the roll and yaw axes meet the pitch
+    /// points, else the fixed point of points → angles → points (iterates
+    /// out of reach are pulled onto the reachable shell).
+    fn points(&self, sole: Vec3, rotation: &Mat3) -> (Vec3, Vec3) {
+        let mut points = (self.hip, self.foot);
+        if self.pivots.is_none() {
+            return points;
+        }
+        for _ in 0..30 {
+            let angles = self.solve_clamped(points, sole, rotation);
+            let moved = (self.hip_at(&angles), self.foot_at(&angles));
+            let change = norm(minus(moved.0, points.0)) + norm(minus(moved.1, points.1));
+            points = moved;
+            if change < 1e-12 {
+                break;
+            }
+        }
+        points
+    }
+
+    /// The angles for the sole pose with the hip pitch point and the
+    /// ankle-to-sole vector at `points`, the ankle pulled onto the reachable
+    /// shell if it is out of reach.
+    fn solve_clamped(&self, points: (Vec3, Vec3), sole: Vec3, rotation: &Mat3) -> LegAngles {
+        let q = self.ankle_from_hip(points, sole, rotation);
+        let (min, max) = self.reach();
+        let distance = norm(q);
+        let scale = if distance > 0.0 { distance.clamp(min, max) / distance } else { 1.0 };
+        self.solve_with(q.map(|x| x * scale), rotation)
+    }
+
+    /// The ankle pitch point → sole centre vector in the foot frame at the
+    /// ankle roll of `roles`.
+    fn foot_at(&self, roles: &LegAngles) -> Vec3 {
+        let Some(pivots) = self.pivots else { return self.foot };
+        let offset = pivots.ankle_roll;
+        let turned = apply(&rot_x(self.mirror * roles[5]), offset);
+        std::array::from_fn(|k| self.foot[k] - offset[k] + turned[k])
+    }
+
+    /// Where the hip pitch point is at the hip yaw and roll of `roles`.
+    fn hip_at(&self, roles: &LegAngles) -> Vec3 {
+        let Some(Pivots { yaw: yaw_point, roll: roll_point, .. }) = self.pivots else {
+            return self.hip;
+        };
+        let m = self.mirror;
+        let below_roll = apply(&rot_x(m * roles[1]), minus(self.hip, roll_point));
+        let below_yaw = apply(
+            &rot_z(m * roles[0]),
+            std::array::from_fn(|k| roll_point[k] - yaw_point[k] + below_roll[k]),
+        );
+        std::array::from_fn(|k| yaw_point[k] + below_yaw[k])
+    }
+
+    /// [`Self::solve`] with the hip pitch point and the ankle-to-sole
+    /// vector at `points`.
+    fn solve_from(
+        &self,
+        points: (Vec3, Vec3),
+        sole: Vec3,
+        rotation: &Mat3,
+    ) -> Result<LegAngles, Unreachable> {
+        let q = self.ankle_from_hip(points, sole, rotation);
         let distance = norm(q);
         let (min, max) = self.reach();
         // Rounding at the boundary (a straight knee) is not a failure.
@@ -126,18 +224,17 @@ impl LegChain {
     /// ankle pulled onto the reachable shell along the hip–ankle line (a
     /// straight or fully folded knee), foot orientation kept.
     pub fn solve_nearest(&self, sole: Vec3, rotation: &Mat3) -> LegAngles {
-        self.solve(sole, rotation).unwrap_or_else(|Unreachable { distance, min, max }| {
-            let q = self.ankle_from_hip(sole, rotation);
-            let scale = if distance > 0.0 { distance.clamp(min, max) / distance } else { 1.0 };
-            self.solve_with(q.map(|x| x * scale), rotation)
-        })
+        let points = self.points(sole, rotation);
+        self.solve_from(points, sole, rotation)
+            .unwrap_or_else(|_| self.solve_clamped(points, sole, rotation))
     }
 
-    /// Ankle minus hip, in the foot frame.
-    fn ankle_from_hip(&self, sole: Vec3, rotation: &Mat3) -> Vec3 {
-        let offset = apply(rotation, self.foot);
+    /// Ankle minus hip (the hip pitch point and the ankle-to-sole vector at
+    /// `(hip, foot)`), in the foot frame.
+    fn ankle_from_hip(&self, (hip, foot): (Vec3, Vec3), sole: Vec3, rotation: &Mat3) -> Vec3 {
+        let offset = apply(rotation, foot);
         let ankle = std::array::from_fn(|k| sole[k] - offset[k]);
-        apply(&transpose(rotation), minus(ankle, self.hip))
+        apply(&transpose(rotation), minus(ankle, hip))
     }
 
     /// The angles for ankle-minus-hip `q` (foot frame), whose length is
@@ -178,9 +275,10 @@ impl LegChain {
         let (t, s, f) = (
             apply(&thigh_frame, self.thigh),
             apply(&shin_frame, self.shin),
-            apply(&foot_frame, self.foot),
+            apply(&foot_frame, self.foot_at(roles)),
         );
-        (std::array::from_fn(|k| self.hip[k] + t[k] + s[k] + f[k]), foot_frame)
+        let hip = self.hip_at(roles);
+        (std::array::from_fn(|k| hip[k] + t[k] + s[k] + f[k]), foot_frame)
     }
 }
 
@@ -234,22 +332,54 @@ mod tests {
     fn legs() -> Vec<(LegChain, &'static str)> {
         let straight = Leg {
             hip: [0.0, 0.068, -0.08],
+            hip_yaw: [0.0, 0.068, 0.0],
+            hip_roll: [0.1, 0.068, -0.08],
             knee: [0.0, 0.068, -0.3036],
             ankle: [0.0, 0.068, -0.5166],
+            ankle_roll: [0.05, 0.068, -0.5166],
             sole: [0.03, 0.068, -0.5576],
         };
         let offset = Leg { knee: [0.02, 0.068, -0.3036], ..straight };
         let mirrored = Leg {
             hip: [0.0, -0.068, -0.08],
+            hip_yaw: [0.0, -0.068, -0.08],
+            hip_roll: [0.0, -0.068, -0.08],
             knee: [0.02, -0.068, -0.3036],
             ankle: [0.0, -0.068, -0.5166],
+            ankle_roll: [0.0, -0.068, -0.5166],
             sole: [0.03, -0.068, -0.5576],
         };
-        vec![
+        // Hip axes like Unitree H1's: yaw and roll 0.115 m inside the pitch
+        // point, the roll axis 4 cm behind it.
+        let h1 = Leg {
+            hip: [0.04, 0.2, -0.17],
+            hip_yaw: [0.0, 0.085, 0.0],
+            hip_roll: [0.0, 0.085, -0.17],
+            knee: [0.04, 0.2, -0.57],
+            ankle: [0.04, 0.2, -0.97],
+            ankle_roll: [0.04, 0.2, -0.97],
+            sole: [0.12, 0.2, -1.04],
+        };
+        // Roll axes like OP3's: 1.9 cm inside both pitch points.
+        let op3 = Leg {
+            hip: [0.0, 0.054, -0.0285],
+            hip_yaw: [0.0, 0.035, 0.0],
+            hip_roll: [-0.024, 0.035, -0.0285],
+            knee: [0.0, 0.054, -0.1387],
+            ankle: [0.0, 0.054, -0.2487],
+            ankle_roll: [-0.024, 0.035, -0.2487],
+            sole: [0.02, 0.054, -0.2817],
+        };
+        let chains = [
             (LegChain::new(&straight, LEFT), "straight"),
             (LegChain::new(&offset, LEFT), "offset knee"),
             (LegChain::new(&mirrored, RIGHT), "right"),
-        ]
+            (LegChain::new(&h1, LEFT), "hip axes offset"),
+            (LegChain::new(&op3, LEFT), "roll axes offset"),
+        ];
+        assert!(chains[..3].iter().all(|(chain, _)| chain.pivots.is_none()));
+        assert!(chains[3..].iter().all(|(chain, _)| chain.pivots.is_some()));
+        chains.to_vec()
     }
 
     fn distance(a: Vec3, b: Vec3) -> f64 {
@@ -282,7 +412,8 @@ mod tests {
                 let (sole, rotation) = chain.forward(&roles);
                 // Keep the branch the IK picks: the hip above the ankle in
                 // the foot frame (with some margin from the horizontal).
-                let q = chain.ankle_from_hip(sole, &rotation);
+                let points = (chain.hip_at(&roles), chain.foot_at(&roles));
+                let q = chain.ankle_from_hip(points, sole, &rotation);
                 if q[2] > -0.2 * norm(q) {
                     continue;
                 }

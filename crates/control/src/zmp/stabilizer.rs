@@ -76,22 +76,20 @@ pub(crate) struct Gains {
 }
 
 impl Gains {
-    /// Names the values of a vector in [`PARAMS`] order, checking each
-    /// against its range.
+    /// Names the values of a vector in [`PARAMS`] order, checking each is
+    /// admissible ([`ParamSpec::admits`]: finite, of its range's sign).
     ///
     /// # Panics
-    /// If `values` does not hold one value per gain or one is out of range.
+    /// If `values` does not hold one value per gain or one is not admissible.
     pub fn from_values(values: &[f64]) -> Gains {
         let Ok([dcm_feedback, ankle, hip]) = <[f64; 3]>::try_from(values) else {
             panic!("the zmp stabilizer takes {} gains, got {}", PARAMS.len(), values.len());
         };
         for (spec, &value) in PARAMS.iter().zip(values) {
             assert!(
-                spec.contains(value),
-                "zmp_fb parameter `{}` = {value:?} is outside {:?}..={:?}",
-                spec.id,
-                spec.min,
-                spec.max
+                spec.admits(value),
+                "zmp_fb parameter `{}` = {value:?} is not admissible",
+                spec.id
             );
         }
         Gains { dcm_feedback, ankle, hip }
@@ -147,7 +145,9 @@ mod tests {
     fn gains_are_read_in_order_and_checked() {
         let gains = Gains::from_values(&[0.5, 2.0, 1.0]);
         assert_eq!(gains, Gains { dcm_feedback: 0.5, ankle: 2.0, hip: 1.0 });
-        let refused = std::panic::catch_unwind(|| Gains::from_values(&[3.5, 0.0, 0.0]));
-        assert!(refused.is_err(), "a DCM gain above 3 is refused");
+        let refused = std::panic::catch_unwind(|| Gains::from_values(&[-0.5, 0.0, 0.0]));
+        assert!(refused.is_err(), "a negative DCM gain is refused");
+        let refused = std::panic::catch_unwind(|| Gains::from_values(&[0.5, f64::NAN, 0.0]));
+        assert!(refused.is_err(), "NaN is refused");
     }
 }

@@ -95,8 +95,8 @@ pub struct ZmpParams {
 }
 
 impl ZmpParams {
-    /// Names the values of a vector in [`PARAMS`] order, checking each
-    /// against its range.
+    /// Names the values of a vector in [`PARAMS`] order, checking each is
+    /// admissible ([`ParamSpec::admits`]: finite, of its range's sign).
     ///
     /// # Panics
     /// If `values` does not hold exactly one value per parameter, or one is
@@ -123,12 +123,7 @@ impl ZmpParams {
         };
         for (spec, &value) in PARAMS.iter().zip(values) {
             let id = spec.id;
-            assert!(
-                spec.contains(value),
-                "zmp parameter `{id}` = {value:?} is outside {:?}..={:?}",
-                spec.min,
-                spec.max
-            );
+            assert!(spec.admits(value), "zmp parameter `{id}` = {value:?} is not admissible");
         }
         ZmpParams {
             step_length,
@@ -191,10 +186,13 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "zmp parameter `step_length` = 0.5 is outside 0.07..=0.15")]
-    fn out_of_range_values_are_refused() {
+    #[should_panic(expected = "zmp parameter `step_duration` = -0.5 is not admissible")]
+    fn values_of_the_wrong_sign_are_refused() {
         let mut values: Vec<f64> = PARAMS.iter().map(|spec| spec.min).collect();
+        // Beyond the table (a robot's scaled range) is fine; negative is not.
         values[0] = 0.5;
+        ZmpParams::from_values(&values);
+        values[3] = -0.5;
         ZmpParams::from_values(&values);
     }
 }
