@@ -144,18 +144,18 @@ const MAX_SINGLE_SUPPORT: f64 = 0.95;
 pub const DARWIN: Size = Size {
     leg_length: 0.2195,
     hip_width: 0.074,
-    foot: [0.106, 0.068],
+    foot: [0.104, 0.066],
     mass: 2.8,
-    com_height: 0.214,
+    com_height: 0.2174,
 };
 
 /// `icub`'s measures: the reference of the ZMP pattern's tables.
 pub const ICUB: Size = Size {
     leg_length: 0.4776,
-    hip_width: 0.136,
+    hip_width: 0.1362,
     foot: [0.15, 0.08],
     mass: 24.0,
-    com_height: 0.529,
+    com_height: 0.5302,
 };
 
 /// The default values the tables were written with, and their robots.

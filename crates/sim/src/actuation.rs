@@ -469,6 +469,80 @@ impl TorqueMeter {
 mod tests {
     use super::*;
 
+    /// Five hinges, each with one kind of actuator.
+    const ACTUATORS: &str = r#"
+        <mujoco>
+          <worldbody>
+            <body><joint name="a" axis="0 1 0" actuatorfrcrange="-3 3" actuatorfrclimited="true"/>
+              <geom size="0.1"/>
+              <body><joint name="b" axis="0 1 0"/><geom size="0.1"/>
+                <body><joint name="c" axis="0 1 0"/><geom size="0.1"/>
+                  <body><joint name="d" axis="0 1 0"/><geom size="0.1"/>
+                    <body><joint name="e" axis="0 1 0"/><geom size="0.1"/></body>
+                  </body>
+                </body>
+              </body>
+            </body>
+          </worldbody>
+          <actuator>
+            <position joint="a" kp="50" kv="2" gear="2"/>
+            <motor joint="b" ctrlrange="-1 1" gear="5"/>
+            <velocity joint="c" kv="3"/>
+            <general joint="d" gainprm="4" biastype="affine" biasprm="1 -2 0"/>
+            <general joint="e" dyntype="filter" dynprm="0.1" gainprm="1"/>
+          </actuator>
+        </mujoco>"#;
+
+    #[test]
+    fn actuators_are_known_by_their_gain_and_bias() {
+        let model = MjModel::from_xml_string(ACTUATORS).unwrap();
+        let kinds: Vec<ActuatorKind> = (0..5).map(|a| ActuatorKind::of(&model, a)).collect();
+        assert_eq!(
+            kinds,
+            [
+                ActuatorKind::Position { kp: 50.0, kv: 2.0 },
+                ActuatorKind::Motor { gain: 1.0 },
+                ActuatorKind::Velocity { kv: 3.0 },
+                ActuatorKind::Affine,
+                ActuatorKind::Unsupported,
+            ]
+        );
+    }
+
+    #[test]
+    fn the_torque_features_count_joint_torques_within_the_joints_limit() {
+        let model = MjModel::from_xml_string(ACTUATORS).unwrap();
+        let meter = TorqueMeter::new(&model);
+        let mut data: Physics = MjData::new(Box::new(model.clone()));
+        // Servo a: force 50·(0.1 − 0) = 5 N, joint torque 10 N·m, limited
+        // to 3; motor b: ctrl 1 → 5 N·m at its gear 5; d: its bias 1 N·m.
+        data.ctrl_mut()[0] = 0.1;
+        data.ctrl_mut()[1] = 1.0;
+        data.forward();
+        let forces = data.actuator_force().to_vec();
+        assert!((forces[0] - 5.0).abs() < 1e-9 && (forces[1] - 1.0).abs() < 1e-12, "{forces:?}");
+        assert!(
+            (meter.squared(&data) - (9.0 + 25.0 + 1.0)).abs() < 1e-9,
+            "{}",
+            meter.squared(&data)
+        );
+    }
+
+    #[test]
+    fn derived_gains_hold_the_load_and_stay_stable_at_the_step() {
+        // A 50-kg robot, CoM 0.95 m high, on a joint of inertia 0.1 kg·m².
+        let load = 50.0 * 9.81 * 0.95;
+        let gains = derived_gains(load, 0.1, (0.95f64 / 9.81).sqrt(), 0.002);
+        assert!((gains.kp - 2.0 * load).abs() < 1e-9, "{gains:?}");
+        assert!((gains.kd - 2.0 * (gains.kp * 0.1).sqrt()).abs() < 1e-9);
+        // A joint with no gravity load still moves its inertia; a tiny one is
+        // capped where the explicit loop stays stable.
+        let free = derived_gains(0.0, 0.5, 0.3, 0.002);
+        assert!((free.kp - 0.5 * (4.0 / 0.3f64).powi(2)).abs() < 1e-9, "{free:?}");
+        let tiny = derived_gains(load, 1e-4, 0.3, 0.002);
+        assert!(tiny.kp <= 1e-4 / (4.0 * 0.002 * 0.002) + 1e-12 && tiny.kd <= 1e-4 / 0.002 + 1e-12);
+    }
+
     fn servo() -> TorqueActuator {
         TorqueActuator {
             actuator: 0,

@@ -7,6 +7,28 @@ use std::sync::{Arc, Mutex};
 use control::{Body, Controller, ControllerKind, Observation, ParamSpec, Role};
 use features::Context;
 
+/// The repository root.
+pub fn repo() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `relative` under `../shared/robots` (the models nobody on the project
+/// wrote), if it is there. Absent, a test skips with a message, except
+/// under `CI=true` (CI has them), where it fails with the reason.
+pub fn shared_robot(relative: &str) -> Option<std::path::PathBuf> {
+    let path = repo().join("../shared/robots").join(relative);
+    if path.exists() {
+        return Some(path);
+    }
+    let reason = format!(
+        "{} is absent (the shared robot models are not beside this checkout)",
+        path.display()
+    );
+    assert_ne!(std::env::var("CI").as_deref(), Ok("true"), "{reason}; CI must have them");
+    eprintln!("SKIPPED: {reason}");
+    None
+}
+
 pub fn darwin() -> sim::Robot {
     sim::Robot::load("darwin", None).expect("built-in robot loads")
 }

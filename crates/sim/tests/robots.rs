@@ -3,14 +3,8 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
 use common::*;
 use sim::{Robot, SimError, TrialSettings, run_trial};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 #[test]
 fn built_in_darwin_has_the_specified_size() {
@@ -60,12 +54,7 @@ fn darwin_from_its_files_matches_the_built_in() {
 #[test]
 fn op3_runs_the_cpg_through_its_joint_map() {
     let map = repo().join("models/op3.joints.toml");
-    let scene = repo().join("../shared/robots/robotis_op3/scene.xml");
-    if !scene.exists() {
-        eprintln!(
-            "SKIPPED: {} is absent (the shared robot models are not beside this checkout)",
-            scene.display()
-        );
+    if shared_robot("robotis_op3/scene.xml").is_none() {
         return;
     }
     let robot = Robot::load(map.to_str().unwrap(), None).expect("OP3 loads through its joint map");

@@ -96,12 +96,7 @@ fn the_same_controller_walks_darwin_with_small_steps() {
 #[test]
 fn the_zmp_controller_runs_on_op3_through_its_joint_map() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let scene = repo.join("../shared/robots/robotis_op3/scene.xml");
-    if !scene.exists() {
-        eprintln!(
-            "SKIPPED: {} is absent (the shared robot models are not beside this checkout)",
-            scene.display()
-        );
+    if shared_robot("robotis_op3/scene.xml").is_none() {
         return;
     }
     let robot = Robot::load(repo.join("models/op3.joints.toml").to_str().unwrap(), None)
