@@ -1,6 +1,7 @@
-//! Contexts θ: named scalars that change the physics of a trial without
-//! recompiling the model (each trial edits its own copy of the compiled
-//! model, about 11 µs).
+//! Contexts θ: named scalars that change the physics of a trial. Most edit
+//! the trial's own copy of the compiled model (about 11 µs); those that
+//! change the geometry (`ramp`, the manikin's `height` and `mass`) choose a
+//! model compiled once per value (see [`crate::Robot::for_context`]).
 
 use features::Context;
 use mujoco_rs::prelude::*;
@@ -19,7 +20,7 @@ pub struct ContextVariable {
     pub doc: &'static str,
 }
 
-static VARIABLES: [ContextVariable; 5] = [
+static VARIABLES: [ContextVariable; 6] = [
     ContextVariable {
         name: "friction",
         unit: "1",
@@ -32,7 +33,7 @@ static VARIABLES: [ContextVariable; 5] = [
         unit: "degrees",
         min: -45.0,
         max: 45.0,
-        doc: "ramp angle; the robot walks uphill along +x (gravity is rotated about the lateral axis)",
+        doc: "incline as rotated gravity: the robot starts on the incline, perpendicular to it, walking uphill along +x",
     },
     ContextVariable {
         name: "mass_scale",
@@ -54,6 +55,13 @@ static VARIABLES: [ContextVariable; 5] = [
         min: 5.0,
         max: 300.0,
         doc: "robot manikin only: total mass (the model is generated for it)",
+    },
+    ContextVariable {
+        name: "ramp",
+        unit: "degrees",
+        min: 0.0,
+        max: 45.0,
+        doc: "a ramp as geometry (the thesis's): a flat run-up, then an incline of this angle uphill along +x",
     },
 ];
 
@@ -77,6 +85,12 @@ pub fn check_context(context: &Context) -> Result<(), SimError> {
             let range = format!("{}..={} {}", variable.min, variable.max, variable.unit);
             return Err(SimError::ContextRange { name: name.clone(), value, range });
         }
+    }
+    if context.contains_key("slope") && context.contains_key(crate::ramp::NAME) {
+        return Err(SimError::Contexts(
+            "`slope` and `ramp` do not combine: slope rotates gravity, ramp builds an incline; give one"
+                .into(),
+        ));
     }
     Ok(())
 }
@@ -108,8 +122,8 @@ pub(crate) fn apply(model: &mut MjModel, geoms: &[GeomKind], context: &Context) 
                 }
                 masses_changed = true;
             }
-            // They chose the model itself (the manikin's size) before this.
-            "height" | "mass" => {}
+            // They chose the model itself (the manikin's size, the ramp) before this.
+            "height" | "mass" | "ramp" => {}
             _ => unreachable!("contexts are checked before trials run"),
         }
     }
@@ -134,8 +148,12 @@ mod tests {
         let unknown = check_context(&context(&[("gravity", 1.0)])).unwrap_err().to_string();
         assert_eq!(
             unknown,
-            "unknown context `gravity`; allowed: friction, slope, mass_scale, height, mass"
+            "unknown context `gravity`; allowed: friction, slope, mass_scale, height, mass, ramp"
         );
+        let both = check_context(&context(&[("slope", 4.0), ("ramp", 4.0)])).unwrap_err();
+        assert!(both.to_string().contains("do not combine"), "{both}");
+        let downhill = check_context(&context(&[("ramp", -2.0)])).unwrap_err().to_string();
+        assert_eq!(downhill, "context ramp = -2 is outside its range 0..=45 degrees");
         let range = check_context(&context(&[("friction", 0.0)])).unwrap_err().to_string();
         assert_eq!(range, "context friction = 0 is outside its range 0.001..=10 1");
         assert!(check_context(&context(&[("slope", f64::NAN)])).is_err());

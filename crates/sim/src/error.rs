@@ -30,5 +30,7 @@ pub enum SimError {
     )]
     MissingRole { controller: String, robot: String, role: &'static str },
     #[error("{0}")]
+    Contexts(String),
+    #[error("{0}")]
     Settings(String),
 }

@@ -8,10 +8,12 @@ mod error;
 mod hooks;
 mod joint_map;
 mod manikin;
+mod ramp;
 mod record;
 mod replay;
 mod robot;
 mod trial;
+mod variants;
 
 pub use bench::{StepRates, step_rates};
 pub use context::{ContextVariable, check_context, context_names, context_variables};

@@ -42,7 +42,6 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
-use std::sync::{Arc, Mutex};
 
 use control::Role;
 use features::Context;
@@ -50,6 +49,7 @@ use features::Context;
 use crate::SimError;
 use crate::joint_map::{Feet, JointMap, RoleJoint, Torso};
 use crate::robot::Robot;
+use crate::variants::{Mjcf, Source};
 
 /// The built-in name.
 pub(crate) const NAME: &str = "manikin";
@@ -122,44 +122,20 @@ impl Size {
     }
 
     /// Exact key for the model cache.
-    fn key(self) -> [u64; 2] {
+    pub fn key(self) -> [u64; 2] {
         [self.height.to_bits(), self.mass.to_bits()]
-    }
-}
-
-/// The manikins compiled so far, by size. Shared by every trial thread:
-/// whichever thread compiles a size first, the model is a pure function of
-/// the size, so results never depend on it.
-#[derive(Default)]
-pub(crate) struct Variants {
-    compiled: Mutex<BTreeMap<[u64; 2], Arc<Robot>>>,
-}
-
-impl Variants {
-    /// The manikin of `size`, compiled on first use.
-    pub fn get(&self, size: Size) -> Result<Arc<Robot>, SimError> {
-        if let Some(robot) = self.lock().get(&size.key()) {
-            return Ok(robot.clone());
-        }
-        // Compile outside the lock: other sizes need not wait, and a
-        // failure leaves the cache as it was.
-        let robot = Arc::new(build(size)?);
-        Ok(self.lock().entry(size.key()).or_insert(robot).clone())
-    }
-
-    fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<[u64; 2], Arc<Robot>>> {
-        // The map is only ever inserted into, so a poisoned lock still holds
-        // consistent entries.
-        self.compiled.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 }
 
 /// The manikin of `size`, compiled and bound to its joint map.
 pub(crate) fn build(size: Size) -> Result<Robot, SimError> {
     let label = format!("{NAME} (height {} m, mass {} kg)", size.height, size.mass);
-    let model = mujoco_rs::prelude::MjModel::from_xml_string(&mjcf(size))
+    let text = mjcf(size);
+    let model = mujoco_rs::prelude::MjModel::from_xml_string(&text)
         .map_err(|e| SimError::Model { model: label.clone(), message: e.to_string() })?;
-    Robot::bind(NAME.to_string(), model, joint_map(), &format!("(generated joint map of {label})"))
+    let map_name = format!("(generated joint map of {label})");
+    let source = Source { mjcf: Mjcf::Text(text.into()), map: joint_map(), map_name };
+    Robot::bind(NAME.to_string(), model, source)
 }
 
 /// The joint map: every role's joint has the role's name, sign 1, offset 0.

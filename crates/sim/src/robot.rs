@@ -12,8 +12,10 @@ use features::Context;
 use mujoco_rs::mujoco_c::{mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
 
-use crate::joint_map::{self, JointMap};
-use crate::manikin::{self, Variants};
+use crate::joint_map::JointMap;
+use crate::manikin;
+use crate::ramp::{self, Ground};
+use crate::variants::{Mjcf, Source, Variants};
 use crate::{SimError, context, hooks};
 
 /// A built-in robot: its name, MJCF and joint map, embedded in the binary.
@@ -87,7 +89,13 @@ pub struct Robot {
     pub(crate) body: Body,
     /// For a robot whose model depends on the context (the manikin): the
     /// models compiled per size. `None` for a fixed model.
-    variants: Option<Variants>,
+    variants: Option<Variants<[u64; 2]>>,
+    /// The MJCF and joint map it was built from, for its variants.
+    pub(crate) source: Source,
+    /// This robot with a ramp, per angle (bits).
+    ramps: Variants<u64>,
+    /// What the trial measures positions against.
+    pub(crate) ground: Ground,
 }
 
 /// The robot a trial in some context runs on: the loaded robot itself, or
@@ -138,7 +146,8 @@ impl Robot {
                 model: robot.to_string(),
                 message: e.to_string(),
             })?;
-            return Robot::bind_text(robot.to_string(), model, &map_text, &map_name);
+            let mjcf = Mjcf::Text(built_in.mjcf.into());
+            return Robot::bind_text(robot.to_string(), model, mjcf, &map_text, &map_name);
         }
         let path = PathBuf::from(robot);
         let is_file =
@@ -174,7 +183,8 @@ impl Robot {
             model: mjcf.display().to_string(),
             message: e.to_string(),
         })?;
-        Robot::bind_text(robot.to_string(), model, &map_text, &map_path.display().to_string())
+        let map_name = map_path.display().to_string();
+        Robot::bind_text(robot.to_string(), model, Mjcf::File(mjcf), &map_text, &map_name)
     }
 
     /// The robot's name (built-in name or MJCF path).
@@ -232,15 +242,23 @@ impl Robot {
         Ok(())
     }
 
-    /// The robot that trials in `context` run on: this one, or for the
-    /// manikin the model of the context's height and mass (compiled on
-    /// first use, then shared by every thread).
+    /// The robot that trials in `context` run on: this one, or the variant
+    /// the context chooses (compiled on first use, then shared by every
+    /// thread): for the manikin the model of the context's height and mass,
+    /// and with a `ramp` that model with the ramp in front of it.
     pub fn for_context(&self, context: &Context) -> Result<ContextRobot<'_>, SimError> {
-        match &self.variants {
-            None => Ok(ContextRobot::Fixed(self)),
+        let sized = match &self.variants {
+            None => ContextRobot::Fixed(self),
             Some(variants) => {
-                Ok(ContextRobot::Generated(variants.get(manikin::Size::of(context))?))
+                let size = manikin::Size::of(context);
+                ContextRobot::Generated(variants.get(size.key(), || manikin::build(size))?)
             }
+        };
+        match ramp::angle(context) {
+            None => Ok(sized),
+            Some(degrees) => Ok(ContextRobot::Generated(
+                sized.ramps.get(degrees.to_bits(), || ramp::build(&sized, degrees))?,
+            )),
         }
     }
 
@@ -248,38 +266,31 @@ impl Robot {
     fn bind_text(
         name: String,
         model: MjModel,
+        mjcf: Mjcf,
         map_text: &str,
         map_name: &str,
     ) -> Result<Robot, SimError> {
         let map = JointMap::parse(map_text)
             .map_err(|message| SimError::JointMap { path: map_name.to_string(), message })?;
-        Robot::bind(name, model, map, map_name)
+        Robot::bind(name, model, Source { mjcf, map, map_name: map_name.to_string() })
     }
 
     /// [`Robot::resolve`], with MuJoCo errors (e.g. an arena too small for
     /// `mjData`) reported as model errors.
-    pub(crate) fn bind(
-        name: String,
-        model: MjModel,
-        map: (JointMap, BTreeMap<Role, joint_map::RoleJoint>),
-        map_name: &str,
-    ) -> Result<Robot, SimError> {
+    pub(crate) fn bind(name: String, model: MjModel, source: Source) -> Result<Robot, SimError> {
         let model_name = name.clone();
-        hooks::catch_mujoco(|| Robot::resolve(name, model, map, map_name))
+        hooks::catch_mujoco(|| Robot::resolve(name, model, source))
             .unwrap_or_else(|message| Err(SimError::Model { model: model_name, message }))
     }
 
-    fn resolve(
-        name: String,
-        mut model: MjModel,
-        (map, role_entries): (JointMap, BTreeMap<Role, joint_map::RoleJoint>),
-        map_name: &str,
-    ) -> Result<Robot, SimError> {
+    fn resolve(name: String, mut model: MjModel, source: Source) -> Result<Robot, SimError> {
+        let (map, role_entries) = &source.map;
         let map_error =
-            |message: String| SimError::JointMap { path: map_name.to_string(), message };
+            |message: String| SimError::JointMap { path: source.map_name.clone(), message };
 
         let mut roles = BTreeMap::new();
         for (role, entry) in role_entries {
+            let role = *role;
             let joint =
                 find(&model, MjtObjBase::mjOBJ_JOINT, &entry.joint, "joint").map_err(map_error)?;
             roles.insert(
@@ -337,6 +348,9 @@ impl Robot {
             standing_height,
             body,
             variants: None,
+            source,
+            ramps: Variants::default(),
+            ground: Ground::Flat,
         })
     }
 }

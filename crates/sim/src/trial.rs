@@ -158,9 +158,13 @@ fn walk(
     let up = gravity.map(|g| -g / gravity.iter().map(|x| x * x).sum::<f64>().sqrt());
     let weight = robot.mass() * context.get("mass_scale").unwrap_or(&1.0) * 9.81;
     let threshold = CONTACT_THRESHOLD_WEIGHT_FRACTION * weight;
-    let start = data.xpos()[robot.torso];
+    // Features measure forward positions along the ground (see `Ground`).
+    let ground = robot.ground;
+    let along = |[x, y, z]: [f64; 3]| [ground.forward(x), y, z];
+    let start = along(data.xpos()[robot.torso]);
     let mut accumulator = FeatureAccumulator::new(dt, threshold, start);
     let mut feet: [Vec<ContactPoint>; 2] = [Vec::with_capacity(8), Vec::with_capacity(8)];
+    let mut feet_along: [Vec<ContactPoint>; 2] = [Vec::new(), Vec::new()];
     let mut foot_force = [0.0; 2];
     let min_height = FALL_HEIGHT_FRACTION * robot.standing_height;
     let max_tilt_cos = FALL_TILT_DEGREES.to_radians().cos();
@@ -204,26 +208,22 @@ fn walk(
         }
 
         foot_force = contact_points(&model, &data, &robot.geoms, &mut feet);
-        let torso = data.xpos()[robot.torso];
+        let torso = along(data.xpos()[robot.torso]);
         let intended = match controller.intended_position(time) {
             Some([x, y]) => [start[0] + x, start[1] + y],
             None => [torso[0], start[1]],
         };
         let torque_sq = data.actuator_force().iter().map(|f| f * f).sum();
-        let soles = [0, 1].map(|side| sole_outline(&data, robot, side));
-        accumulator.push(&Sample {
-            time,
-            torso,
-            intended,
-            torque_sq,
-            feet: [&feet[0], &feet[1]],
-            soles,
-        });
+        let soles = [0, 1]
+            .map(|side| sole_outline(&data, robot, side).map(|[x, y]| [ground.forward(x), y]));
+        let sample_feet = ground.contacts(&feet, &mut feet_along);
+        accumulator.push(&Sample { time, torso, intended, torque_sq, feet: sample_feet, soles });
 
         let mat = data.xmat()[robot.torso];
         let tilt_cos = mat[2] * up[0] + mat[5] * up[1] + mat[8] * up[2];
-        if torso[2] < min_height || tilt_cos < max_tilt_cos {
-            let what = if torso[2] < min_height {
+        let height = ground.height(data.xpos()[robot.torso]);
+        if height < min_height || tilt_cos < max_tilt_cos {
+            let what = if height < min_height {
                 "torso below its fall height"
             } else {
                 "torso tilted past the fall limit"
