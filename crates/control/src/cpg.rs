@@ -41,7 +41,13 @@
 //! over the substep (so a full cycle nets zero, however narrow the bell) and
 //! the decay `α(O − z)` solved exactly ([`pattern::Pattern::relax`]). The
 //! trajectory thus barely depends on the control period.
+//!
+//! **Feedback.** Controller `cpg_feedback` is this CPG with the optional
+//! sensory feedback of [`feedback`] (phase resetting, torso pitch and roll,
+//! slope lean): the same 20 parameters, then one gain per term. With every
+//! gain 0 it is `cpg`, bit for bit.
 
+mod feedback;
 mod pattern;
 mod rhythm;
 mod shape;
@@ -50,10 +56,11 @@ mod table;
 mod tests;
 
 use crate::{Body, Controller, ControllerKind, Observation, ParamSpec, Role};
+use feedback::{Feedback, Gains};
 use pattern::{LEG_JOINTS, Pattern};
 use rhythm::Rhythm;
 use std::f64::consts::PI;
-use table::{CpgParams, PARAMS};
+use table::{CpgParams, PARAMS, THESIS};
 
 /// Longest internal integration substep, s: short against the fastest
 /// allowed cycle (0.1 s), so RK4 on the phases is accurate to rounding and
@@ -64,12 +71,20 @@ const MAX_SUBSTEP: f64 = 1e-3;
 /// Arms and head are held by the trial.
 const ROLES: [Role; 12] = Role::LEGS;
 
-/// The `cpg` controller kind.
-pub struct CpgKind;
+/// The `cpg` controller kind (the thesis's open loop) and `cpg_feedback`
+/// (with the optional feedback).
+pub struct CpgKind {
+    feedback: bool,
+}
+
+impl CpgKind {
+    pub const OPEN_LOOP: CpgKind = CpgKind { feedback: false };
+    pub const FEEDBACK: CpgKind = CpgKind { feedback: true };
+}
 
 impl ControllerKind for CpgKind {
     fn name(&self) -> &'static str {
-        "cpg"
+        if self.feedback { "cpg_feedback" } else { "cpg" }
     }
 
     fn roles(&self) -> &'static [Role] {
@@ -77,13 +92,13 @@ impl ControllerKind for CpgKind {
     }
 
     fn params(&self) -> &'static [ParamSpec] {
-        &PARAMS
+        if self.feedback { &PARAMS } else { &PARAMS[..THESIS] }
     }
 
     /// The CPG integrates whatever `dt` each step brings, so it does not need
     /// the nominal control period.
-    fn build(&self, values: &[f64], _control_period: f64, _body: &Body) -> Box<dyn Controller> {
-        Box::new(Cpg::new(values))
+    fn build(&self, values: &[f64], _control_period: f64, body: &Body) -> Box<dyn Controller> {
+        Box::new(Cpg::with_body(values, [0.0, PI], body))
     }
 }
 
@@ -94,6 +109,8 @@ pub struct Cpg {
     pattern: Pattern,
     /// Set by the first step, from the measured pose.
     state: Option<State>,
+    /// `None` for the open loop (every gain 0).
+    feedback: Option<Feedback>,
 }
 
 /// Per leg (0 = left): the joint states z and the drive `Σ A·G(φ)` at the
@@ -106,8 +123,8 @@ struct State {
 
 impl Cpg {
     /// A CPG with the legs in anti-phase (left 0, right π), as in trials.
-    /// `values` holds one value per parameter of `controller("cpg")`, in
-    /// table order.
+    /// `values` holds one value per parameter of `controller("cpg")` (or of
+    /// `cpg_feedback`, with its gains), in table order.
     ///
     /// # Panics
     /// If a value is missing or outside its range.
@@ -118,7 +135,19 @@ impl Cpg {
     /// A CPG starting at arbitrary leg phases (left, right), rad; panics like
     /// [`Cpg::new`].
     pub fn with_initial_phases(values: &[f64], phases: [f64; 2]) -> Self {
-        let params = CpgParams::from_values(values);
+        Cpg::with_body(values, phases, &Body::default())
+    }
+
+    /// [`Cpg::with_initial_phases`] for a robot of `body` (the feedback's
+    /// touch-down and stance thresholds are fractions of its weight).
+    pub fn with_body(values: &[f64], phases: [f64; 2], body: &Body) -> Self {
+        assert!(
+            values.len() == THESIS || values.len() == PARAMS.len(),
+            "the cpg controller takes {THESIS} parameter values ({} with feedback gains), got {}",
+            PARAMS.len(),
+            values.len()
+        );
+        let params = CpgParams::from_values(&values[..THESIS]);
         for (spec, &value) in PARAMS.iter().zip(values) {
             let id = spec.id;
             assert!(
@@ -128,10 +157,15 @@ impl Cpg {
                 spec.max
             );
         }
+        let gains = match values[THESIS..] {
+            [phase_reset, pitch, roll, slope] => Gains { phase_reset, pitch, roll, slope },
+            _ => Gains { phase_reset: 0.0, pitch: 0.0, roll: 0.0, slope: 0.0 },
+        };
         Cpg {
             rhythm: Rhythm::new(params.period, phases),
             pattern: Pattern::new(&params),
             state: None,
+            feedback: (!gains.is_open_loop()).then(|| Feedback::new(gains, &params, body)),
         }
     }
 
@@ -148,7 +182,7 @@ impl Controller for Cpg {
             dt >= 0.0 && dt.is_finite(),
             "control step dt = {dt} must be finite and not negative"
         );
-        let Cpg { rhythm, pattern, state } = self;
+        let Cpg { rhythm, pattern, state, feedback } = self;
         let state = state.get_or_insert_with(|| {
             let angles = observation.joint_angles;
             assert_eq!(
@@ -161,6 +195,15 @@ impl Controller for Cpg {
                 drive: rhythm.phases().map(|phase| pattern.drive(phase)),
             }
         });
+        if let Some(feedback) = feedback {
+            let shift = feedback.phase_shift(observation, rhythm.phases());
+            if shift != 0.0 {
+                // The joint states stay where they are; the pattern goes on
+                // from the new phases.
+                rhythm.shift(shift);
+                state.drive = rhythm.phases().map(|phase| pattern.drive(phase));
+            }
+        }
         // The relative allowance keeps e.g. 8 ms at 8 substeps despite
         // rounding; dt = 0 gives none.
         let substeps = (dt / MAX_SUBSTEP * (1.0 - 1e-12)).ceil() as usize;
@@ -176,6 +219,12 @@ impl Controller for Cpg {
         }
         for (target, z) in targets.iter_mut().zip(state.z.iter().flatten()) {
             *target = *z;
+        }
+        if let Some(feedback) = feedback {
+            let corrections = feedback.corrections(observation, dt);
+            for (target, correction) in targets.iter_mut().zip(corrections.iter().flatten()) {
+                *target += correction;
+            }
         }
     }
 }

@@ -94,7 +94,7 @@ pub struct Leg {
 
 /// All registered controller kinds.
 pub fn controllers() -> &'static [&'static dyn ControllerKind] {
-    &[&cpg::CpgKind, &zmp::ZmpKind]
+    &[&cpg::CpgKind::OPEN_LOOP, &cpg::CpgKind::FEEDBACK, &zmp::ZmpKind]
 }
 
 /// The controller kind registered under `name`.

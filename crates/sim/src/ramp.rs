@@ -8,10 +8,17 @@
 //! priority) and copy the floor's contact properties. Sizes scale with the
 //! robot, in torso heights h (the torso's height above the soles at the
 //! start, 0.327 m on darwin): run-up from the torso to the foot of the
-//! incline 0.75 h (0.245 m on darwin, beyond the toes), incline 100 h long
-//! along its surface (33 m on darwin: a 20-s walk would need 1.6 m/s to
-//! reach the crest, Froude number 1 on its legs), 100 h wide, 1 h thick.
-//! Angle 0 is the flat floor itself: no geometry is added.
+//! incline 1.5 h, incline 100 h long along its surface (33 m on darwin: a
+//! 20-s walk would need 1.6 m/s to reach the crest, Froude number 1 on its
+//! legs), 100 h wide, 1 h thick. Angle 0 is the flat floor itself: no
+//! geometry is added.
+//!
+//! The thesis does not give its run-up. 1.5 h (0.49 m on darwin) is inferred
+//! from its results: at 10–12° its best gaits made 0.015–0.023 m/s (Table
+//! 5.17), 0.3–0.47 m in 20 s, and 5.2.6 says the robot did not move past the
+//! ramp, so the walk to the foot of the incline was about that long. A gait
+//! that stops at the foot of this ramp (its toes there, the torso about
+//! 0.05 m behind) has walked 0.44 m: 0.022 m/s.
 //!
 //! Trials measure on the ramp as the thesis does, in the sagittal plane along
 //! the ground ([`Ground`]): forward positions are distances along the ground's
@@ -29,7 +36,7 @@ use crate::robot::{GeomKind, Robot};
 pub(crate) const NAME: &str = "ramp";
 
 /// Ramp sizes in torso heights (see the module docs).
-const RUN_UP: f64 = 0.75;
+const RUN_UP: f64 = 1.5;
 const LENGTH: f64 = 100.0;
 const WIDTH: f64 = 100.0;
 const THICKNESS: f64 = 1.0;

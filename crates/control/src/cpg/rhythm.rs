@@ -33,6 +33,12 @@ impl Rhythm {
         self.phases
     }
 
+    /// Moves both phases by `shift` rad (a phase reset keeps the legs'
+    /// relation).
+    pub fn shift(&mut self, shift: f64) {
+        self.phases = self.phases.map(|phase| (phase + shift).rem_euclid(TAU));
+    }
+
     /// Advances by `h` seconds with one classic RK4 step. The caller keeps `h`
     /// small (see the controller's substeps), so the phase error is negligible.
     pub fn advance(&mut self, h: f64) {

@@ -1,10 +1,16 @@
-//! The CPG's 20 open parameters (thesis Table 5.11), in thesis order.
+//! The CPG's open parameters: the thesis's 20 (Table 5.11), in thesis order,
+//! then the gains of the optional feedback (controller `cpg_feedback`, see
+//! [`super::feedback`]), numbered on from 21.
 
 use crate::ParamSpec;
 
+/// How many of [`PARAMS`] are the thesis's (controller `cpg` has only these).
+pub const THESIS: usize = 20;
+
 /// The open parameters. Angles are in degrees (as in the thesis); the
-/// controller converts them to radians.
-pub const PARAMS: [ParamSpec; 20] = [
+/// controller converts them to radians. Feedback gains are ratios (0 = the
+/// thesis's open loop).
+pub const PARAMS: [ParamSpec; 24] = [
     ParamSpec::new(
         "alpha",
         1,
@@ -177,6 +183,42 @@ pub const PARAMS: [ParamSpec; 20] = [
         1.0,
         "width of the knee (and ankle,k) flexion bell",
     ),
+    ParamSpec::new(
+        "fb_phase_reset",
+        21,
+        "k_reset",
+        "1",
+        0.0,
+        1.0,
+        "feedback: at touch-down, move the phases this fraction of the way to heel strike",
+    ),
+    ParamSpec::new(
+        "fb_pitch",
+        22,
+        "k_pitch",
+        "1",
+        0.0,
+        2.0,
+        "feedback: torso pitch error (from the offsets' posture) into hip and ankle pitch",
+    ),
+    ParamSpec::new(
+        "fb_roll",
+        23,
+        "k_roll",
+        "1",
+        0.0,
+        2.0,
+        "feedback: torso roll into hip and ankle roll, pushing the body back over the feet",
+    ),
+    ParamSpec::new(
+        "fb_slope",
+        24,
+        "k_slope",
+        "1",
+        0.0,
+        1.5,
+        "feedback: lean the ankles forward by this fraction of the slope under the stance foot",
+    ),
 ];
 
 /// The parameter values by name, in the units of [`PARAMS`].
@@ -233,13 +275,9 @@ impl CpgParams {
                 sigma_flexion_hip,
                 sigma_flexion_knee,
             ],
-        ) = <[f64; 20]>::try_from(values)
+        ) = <[f64; THESIS]>::try_from(values)
         else {
-            panic!(
-                "the cpg controller takes {} parameter values, got {}",
-                PARAMS.len(),
-                values.len()
-            );
+            panic!("the cpg controller takes {THESIS} parameter values, got {}", values.len());
         };
         CpgParams {
             alpha,
@@ -317,7 +355,7 @@ mod tests {
             ("sigma_flexion_hip", p.sigma_flexion_hip),
             ("sigma_flexion_knee", p.sigma_flexion_knee),
         ];
-        assert_eq!(fields.len(), PARAMS.len());
+        assert_eq!(fields.len(), THESIS);
         for (id, value) in fields {
             let position = PARAMS.iter().position(|spec| spec.id == id).unwrap();
             assert_eq!(value, values[position], "{id}");

@@ -16,7 +16,7 @@ const RIGHT: usize = LEG_JOINTS;
 /// A crouch with every amplitude 0, slow relaxation and T = 0.5 s, changed by
 /// `overrides` (parameter id, value).
 fn values(overrides: &[(&str, f64)]) -> Vec<f64> {
-    let mut values: Vec<f64> = PARAMS
+    let mut values: Vec<f64> = PARAMS[..table::THESIS]
         .iter()
         .map(|spec| match spec.id {
             "alpha" => 0.01,
@@ -388,4 +388,222 @@ fn trajectories_barely_depend_on_the_control_period() {
             .fold(0.0, f64::max);
         assert!(worst < 1e-5, "dt {dt}: differs from 8 ms by up to {worst} rad");
     }
+}
+
+/// `values` with the feedback gains (id, value) appended, all others 0.
+fn with_gains(values: &[f64], gains: &[(&str, f64)]) -> Vec<f64> {
+    let mut all = values.to_vec();
+    all.extend(
+        PARAMS[table::THESIS..].iter().map(|spec| {
+            gains.iter().find(|(id, _)| *id == spec.id).map_or(0.0, |&(_, value)| value)
+        }),
+    );
+    all
+}
+
+const BODY: crate::Body = crate::Body { mass: 2.8, torso_height: 0.3, com: [0.0; 3], legs: None };
+
+/// A unit quaternion of `angle` about the unit `axis`.
+fn quat(axis: [f64; 3], angle: f64) -> [f64; 4] {
+    let (s, c) = (angle / 2.0).sin_cos();
+    [c, axis[0] * s, axis[1] * s, axis[2] * s]
+}
+
+/// Runs `cpg` for `seconds` in 8-ms steps on a fixed pose and tilt, the
+/// foot forces given by `forces(time)`; returns the last targets.
+fn hold(
+    cpg: &mut Cpg,
+    pose: &[f64; 12],
+    tilt: [f64; 4],
+    seconds: f64,
+    forces: &dyn Fn(f64) -> [f64; 2],
+) -> [f64; 12] {
+    let mut targets = [0.0; 12];
+    let steps = (seconds / 0.008).round() as usize;
+    for step in 0..=steps {
+        let time = step as f64 * 0.008;
+        let observation = Observation {
+            time,
+            joint_angles: pose,
+            gyro: [0.0; 3],
+            torso_quat: if step == 0 { [1.0, 0.0, 0.0, 0.0] } else { tilt },
+            foot_force: forces(time),
+        };
+        cpg.step(&observation, if step == 0 { 0.0 } else { 0.008 }, &mut targets);
+    }
+    targets
+}
+
+#[test]
+fn cpg_feedback_is_registered_with_the_thesis_parameters_then_its_gains() {
+    let open = controller("cpg").unwrap();
+    let feedback = controller("cpg_feedback").expect("cpg_feedback is registered");
+    assert_eq!(feedback.params()[..20], open.params()[..]);
+    let gains: Vec<_> = feedback.params()[20..].iter().map(|spec| spec.id).collect();
+    assert_eq!(gains, ["fb_phase_reset", "fb_pitch", "fb_roll", "fb_slope"]);
+    assert!(feedback.params()[20..].iter().all(|spec| spec.min == 0.0), "0 = open loop is allowed");
+    assert_eq!(feedback.roles(), open.roles());
+}
+
+#[test]
+fn zero_gains_are_the_open_loop_bit_for_bit() {
+    let base = values(&[
+        ("a_balancing_hip", 5.0),
+        ("a_flexion_knee", 15.0),
+        ("a_flexion_ankle_k", 15.0),
+        ("a_compass_hip", 6.0),
+        ("alpha", 3.0),
+        ("period", 0.4),
+    ]);
+    let kinds = [controller("cpg").unwrap(), controller("cpg_feedback").unwrap()];
+    let mut open = kinds[0].build(&base, 0.008, &BODY);
+    let mut closed = kinds[1].build(&with_gains(&base, &[]), 0.008, &BODY);
+    let mut pose = offset_pose(&base);
+    let (mut a, mut b) = ([0.0; 12], [0.0; 12]);
+    for step in 0..1000 {
+        let time = step as f64 * 0.008;
+        let observation = Observation {
+            time,
+            joint_angles: &pose,
+            gyro: [0.1, -0.2, 0.05],
+            torso_quat: quat([0.6, 0.8, 0.0], 0.1 * (time * 3.0).sin()),
+            foot_force: [20.0 * (time * 7.0).sin().max(0.0), 20.0 * (time * 7.0).cos().max(0.0)],
+        };
+        let dt = if step == 0 { 0.0 } else { 0.008 };
+        open.step(&observation, dt, &mut a);
+        closed.step(&observation, dt, &mut b);
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "step {step}");
+        pose = a;
+    }
+}
+
+#[test]
+fn phase_resetting_moves_both_legs_towards_heel_strike_at_touch_down() {
+    let base = values(&[("period", 0.5)]);
+    let pose = offset_pose(&base);
+    let weight = BODY.mass * 9.81;
+    // The left foot lands at t = 0.2 s, the left phase then 0.768π: the legs
+    // jump k·(π/2 − 0.768π) and stay in anti-phase.
+    let landing = |time: f64| if time < 0.199 { [0.0, weight] } else { [weight, weight] };
+    for k in [1.0, 0.5] {
+        let mut cpg =
+            Cpg::with_body(&with_gains(&base, &[("fb_phase_reset", k)]), [0.0, PI], &BODY);
+        hold(&mut cpg, &pose, [1.0, 0.0, 0.0, 0.0], 0.2, &landing);
+        let natural = TAU * 0.2 / 0.5;
+        let expected = natural + k * wrap(PI / 2.0 - (natural - TAU * 0.008 / 0.5));
+        let [left, right] = cpg.phases();
+        assert_close(wrap(left - expected), 0.0, 1e-6, "left phase");
+        assert_close(wrap(right - left - PI), 0.0, 1e-6, "anti-phase");
+    }
+    // No landing, no reset; and a gain of 0 ignores landings.
+    let mut steady =
+        Cpg::with_body(&with_gains(&base, &[("fb_phase_reset", 1.0)]), [0.0, PI], &BODY);
+    hold(&mut steady, &pose, [1.0, 0.0, 0.0, 0.0], 0.2, &|_| [weight, weight]);
+    let mut off = Cpg::with_body(&with_gains(&base, &[("fb_pitch", 0.1)]), [0.0, PI], &BODY);
+    hold(&mut off, &pose, [1.0, 0.0, 0.0, 0.0], 0.2, &landing);
+    for cpg in [steady, off] {
+        assert_close(wrap(cpg.phases()[0] - TAU * 0.2 / 0.5), 0.0, 1e-6, "unreset phase");
+    }
+}
+
+/// The targets of `gains` minus those of the open loop, after `seconds` of
+/// a fixed tilt and forces.
+fn correction(
+    gains: &[(&str, f64)],
+    pose: &[f64; 12],
+    tilt: [f64; 4],
+    forces: [f64; 2],
+) -> [f64; 12] {
+    let base = values(&[]);
+    let mut closed = Cpg::with_body(&with_gains(&base, gains), [0.0, PI], &BODY);
+    let mut open = Cpg::with_body(&base, [0.0, PI], &BODY);
+    // 12 s: eight filter time constants (three cycles of 0.5 s each).
+    let with = hold(&mut closed, pose, tilt, 12.0, &|_| forces);
+    let without = hold(&mut open, pose, tilt, 12.0, &|_| forces);
+    std::array::from_fn(|role| with[role] - without[role])
+}
+
+#[test]
+fn torso_pitch_feedback_brings_a_torso_tilted_back_forward_from_hips_and_ankles() {
+    let base = values(&[]);
+    let pose = offset_pose(&base);
+    // The offsets' posture is upright on level ground (23 + 23 − 46 = 0), so
+    // a torso tilted back by 0.1 rad is an error of −0.1 once filtered.
+    let back = quat([0.0, 1.0, 0.0], -0.1);
+    let c = correction(&[("fb_pitch", 0.5)], &pose, back, [0.0; 2]);
+    for leg in [LEFT, RIGHT] {
+        assert_close(c[leg + HIP_PITCH], -0.05, 1e-3, "hip flexes: torso forward");
+        assert_close(c[leg + ANKLE_PITCH], 0.05, 1e-3, "ankle leans the leg forward");
+        assert_eq!(c[leg + KNEE], 0.0);
+        assert_eq!(c[leg + HIP_ROLL], 0.0);
+    }
+    // Upright: nothing to correct.
+    let c = correction(&[("fb_pitch", 0.5)], &pose, [1.0, 0.0, 0.0, 0.0], [0.0; 2]);
+    assert!(c.iter().all(|x| x.abs() < 1e-12), "{c:?}");
+}
+
+#[test]
+fn torso_roll_feedback_rolls_hips_and_ankles_against_the_tilt_mirrored() {
+    let pose = offset_pose(&values(&[]));
+    // About +x: the right side down, a roll of 0.1.
+    let c = correction(&[("fb_roll", 1.0)], &pose, quat([1.0, 0.0, 0.0], 0.1), [0.0; 2]);
+    assert_close(c[LEFT + HIP_ROLL], -0.1, 1e-3, "left hip");
+    assert_close(c[LEFT + ANKLE_ROLL], 0.1, 1e-3, "left ankle");
+    assert_close(c[RIGHT + HIP_ROLL], 0.1, 1e-3, "right hip");
+    assert_close(c[RIGHT + ANKLE_ROLL], -0.1, 1e-3, "right ankle");
+    assert!([HIP_PITCH, KNEE, ANKLE_PITCH].iter().all(|&j| c[LEFT + j] == 0.0));
+}
+
+#[test]
+fn slope_lean_reads_the_incline_under_the_stance_foot() {
+    let base = values(&[]);
+    let weight = BODY.mass * 9.81;
+    // Upright torso, the left ankle dorsiflexed by 0.15 rad beyond flat: the
+    // left sole, carrying the weight, is pitched toes-up 0.15 rad, i.e. on
+    // a 0.15-rad uphill. The right leg is in the air.
+    let mut pose = offset_pose(&base);
+    let upright = [1.0, 0.0, 0.0, 0.0];
+    let lean = |pose: &[f64; 12], forces| correction(&[("fb_slope", 0.8)], pose, upright, forces);
+    // At the start both soles are flat; then the left ankle is on the incline.
+    pose[LEFT + ANKLE_PITCH] += 0.15;
+    let mut closed = Cpg::with_body(&with_gains(&base, &[("fb_slope", 0.8)]), [0.0, PI], &BODY);
+    let mut open = Cpg::with_body(&base, [0.0, PI], &BODY);
+    let flat = offset_pose(&base);
+    let run = |cpg: &mut Cpg| {
+        let mut targets = [0.0; 12];
+        for step in 0..=1500 {
+            let observation = Observation {
+                time: step as f64 * 0.008,
+                joint_angles: if step == 0 { &flat } else { &pose },
+                gyro: [0.0; 3],
+                torso_quat: upright,
+                foot_force: [weight, 0.0],
+            };
+            cpg.step(&observation, if step == 0 { 0.0 } else { 0.008 }, &mut targets);
+        }
+        targets
+    };
+    let (with, without) = (run(&mut closed), run(&mut open));
+    for leg in [LEFT, RIGHT] {
+        let c = with[leg + ANKLE_PITCH] - without[leg + ANKLE_PITCH];
+        assert_close(c, 0.8 * 0.15, 1e-3, "both ankles lean forward by k·slope");
+        assert_eq!(with[leg + HIP_PITCH], without[leg + HIP_PITCH]);
+    }
+    // Without a stance foot (no weight on either) the slope is not read.
+    let c = lean(&pose, [0.0, 0.0]);
+    assert!(c.iter().all(|x| x.abs() < 1e-12), "{c:?}");
+}
+
+#[test]
+fn corrections_are_limited() {
+    let pose = offset_pose(&values(&[]));
+    let c = correction(
+        &[("fb_roll", 2.0), ("fb_pitch", 2.0)],
+        &pose,
+        quat([1.0, 0.0, 0.0], 1.0),
+        [0.0; 2],
+    );
+    let limit = feedback::MAX_CORRECTION;
+    assert!(c.iter().all(|x| x.abs() <= limit + 1e-12), "{c:?}");
+    assert_close(c[LEFT + HIP_ROLL], -limit, 1e-12, "saturated");
 }
