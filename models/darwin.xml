@@ -13,6 +13,11 @@
      max speed 12.26 rad/s, damping 0.002, static friction 0.025 N m.
   S5 gaitlab notes (shared/notes/walking-facts.md): a prototype of this robot class stood
      well with kp 20, kv 0.3, damping 0.1, frictionloss 0.01, armature 0.005.
+  S6 Webots (the thesis's simulator) resolves contacts with ODE's Coulomb friction: a foot
+     below its friction limit does not slide. MuJoCo's friction is soft; its `impratio`
+     (ratio of frictional to normal constraint impedance, default 1) stiffens it, and
+     MuJoCo Menagerie's legged robots set it for that reason (mujoco_menagerie issue #45:
+     "important to allow soft foot contact but limit slipping").
   E  Everything else is estimated: torso/head/arm box and capsule sizes, hip-yaw-to-hip-roll
      offset 32.2 mm, hips 122.2 mm below the torso origin, shoulder offset 82 mm, upper arm
      60 mm, forearm 129 mm, neck/head offsets (chosen so that the straight-legged height is
@@ -38,6 +43,13 @@
   static friction 0.025 N m, S4) model a different engine's motor; 0.002 would be negligible
   next to kv, so the prototype's measured-good values are used instead.
 
+  FRICTION: impratio 10 (S6). Measured 2026-12-16 with gaitlab (all amplitudes 0, the robot
+  standing still on a 6-degree slope, friction 1, i.e. at a tenth of its friction limit): its
+  torso crept 29.3 mm downhill in 18 s at impratio 1, 4.1 mm at 10, 1.9 mm at 30, 0.9 mm at
+  100; elliptic cones with impratio 10: 1.5 mm but the default walk fell on flat ground.
+  10 keeps the default walk (0.162 m/s on flat, 0.159 at impratio 1) for 10% more time per
+  trial (30: 25%).
+
   COLLISIONS: robot geoms have contype 1 / conaffinity 0, the floor 1 / 1, so robot parts
   collide with the floor only, never with each other. Feet touch the floor with four 4-mm
   corner spheres each; the sole boxes are visual (they carry the foot mass). Torso, thighs,
@@ -45,7 +57,7 @@
 -->
 <mujoco model="darwin">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast"/>
+  <option timestep="0.002" integrator="implicitfast" impratio="10"/>
   <size memory="2M"/>
 
   <visual>

@@ -24,8 +24,8 @@ fn ramp_zero_is_the_flat_floor_bit_for_bit() {
 
 #[test]
 fn the_default_gait_walks_up_4_degrees_and_is_stopped_by_12() {
-    // Measured 2026-12-16: 0.131 m/s for 20 s on 4°, a backward fall at
-    // 2.55 s on 12° (the open loop meets the incline at about 1.6 s).
+    // Measured 2026-12-16: 0.132 m/s for 20 s on 4°, a backward fall at
+    // 4.04 s on 12° (the open loop meets the incline at about 3 s).
     let robot = darwin();
     let params = default_params();
     let gentle = run_trial(&robot, cpg(), &params, &context(&[("ramp", 4.0)]), &settings(20.0));
@@ -34,7 +34,7 @@ fn the_default_gait_walks_up_4_degrees_and_is_stopped_by_12() {
     assert!((0.10..0.16).contains(&v), "v_mean {v}");
     let steep = run_trial(&robot, cpg(), &params, &context(&[("ramp", 12.0)]), &settings(20.0));
     assert_eq!(steep.failure, Some(Failure::Fall), "{steep:?}");
-    assert!(steep.fall_time.unwrap() > 1.0, "it reached the incline first: {steep:?}");
+    assert!(steep.fall_time.unwrap() > 3.0, "it reached the incline first: {steep:?}");
 }
 
 #[test]
