@@ -165,7 +165,7 @@ impl Cpg {
             rhythm: Rhythm::new(params.period, phases),
             pattern: Pattern::new(&params),
             state: None,
-            feedback: (!gains.is_open_loop()).then(|| Feedback::new(gains, &params, body)),
+            feedback: (!gains.is_open_loop()).then(|| Feedback::new(gains, params.period, body)),
         }
     }
 
@@ -221,7 +221,7 @@ impl Controller for Cpg {
             *target = *z;
         }
         if let Some(feedback) = feedback {
-            let corrections = feedback.corrections(observation, dt);
+            let corrections = feedback.corrections(observation, dt, &state.z);
             for (target, correction) in targets.iter_mut().zip(corrections.iter().flatten()) {
                 *target += correction;
             }

@@ -12,10 +12,11 @@
 //!   strike (φ = π/2), keeping their anti-phase. The joint states stay
 //!   continuous; the pattern carries on from the new phase.
 //! - **Torso pitch** (`fb_pitch`, rad/rad): the pitch error is the torso's
-//!   pitch from upright minus the pitch the offsets give it on level ground
-//!   (O_ankle − O_hip − O_knee), low-passed over one step cycle T; both hips
-//!   pitch by +k·e and both ankles by −k·e, so a torso tilted back (e < 0)
-//!   is brought forward from the hips and the ankles.
+//!   pitch from upright minus the pitch the CPG's own leg targets would give
+//!   it on level ground (ankle − hip − knee), both low-passed over three step
+//!   cycles; both hips pitch by +k·e and both ankles by −k·e, so a torso
+//!   tilted back (e < 0: by the ground, or by the servos giving way) is
+//!   brought forward from the hips and the ankles.
 //! - **Torso roll** (`fb_roll`, rad/rad): the roll, low-passed likewise,
 //!   rolls both hips and ankles against it (left hip −k·r, left ankle +k·r,
 //!   mirrored on the right; the sign that measured straighter walks: 0.25 on
@@ -33,7 +34,6 @@ use std::f64::consts::PI;
 
 use super::pattern::{ANKLE_PITCH, ANKLE_ROLL, HIP_PITCH, HIP_ROLL, KNEE, LEG_JOINTS};
 use super::shape::wrap;
-use super::table::CpgParams;
 use crate::{Body, Observation};
 
 /// Largest correction of a joint target, rad (30°).
@@ -69,16 +69,16 @@ impl Gains {
 #[derive(Debug, Clone)]
 pub struct Feedback {
     gains: Gains,
-    /// Filter time constant: one step cycle, s.
+    /// One step cycle, s.
     period: f64,
-    /// The torso pitch the offsets give on level ground (O_ankle − O_hip − O_knee), rad.
-    nominal_pitch: f64,
     weight: f64,
     /// Set by the first step.
     start: Option<Start>,
     previous_force: [f64; 2],
-    /// Low-passed pitch error, roll and slope, rad.
+    /// Low-passed torso pitch from upright, commanded pitch on level ground,
+    /// roll and slope, rad.
     pitch: f64,
+    commanded: f64,
     roll: f64,
     slope: f64,
 }
@@ -94,17 +94,15 @@ struct Start {
 }
 
 impl Feedback {
-    pub fn new(gains: Gains, params: &CpgParams, body: &Body) -> Self {
-        let nominal_pitch =
-            (params.o_ankle_pitch - params.o_hip_pitch - params.o_knee_pitch).to_radians();
+    pub fn new(gains: Gains, period: f64, body: &Body) -> Self {
         Feedback {
             gains,
-            period: params.period,
-            nominal_pitch,
+            period,
             weight: body.mass * GRAVITY,
             start: None,
             previous_force: [0.0; 2],
             pitch: 0.0,
+            commanded: 0.0,
             roll: 0.0,
             slope: 0.0,
         }
@@ -123,42 +121,57 @@ impl Feedback {
         landed.map_or(0.0, |leg| self.gains.phase_reset * wrap(HEEL_STRIKE - phases[leg]))
     }
 
-    /// Updates the tilt and slope estimates with the observation after `dt`
-    /// seconds, and returns the correction of each leg's joint targets, rad.
-    pub fn corrections(&mut self, observation: &Observation, dt: f64) -> [[f64; LEG_JOINTS]; 2] {
+    /// Updates the estimates with the observation after `dt` seconds and the
+    /// CPG's targets `commanded` (per leg, rad), and returns the correction
+    /// of each leg's joint targets, rad.
+    pub fn corrections(
+        &mut self,
+        observation: &Observation,
+        dt: f64,
+        commanded: &[[f64; LEG_JOINTS]; 2],
+    ) -> [[f64; LEG_JOINTS]; 2] {
         let angles = observation.joint_angles;
-        let leg_pitch = |leg: usize| {
-            let joint = |slot: usize| angles[leg * LEG_JOINTS + slot];
-            joint(ANKLE_PITCH) - joint(HIP_PITCH) - joint(KNEE)
-        };
-        let start = *self.start.get_or_insert_with(|| {
+        let measured = |leg: usize| leg_pitch(&angles[leg * LEG_JOINTS..(leg + 1) * LEG_JOINTS]);
+        if self.start.is_none() {
             let (up, forward) = body_axes(observation.torso_quat);
-            Start { up, forward, pitch_on_soles: (leg_pitch(0) + leg_pitch(1)) / 2.0 }
-        });
+            let pitch_on_soles = (measured(0) + measured(1)) / 2.0;
+            (self.pitch, self.commanded) = (pitch_on_soles, pitch_on_soles);
+            self.start = Some(Start { up, forward, pitch_on_soles });
+        }
+        let start = self.start.expect("set above");
         let (pitch, roll) = tilt(observation.torso_quat, &start);
         // From upright: on level ground at the start the soles were flat.
         let upright_pitch = pitch + start.pitch_on_soles;
         let smooth = -(-dt / (FILTER_CYCLES * self.period)).exp_m1();
-        self.pitch += smooth * (upright_pitch - self.nominal_pitch - self.pitch);
+        let target = (leg_pitch(&commanded[0]) + leg_pitch(&commanded[1])) / 2.0;
+        self.pitch += smooth * (upright_pitch - self.pitch);
+        self.commanded += smooth * (target - self.commanded);
         self.roll += smooth * (roll - self.roll);
         let force = observation.foot_force;
         let stance = if force[0] >= force[1] { 0 } else { 1 };
         if force[stance] >= STANCE * self.weight {
             // Uphill slope = minus the stance sole's pitch (toes up is negative).
-            let slope = leg_pitch(stance) - upright_pitch;
+            let slope = measured(stance) - upright_pitch;
             self.slope += smooth * (slope - self.slope);
         }
         let Gains { pitch: k_pitch, roll: k_roll, slope: k_slope, .. } = self.gains;
         let limit = |x: f64| x.clamp(-MAX_CORRECTION, MAX_CORRECTION);
+        let error = self.pitch - self.commanded;
         [1.0, -1.0].map(|mirror| {
             let mut correction = [0.0; LEG_JOINTS];
-            correction[HIP_PITCH] = limit(k_pitch * self.pitch);
-            correction[ANKLE_PITCH] = limit(-k_pitch * self.pitch + k_slope * self.slope);
+            correction[HIP_PITCH] = limit(k_pitch * error);
+            correction[ANKLE_PITCH] = limit(-k_pitch * error + k_slope * self.slope);
             correction[HIP_ROLL] = limit(-mirror * k_roll * self.roll);
             correction[ANKLE_ROLL] = limit(mirror * k_roll * self.roll);
             correction
         })
     }
+}
+
+/// The torso's pitch relative to the sole of a leg of role angles `leg`
+/// (the sole is flat when `ankle = hip + knee`), rad, forward positive.
+fn leg_pitch(leg: &[f64]) -> f64 {
+    leg[ANKLE_PITCH] - leg[HIP_PITCH] - leg[KNEE]
 }
 
 /// Rotates `v` by the unit quaternion `q` (w, x, y, z).

@@ -527,8 +527,9 @@ fn correction(
 fn torso_pitch_feedback_brings_a_torso_tilted_back_forward_from_hips_and_ankles() {
     let base = values(&[]);
     let pose = offset_pose(&base);
-    // The offsets' posture is upright on level ground (23 + 23 − 46 = 0), so
-    // a torso tilted back by 0.1 rad is an error of −0.1 once filtered.
+    // Without amplitudes the CPG's targets are its offsets, upright on level
+    // ground (23 + 23 − 46 = 0), so a torso tilted back by 0.1 rad is an
+    // error of −0.1 once filtered.
     let back = quat([0.0, 1.0, 0.0], -0.1);
     let c = correction(&[("fb_pitch", 0.5)], &pose, back, [0.0; 2]);
     for leg in [LEFT, RIGHT] {
