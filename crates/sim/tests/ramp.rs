@@ -77,3 +77,56 @@ fn a_users_mjcf_gets_the_ramp_too() {
     assert_eq!(ramp.len(), flat.len() + 2, "{ramp:?}");
     assert_eq!(ramp.iter().filter(|&&s| s == ReplayShape::Box).count(), 2, "incline and top");
 }
+
+/// The default parameters of `controller` with the 7 ramp parameters of a
+/// walk from the open loop's 8° front.
+fn ramp_walk(controller: &str) -> Vec<f64> {
+    let file = match controller {
+        "cpg" => include_str!("../../../params/cpg-darwin-default.toml"),
+        _ => include_str!("../../../params/cpg-feedback-darwin-default.toml"),
+    };
+    let (_, mut values) = control::parse_param_file(file).unwrap();
+    let tuned = [
+        ("period", 0.37),
+        ("o_hip_pitch", -29.6),
+        ("o_hip_yaw", 3.33),
+        ("sigma_flexion_hip", 0.37),
+        ("sigma_flexion_knee", 0.68),
+    ];
+    values.extend(tuned.map(|(id, value)| (id.to_string(), value)));
+    let kind = control::controller(controller).unwrap();
+    control::resolve_params(kind.params(), &values).unwrap()
+}
+
+#[test]
+fn feedback_with_zero_gains_walks_exactly_like_the_open_loop() {
+    let robot = darwin();
+    let open = control::controller("cpg").unwrap();
+    let feedback = control::controller("cpg_feedback").unwrap();
+    let mut values = ramp_walk("cpg");
+    let with_gains = |values: &[f64]| [values, &[0.0; 4]].concat();
+    for ramp in [0.0, 8.0] {
+        let ctx = context(&[("ramp", ramp)]);
+        let a = run_trial(&robot, open, &values, &ctx, &settings(6.0));
+        let b = run_trial(&robot, feedback, &with_gains(&values), &ctx, &settings(6.0));
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "ramp {ramp}");
+    }
+    values[0] = 1.0; // alpha: another walk, same identity
+    let a = run_trial(&robot, open, &values, &context(&[]), &settings(3.0));
+    let b = run_trial(&robot, feedback, &with_gains(&values), &context(&[]), &settings(3.0));
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+}
+
+#[test]
+fn the_default_feedback_walks_up_12_degrees_where_the_open_loop_falls() {
+    // Measured 2026-12-16: open loop falls at 4.75 s (at the incline);
+    // feedback walks 20 s at 0.089 m/s.
+    let robot = darwin();
+    let ctx = context(&[("ramp", 12.0)]);
+    let open = run_trial(&robot, cpg(), &ramp_walk("cpg"), &ctx, &settings(20.0));
+    assert_eq!(open.failure, Some(Failure::Fall), "{open:?}");
+    let feedback = control::controller("cpg_feedback").unwrap();
+    let closed = run_trial(&robot, feedback, &ramp_walk("cpg_feedback"), &ctx, &settings(20.0));
+    assert!(closed.success, "{closed:?}");
+    assert!(closed.features["v_mean"].unwrap() > 0.06, "{closed:?}");
+}
