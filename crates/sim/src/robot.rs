@@ -14,8 +14,10 @@ use mujoco_rs::prelude::*;
 
 use crate::actuation::{ActuatorKind, JointDrive, JointLoop, TorqueActuator, derived_gains};
 use crate::joint_map::{self, JointMap};
-use crate::manikin::{self, Variants};
+use crate::manikin;
+use crate::ramp::{self, Ground};
 use crate::sole::{self, Sole};
+use crate::variants::{Mjcf, Source, Variants};
 use crate::workspace::Pool;
 use crate::{SimError, context, hooks};
 
@@ -48,6 +50,12 @@ const BUILT_IN_PARAMS: &[(&str, &str, &str, &str)] = &[
         "cpg",
         "cpg-darwin-default.toml",
         include_str!("../../../params/cpg-darwin-default.toml"),
+    ),
+    (
+        "darwin",
+        "cpg_feedback",
+        "cpg-feedback-darwin-default.toml",
+        include_str!("../../../params/cpg-feedback-darwin-default.toml"),
     ),
     ("icub", "zmp", "zmp-icub-default.toml", include_str!("../../../params/zmp-icub-default.toml")),
     (
@@ -177,7 +185,13 @@ pub struct Robot {
     reference: bool,
     /// For a robot whose model depends on the context (the manikin): the
     /// models compiled per size. `None` for a fixed model.
-    variants: Option<Variants>,
+    variants: Option<Variants<[u64; 2]>>,
+    /// The MJCF and joint map it was built from, for its variants.
+    pub(crate) source: Source,
+    /// This robot with a ramp, per angle (bits).
+    ramps: Variants<u64>,
+    /// What the trial measures positions against.
+    pub(crate) ground: Ground,
     /// The model copies (with a context applied) and data trials run on.
     pub(crate) workspaces: Pool,
 }
@@ -241,7 +255,9 @@ impl Robot {
                 model: robot.to_string(),
                 message: e.to_string(),
             })?;
-            let mut loaded = Robot::bind_text(robot.to_string(), model, &map_text, &map_name)?;
+            let mjcf = Mjcf::Text(built_in.mjcf.into());
+            let mut loaded =
+                Robot::bind_text(robot.to_string(), model, mjcf, &map_text, &map_name)?;
             let mut files = built_in_params(robot);
             files.extend(param_files(&map_text, &map_name, joint_map)?);
             loaded.param_files = files;
@@ -283,7 +299,8 @@ impl Robot {
             message: e.to_string(),
         })?;
         let map_name = map_path.display().to_string();
-        let mut loaded = Robot::bind_text(robot.to_string(), model, &map_text, &map_name)?;
+        let mut loaded =
+            Robot::bind_text(robot.to_string(), model, Mjcf::File(mjcf), &map_text, &map_name)?;
         loaded.param_files = param_files(&map_text, &map_name, Some(&map_path))?;
         Ok(loaded)
     }
@@ -446,15 +463,23 @@ impl Robot {
         Ok(())
     }
 
-    /// The robot that trials in `context` run on: this one, or for the
-    /// manikin the model of the context's height and mass (compiled on
-    /// first use, then shared by every thread).
+    /// The robot that trials in `context` run on: this one, or the variant
+    /// the context chooses (compiled on first use, then shared by every
+    /// thread): for the manikin the model of the context's height and mass,
+    /// and with a `ramp` that model with the ramp in front of it.
     pub fn for_context(&self, context: &Context) -> Result<ContextRobot<'_>, SimError> {
-        match &self.variants {
-            None => Ok(ContextRobot::Fixed(self)),
+        let sized = match &self.variants {
+            None => ContextRobot::Fixed(self),
             Some(variants) => {
-                Ok(ContextRobot::Generated(variants.get(manikin::Size::of(context))?))
+                let size = manikin::Size::of(context);
+                ContextRobot::Generated(variants.get(size.key(), || manikin::build(size))?)
             }
+        };
+        match ramp::angle(context) {
+            None => Ok(sized),
+            Some(degrees) => Ok(ContextRobot::Generated(
+                sized.ramps.get(degrees.to_bits(), || ramp::build(&sized, degrees))?,
+            )),
         }
     }
 
@@ -462,38 +487,31 @@ impl Robot {
     fn bind_text(
         name: String,
         model: MjModel,
+        mjcf: Mjcf,
         map_text: &str,
         map_name: &str,
     ) -> Result<Robot, SimError> {
         let map = JointMap::parse(map_text)
             .map_err(|message| SimError::JointMap { path: map_name.to_string(), message })?;
-        Robot::bind(name, model, map, map_name)
+        Robot::bind(name, model, Source { mjcf, map, map_name: map_name.to_string() })
     }
 
     /// [`Robot::resolve`], with MuJoCo errors (e.g. an arena too small for
     /// `mjData`) reported as model errors.
-    pub(crate) fn bind(
-        name: String,
-        model: MjModel,
-        map: (JointMap, BTreeMap<Role, joint_map::RoleJoint>),
-        map_name: &str,
-    ) -> Result<Robot, SimError> {
+    pub(crate) fn bind(name: String, model: MjModel, source: Source) -> Result<Robot, SimError> {
         let model_name = name.clone();
-        hooks::catch_mujoco(|| Robot::resolve(name, model, map, map_name))
+        hooks::catch_mujoco(|| Robot::resolve(name, model, source))
             .unwrap_or_else(|message| Err(SimError::Model { model: model_name, message }))
     }
 
-    fn resolve(
-        name: String,
-        mut model: MjModel,
-        (map, role_entries): (JointMap, BTreeMap<Role, joint_map::RoleJoint>),
-        map_name: &str,
-    ) -> Result<Robot, SimError> {
+    fn resolve(name: String, mut model: MjModel, source: Source) -> Result<Robot, SimError> {
+        let (map, role_entries) = &source.map;
         let map_error =
-            |message: String| SimError::JointMap { path: map_name.to_string(), message };
+            |message: String| SimError::JointMap { path: source.map_name.clone(), message };
 
         let mut roles = BTreeMap::new();
         for (role, entry) in role_entries {
+            let role = *role;
             let joint =
                 find(&model, MjtObjBase::mjOBJ_JOINT, &entry.joint, "joint").map_err(map_error)?;
             roles.insert(
@@ -511,7 +529,7 @@ impl Robot {
             foot_bodies[0].clone().map_err(map_error)?,
             foot_bodies[1].clone().map_err(map_error)?,
         ];
-        check_bodies(&model, &map, foot_bodies, torso).map_err(map_error)?;
+        check_bodies(&model, map, foot_bodies, torso).map_err(map_error)?;
 
         let geoms = classify_geoms(&model, foot_bodies);
         if !geoms.contains(&GeomKind::Floor) {
@@ -549,9 +567,8 @@ impl Robot {
             values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min)
         };
         let foot = [0, 1].map(|axis| (extent(&feet[0], axis) + extent(&feet[1], axis)) / 2.0);
-        let drives =
-            resolve_drives(&model, &mut data, &map, &qpos0, foot_bodies, torso_height, com)
-                .map_err(map_error)?;
+        let drives = resolve_drives(&model, &mut data, map, &qpos0, foot_bodies, torso_height, com)
+            .map_err(map_error)?;
         for (role, joint) in &roles {
             if !drives.iter().any(|drive| drive.actuator == joint.actuator) {
                 let kind = ActuatorKind::of(&model, joint.actuator);
@@ -602,6 +619,9 @@ impl Robot {
             reference: false,
             variants: None,
             workspaces: Pool::default(),
+            source,
+            ramps: Variants::default(),
+            ground: Ground::Flat,
         })
     }
 }
