@@ -110,10 +110,10 @@ pub fn print_and_save(tables: &[Table], store: &Path) -> Result<(), CliError> {
 #[derive(clap::Args, Clone, Debug)]
 pub struct IdentificationArgs {
     /// c_s: the fewest successes an identification solution should have
-    /// [default: 10 for slope, 5 otherwise (the thesis's)].
+    /// [default: 10 for slope and ramp, 5 otherwise (the thesis's)].
     #[arg(long = "c-s", value_name = "N", allow_negative_numbers = true)]
     pub(crate) c_s: Option<usize>,
-    /// c_d in [0, 1]: the smallest dispersion ratio accepted [default: 0.7 for slope, 0.8 otherwise].
+    /// c_d in [0, 1]: the smallest dispersion ratio accepted [default: 0.7 for slope and ramp, 0.8 otherwise].
     #[arg(long = "c-d", value_name = "X", allow_negative_numbers = true)]
     pub(crate) c_d: Option<f64>,
     /// Dispersion of the identification features: thesis (σ²/|μ| of raw values) or normalized (of min–max normalized values).

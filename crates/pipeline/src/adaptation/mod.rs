@@ -43,12 +43,12 @@ pub use requirements::NamedRequirements;
 const TRIALS: TrialSet = TrialSet::Adaptation;
 
 /// The thesis's settings for `dataset` of `store`: the cut-offs of its
-/// context variable (c_s = 10, c_d = 0.7 for slopes; c_s = 5, c_d = 0.8 for
+/// context variable (c_s = 10, c_d = 0.7 for slopes and ramps; c_s = 5, c_d = 0.8 for
 /// friction and anything else) and the exploration's objectives as the
 /// identification features (7.3.1).
 pub fn default_options(store: &Store, dataset: &Dataset) -> Result<IdentificationOptions, Error> {
     let mut options = match dataset.variable.as_str() {
-        "slope" => IdentificationOptions::slope(),
+        "slope" | "ramp" => IdentificationOptions::slope(),
         _ => IdentificationOptions::friction(),
     };
     options.features = IdFeatures::Objectives.resolve(store, &dataset.data)?;
