@@ -113,6 +113,27 @@ fn reused_workspaces_give_the_outcomes_of_fresh_ones_on_the_manikin() {
     assert_reuse_changes_nothing(manikin, &steps);
 }
 
+#[test]
+fn every_controller_gives_the_outcomes_of_fresh_workspaces_on_ramps_and_floors() {
+    // Each registered controller on the built-in robot its defaults are
+    // for, between ramps (a model compiled per angle) and friction changes:
+    // what a worker does in an exploration, in any order.
+    for kind in control::controllers() {
+        let robot = if kind.name().starts_with("cpg") { "darwin" } else { "icub" };
+        let load = || Robot::load(robot, None).expect("built-in robot loads");
+        let (_, params) = load().default_params(*kind).expect("default parameters");
+        let contexts = [context(&[("ramp", 6.0)]), context(&[("friction", 0.6)]), context(&[])];
+        let steps: Vec<Step> = contexts
+            .into_iter()
+            .map(|context| {
+                let failure = run_trial(&load(), *kind, &params, &context, &settings(1.0)).failure;
+                step(*kind, params.clone(), context, 1.0, failure)
+            })
+            .collect();
+        assert_reuse_changes_nothing(load, &steps);
+    }
+}
+
 fn manikin() -> Robot {
     Robot::load("manikin", None).expect("the manikin is built in")
 }
