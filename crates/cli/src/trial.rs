@@ -56,19 +56,6 @@ enum Penalty {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    if !(args.duration > 0.0 && args.duration <= sim::MAX_DURATION) {
-        return Err(usage(format!(
-            "--duration {}: must be a positive number of seconds, at most {} (an hour of walking)",
-            features::number(args.duration),
-            sim::MAX_DURATION
-        )));
-    }
-    if !(args.control_period > 0.0 && args.control_period <= args.duration) {
-        return Err(usage(format!(
-            "--control-period {}: must be a positive number of seconds, at most --duration",
-            features::number(args.control_period)
-        )));
-    }
     let robot = Robot::load(&args.robot, args.joint_map.as_deref()).map_err(usage)?;
     let kind = control::controller(&args.controller).ok_or_else(|| {
         let names: Vec<_> = control::controllers().iter().map(|k| k.name()).collect();

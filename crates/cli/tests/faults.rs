@@ -237,9 +237,12 @@ fn sizes_beyond_one_machine_are_refused_with_the_bound() {
     for (args, message) in [
         (
             vec!["trial", "--duration", "1e9"],
-            "--duration 1000000000: must be a positive number of seconds, at most 3600",
+            "duration = 1000000000 s: must be a positive number of seconds, at most 3600",
         ),
-        (vec!["trial", "--duration", "-5"], "--duration -5: must be a positive number of seconds"),
+        (
+            vec!["trial", "--duration", "-5"],
+            "duration = -5 s: must be a positive number of seconds",
+        ),
         (vec!["explore", "small.toml", "--workers", "100000"], "--workers 100000: at most 1024"),
         (
             vec!["explore", "small.toml", "--workers", "-1"],

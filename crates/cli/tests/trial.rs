@@ -106,7 +106,7 @@ fn bad_input_exits_2_and_says_what_is_allowed() {
     );
     refused(&["trial", "--context", "friction=-1"], "friction = -1 is outside its range");
     refused(&["trial", "--duration", "abc"], "invalid value 'abc'");
-    refused(&["trial", "--duration=-1"], "--duration -1: must be a positive number of seconds");
+    refused(&["trial", "--duration=-1"], "duration = -1 s: must be a positive number of seconds");
     refused(&["trial", "--control-period", "0.003"], "whole multiple of the physics timestep");
     refused(&["trial", "--params", "/nonexistent/p.toml"], "cannot read /nonexistent/p.toml");
     refused(&["trial", "--penalty", "harsh"], "invalid value 'harsh'");

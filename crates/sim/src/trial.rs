@@ -50,7 +50,15 @@ impl TrialSettings {
         let dt = robot.timestep();
         if !(self.duration > 0.0 && self.duration <= MAX_DURATION) {
             return Err(SimError::Settings(format!(
-                "duration = {} s must be a positive number, at most {MAX_DURATION} s",
+                "duration = {} s: must be a positive number of seconds, at most {MAX_DURATION} (an \
+                 hour of walking)",
+                features::number(self.duration)
+            )));
+        }
+        if self.control_period > self.duration {
+            return Err(SimError::Settings(format!(
+                "control period = {} s must be at most the duration ({} s)",
+                features::number(self.control_period),
                 features::number(self.duration)
             )));
         }
