@@ -10,6 +10,7 @@ use pipeline::Store;
 use pipeline::adaptation::evaluation::{self, EvalEnd, EvalPlan};
 use pipeline::progress::TrialsProgress;
 use pipeline::sensitivity::dataset;
+use pipeline::table::Table;
 
 use crate::CliError;
 use crate::common::store_error;
@@ -51,11 +52,17 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    args.run.runner().run(
-        || plan(&args),
-        |(mut store, plan), evaluator| finish(&args, &mut store, &plan, evaluator),
-    )?;
+    execute(&args)?;
     Ok(())
+}
+
+/// Runs (or resumes) the evaluation and prints and saves its tables; the
+/// tables (none on an MPI worker rank).
+pub(crate) fn execute(args: &Args) -> Result<Option<Vec<Table>>, CliError> {
+    args.run.runner().run(
+        || plan(args),
+        |(mut store, plan), evaluator| finish(args, &mut store, &plan, evaluator),
+    )
 }
 
 /// Everything checked; the store and the plan, and the trials.
@@ -106,7 +113,7 @@ fn finish(
     store: &mut Store,
     plan: &EvalPlan,
     evaluator: &dyn Evaluator,
-) -> Result<(), CliError> {
+) -> Result<Vec<Table>, CliError> {
     let (options, dataset) = (&plan.options, &plan.dataset);
     eprintln!(
         "adapt-eval: {} unknown values × {} requirements × {} approaches on {} worker(s); D_s: {} solutions × {} contexts",
@@ -132,7 +139,8 @@ fn finish(
         plan.seed,
         plan.zero_method
     );
-    print_and_save(&result.tables(), &args.store)?;
+    let tables = result.tables();
+    print_and_save(&tables, &args.store)?;
     println!("per-trial results: gaitlab export {} --table adaptation", args.store.display());
-    Ok(())
+    Ok(tables)
 }

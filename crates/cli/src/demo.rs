@@ -8,9 +8,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use clap::FromArgMatches;
 
 use crate::CliError;
+use crate::chain::{command, stage, strings, with_workers};
 use crate::error::usage;
 
 #[derive(clap::Args)]
@@ -32,24 +32,6 @@ pub struct Args {
     pub(crate) workers: Option<usize>,
 }
 
-/// A subcommand's arguments from its command line, as `gaitlab` parses them.
-fn parse<T: clap::Args + FromArgMatches>(argv: &[String]) -> Result<T, CliError> {
-    let command = T::augment_args(clap::Command::new("gaitlab"));
-    let matches =
-        command.try_get_matches_from(argv).map_err(|e| CliError::Failed(anyhow!("{e}")))?;
-    T::from_arg_matches(&matches).map_err(|e| CliError::Failed(anyhow!("{e}")))
-}
-
-/// Prints the command, then parses it.
-fn command<T: clap::Args + FromArgMatches>(argv: Vec<String>) -> Result<T, CliError> {
-    println!("$ gaitlab {}\n", argv.join(" "));
-    parse(&argv)
-}
-
-fn stage(title: &str) {
-    println!("\n== {title}\n");
-}
-
 pub fn run(args: Args) -> Result<(), CliError> {
     if !args.config.is_file() {
         return Err(usage(format!(
@@ -64,13 +46,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let store =
         args.store.clone().unwrap_or_else(|| Path::new("runs").join(format!("{stem}.sqlite")));
     let store_text = store.display().to_string();
-    let workers: Vec<String> =
-        args.workers.map(|n| vec!["--workers".to_owned(), n.to_string()]).unwrap_or_default();
-    let with_workers = |mut argv: Vec<String>| {
-        argv.extend(workers.iter().cloned());
-        argv
-    };
-    let strings = |list: &[&str]| list.iter().map(|s| s.to_string()).collect::<Vec<String>>();
+    let with_workers = |argv: Vec<String>| with_workers(argv, args.workers);
 
     stage(&format!(
         "1. Exploration: one NSGA-II per slope of {} tunes the CPG's parameters; every trial is stored",

@@ -2,6 +2,7 @@
 
 mod adapt;
 mod adapt_eval;
+mod chain;
 mod common;
 mod correlate;
 mod demo;
@@ -11,6 +12,7 @@ mod export;
 mod params;
 mod report;
 mod sensitivity;
+mod study;
 mod trial;
 
 use clap::{Parser, Subcommand};
@@ -48,6 +50,8 @@ enum Command {
     AdaptEval(adapt_eval::Args),
     /// The whole pipeline on the built-in robot in a few minutes: explore, sensitivity, adapt to an unseen slope.
     Demo(demo::Args),
+    /// A thesis study at a chosen scale: its stages on one store, then our tables beside the thesis's.
+    Study(study::Args),
 }
 
 fn main() {
@@ -70,6 +74,7 @@ fn run(command: Command) -> Result<(), CliError> {
         Command::Adapt(args) => adapt::run(args),
         Command::AdaptEval(args) => adapt_eval::run(args),
         Command::Demo(args) => demo::run(args),
+        Command::Study(args) => study::run(args),
     }
 }
 

@@ -17,6 +17,7 @@
 //! - [`solution_trials`]: stored solutions re-tested in given contexts,
 //!   committed in batches (D_s, adaptation trials);
 //! - [`setup`]: a stored experiment's trials; [`report`]: a store's report data;
+//! - [`study`]: the thesis's studies as recipes, our tables beside its;
 //! - [`progress`]: bars and summaries; [`export`]: CSV; [`table`]: result
 //!   tables as Markdown and CSV; [`context_list`]: `slope=0:12:1` lists.
 //!
@@ -72,6 +73,7 @@ pub mod sensitivity;
 pub mod setup;
 pub mod solution_trials;
 pub mod space;
+pub mod study;
 pub mod table;
 
 /// The maths of the stages and the ways to run their trials.

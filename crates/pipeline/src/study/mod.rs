@@ -1,0 +1,325 @@
+//! The thesis's studies as named recipes (data/studies.toml, compiled in):
+//! which config, which stages with which settings, at which scale, and
+//! which of our tables stand beside which of the thesis's. `gaitlab study`
+//! runs a recipe's stages on one store (each resumes like its command) and
+//! prints [`compare`]'s side-by-side tables.
+
+pub mod compare;
+pub mod thesis;
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use serde::Deserialize;
+
+use crate::table::{Table, Value};
+use crate::{Error, Store};
+
+/// How big a study runs: the explorations' population × generations, the
+/// trials' length, and (below the thesis's) fewer contexts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// For CI: a few slopes, a small budget.
+    Tiny,
+    /// Every context, a small budget, shorter trials.
+    Small,
+    /// Every context, about a fifth of the thesis's budget.
+    Medium,
+    /// The thesis's own budget: the config as it is.
+    Thesis,
+}
+
+impl Scale {
+    pub const ALL: [Scale; 4] = [Scale::Tiny, Scale::Small, Scale::Medium, Scale::Thesis];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Scale::Tiny => "tiny",
+            Scale::Small => "small",
+            Scale::Medium => "medium",
+            Scale::Thesis => "thesis",
+        }
+    }
+}
+
+impl fmt::Display for Scale {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Scale {
+    type Err = Error;
+
+    fn from_str(text: &str) -> Result<Self, Error> {
+        Scale::ALL.into_iter().find(|s| s.as_str() == text).ok_or_else(|| {
+            let allowed: Vec<&str> = Scale::ALL.iter().map(|s| s.as_str()).collect();
+            Error::usage(format!("--scale {text}: unknown scale; allowed: {}", allowed.join(", ")))
+        })
+    }
+}
+
+/// One study of the thesis.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Recipe {
+    pub name: String,
+    /// One line: robot, controller, contexts, the thesis's sections.
+    pub about: String,
+    /// The exploration's config, relative to the repository root.
+    pub config: PathBuf,
+    /// m/s: sensitivity's minimum speed (thesis: 0.0075 for slopes).
+    pub min_speed: Option<f64>,
+    /// The adaptation's evaluation, if the study has one.
+    pub adapt_eval: Option<AdaptEval>,
+    /// Our table (by name) beside the thesis's (by number).
+    #[serde(default)]
+    pub compare: Vec<Comparison>,
+    pub scales: BTreeMap<Scale, Settings>,
+}
+
+/// `gaitlab adapt-eval`'s settings for a study.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptEval {
+    /// `--unknown`, e.g. `slope=0:12:0.5`.
+    pub unknown: String,
+    pub requirements: Vec<String>,
+    /// `--reduced`, e.g. `0,2,4,6,8,10,12`.
+    pub reduced: Option<String>,
+    /// `--c-s` (else the thesis's default for the variable).
+    pub c_s: Option<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Comparison {
+    pub thesis: String,
+    pub ours: String,
+}
+
+/// What a scale changes in the config and the stages; nothing (the thesis
+/// scale) leaves them as they are.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Settings {
+    pub population: Option<usize>,
+    pub generations: Option<usize>,
+    /// s: each trial's length.
+    pub duration: Option<f64>,
+    /// The explored values of the config's context variable.
+    pub contexts: Option<Vec<f64>>,
+    pub unknown: Option<String>,
+    pub reduced: Option<String>,
+    pub c_s: Option<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    study: Vec<Recipe>,
+}
+
+const FILE: &str = "data/studies.toml";
+const TEXT: &str = include_str!("../../../../data/studies.toml");
+
+/// Every recipe of data/studies.toml (checked by this module's tests).
+pub fn recipes() -> Vec<Recipe> {
+    let raw: RawFile = toml::from_str(TEXT).unwrap_or_else(|e| panic!("{FILE}: {e}"));
+    raw.study
+}
+
+/// The recipe called `name`; an unknown name is a usage error listing the studies.
+pub fn find(name: &str) -> Result<Recipe, Error> {
+    let recipes = recipes();
+    let names: Vec<String> = recipes.iter().map(|r| r.name.clone()).collect();
+    recipes.into_iter().find(|r| r.name == name).ok_or_else(|| {
+        Error::usage(format!("unknown study {name:?}; allowed: {}", names.join(", ")))
+    })
+}
+
+impl Recipe {
+    pub fn settings(&self, scale: Scale) -> Settings {
+        self.scales.get(&scale).cloned().unwrap_or_default()
+    }
+
+    /// The adapt-eval stage at `scale`, if the study has one.
+    pub fn adapt_eval(&self, scale: Scale) -> Option<AdaptEval> {
+        let settings = self.settings(scale);
+        self.adapt_eval.clone().map(|stage| AdaptEval {
+            unknown: settings.unknown.unwrap_or(stage.unknown),
+            requirements: stage.requirements,
+            reduced: settings.reduced.or(stage.reduced),
+            c_s: settings.c_s.or(stage.c_s),
+        })
+    }
+
+    /// The text of the recipe's config (read from `root`, the repository)
+    /// at `scale`; its relative paths made absolute, so that it may live
+    /// beside the store.
+    pub fn scaled_config(&self, root: &Path, scale: Scale) -> Result<String, Error> {
+        let path = root.join(&self.config);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Error::usage(format!(
+                "{}: {e}; run `gaitlab study` from the repository root",
+                path.display()
+            ))
+        })?;
+        let mut config: toml::Table =
+            toml::from_str(&text).map_err(|e| Error::usage(format!("{}: {e}", path.display())))?;
+        let folder = path.parent().unwrap_or(Path::new(""));
+        if let Some(toml::Value::String(base)) = config.get_mut("base_params") {
+            let absolute = folder.join(&*base);
+            *base = absolute.canonicalize().unwrap_or(absolute).display().to_string();
+        }
+        let settings = self.settings(scale);
+        let mut set = |section: &str, key: &str, value: Option<toml::Value>| {
+            if let Some(value) = value {
+                let table =
+                    config.entry(section).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                if let toml::Value::Table(table) = table {
+                    table.insert(key.to_owned(), value);
+                }
+            }
+        };
+        let integer = |n: Option<usize>| n.map(|n| toml::Value::Integer(n as i64));
+        set("nsga2", "population", integer(settings.population));
+        set("nsga2", "generations", integer(settings.generations));
+        set("trial", "duration", settings.duration.map(toml::Value::Float));
+        set(
+            "context",
+            "values",
+            settings
+                .contexts
+                .map(|v| toml::Value::Array(v.into_iter().map(toml::Value::Float).collect())),
+        );
+        let body = toml::to_string(&config).map_err(|e| Error::Failed(e.to_string()))?;
+        Ok(format!(
+            "# {} at scale {scale}, written by `gaitlab study {} --scale {scale}`.\n\n{body}",
+            self.config.display(),
+            self.name
+        ))
+    }
+
+    /// Each comparison of the recipe whose two tables exist, side by side.
+    pub fn side_by_side(&self, ours: &[Table]) -> Vec<Table> {
+        self.compare
+            .iter()
+            .filter_map(|c| {
+                let thesis = thesis::table(&c.thesis)?;
+                let ours = ours.iter().find(|t| t.name == c.ours)?;
+                Some(compare::side_by_side(&thesis, ours))
+            })
+            .collect()
+    }
+}
+
+/// Thesis Table 5.17's statistics of each explored context's stored front,
+/// restricted to v_mean ≥ `min_speed`: the best v_mean, the best value of
+/// the torque objective, and the size.
+pub fn fronts_table(store: &Store, min_speed: Option<f64>) -> Result<Table, Error> {
+    let torque = crate::sensitivity::torque_objective(store)?;
+    let mut features = vec!["v_mean".to_owned()];
+    features.extend(torque.clone());
+    let members = store.front_values(&features)?;
+    let mut header = vec!["context".to_owned(), "v_mean_max".to_owned()];
+    header.extend(torque.iter().map(|t| format!("{t}_min")));
+    header.push("size".to_owned());
+    let floor = min_speed.unwrap_or(f64::NEG_INFINITY);
+    let mut table = Table::new(
+        "explore-fronts",
+        format!(
+            "Each explored context's front{}: best v_mean (m/s){}, size",
+            min_speed.map_or(String::new(), |m| format!(", restricted to v_mean ≥ {m} m/s")),
+            torque.as_ref().map_or(String::new(), |t| format!(", best {t}"))
+        ),
+        header,
+    );
+    for context in store.contexts()? {
+        let kept: Vec<&Vec<Option<f64>>> = members
+            .iter()
+            .filter(|m| m.context_id == context.context_id)
+            .map(|m| &m.values)
+            .filter(|v| v[0].is_some_and(|speed| speed >= floor))
+            .collect();
+        let best =
+            |k: usize, pick: fn(f64, f64) -> f64| kept.iter().filter_map(|v| v[k]).reduce(pick);
+        let mut row = vec![Value::text(context.label), Value::real(best(0, f64::max), 4)];
+        if torque.is_some() {
+            row.push(Value::real(best(1, f64::min), 4));
+        }
+        row.push(Value::Int(kept.len() as i64));
+        table.rows.push(row);
+    }
+    Ok(table)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn root() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    }
+
+    #[test]
+    fn every_recipe_has_every_scale_a_config_and_published_tables() {
+        let recipes = recipes();
+        assert!(recipes.iter().any(|r| r.name == "darwin-slopes"));
+        let thesis: Vec<String> = thesis::tables().into_iter().map(|t| t.id).collect();
+        for recipe in &recipes {
+            assert!(root().join(&recipe.config).is_file(), "{}: {:?}", recipe.name, recipe.config);
+            for scale in Scale::ALL {
+                assert!(recipe.scales.contains_key(&scale), "{}: no {scale} scale", recipe.name);
+            }
+            assert_eq!(recipe.settings(Scale::Thesis), Settings::default(), "{}", recipe.name);
+            for c in &recipe.compare {
+                assert!(
+                    thesis.contains(&c.thesis),
+                    "{}: no thesis table {}",
+                    recipe.name,
+                    c.thesis
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_scaled_config_is_a_valid_config_with_the_scale_s_budget() {
+        let recipe = find("darwin-slopes").unwrap();
+        let dir = std::env::temp_dir().join(format!("pipeline-study-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("darwin-slopes-tiny.toml");
+        let text = recipe.scaled_config(&root(), Scale::Tiny).unwrap();
+        let tiny = crate::config::parse(&path, text, &crate::Vocabulary::builtin()).unwrap();
+        let settings = recipe.settings(Scale::Tiny);
+        assert_eq!(Some(tiny.nsga2.population), settings.population);
+        assert_eq!(Some(tiny.nsga2.generations), settings.generations);
+        assert_eq!(Some(tiny.trial.duration), settings.duration);
+        assert_eq!(tiny.contexts.points.len(), settings.contexts.unwrap().len());
+        let path = dir.join("darwin-slopes-thesis.toml");
+        let text = recipe.scaled_config(&root(), Scale::Thesis).unwrap();
+        let full = crate::config::parse(&path, text, &crate::Vocabulary::builtin()).unwrap();
+        let original =
+            crate::config::load(&root().join(&recipe.config), &crate::Vocabulary::builtin())
+                .unwrap();
+        assert_eq!(full.canonical(), original.canonical());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn unknown_studies_and_scales_list_the_allowed_ones() {
+        let error = find("darwin").unwrap_err();
+        assert!(error.is_usage());
+        assert!(error.to_string().contains("allowed: darwin-slopes"), "{error}");
+        let error = "huge".parse::<Scale>().unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "--scale huge: unknown scale; allowed: tiny, small, medium, thesis"
+        );
+        assert_eq!("small".parse::<Scale>().unwrap(), Scale::Small);
+    }
+}
