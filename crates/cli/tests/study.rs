@@ -42,15 +42,15 @@ fn darwin_slopes_at_the_tiny_scale_sets_our_tables_beside_the_thesis_s() {
     for requirements in ["speed", "balanced-slope"] {
         for approach in ["id", "random", "naive"] {
             let ours = row(&summary, &[requirements, approach], "gaitlab");
-            assert!(ours[2].parse::<f64>().is_ok(), "{ours:?}");
+            assert!(ours[3].parse::<f64>().is_ok(), "{ours:?}");
             row(&summary, &[requirements, approach], "thesis");
         }
     }
-    assert_eq!(row(&summary, &["balanced-slope", "id"], "thesis")[3], "100");
+    assert_eq!(row(&summary, &["balanced-slope", "id"], "thesis")[3..5], ["44.0", "100.0"]);
     let wilcoxon = csv("7.4");
     assert_eq!(
         row(&wilcoxon, &["speed", "tau_mean", "ID vs naive"], "thesis")[4..],
-        ["228", "52", "0.0072"]
+        ["228.0", "52.0", "0.0072"]
     );
 
     let stored = dump(&store);
