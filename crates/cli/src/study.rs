@@ -16,7 +16,7 @@ use crate::common::{pipeline_error, print_and_save, store_error};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The study (data/studies.toml): darwin-slopes.
+    /// The study (data/studies.toml): darwin-slopes, icub-friction.
     name: String,
     /// tiny (minutes), small (tens of minutes), medium (hours) or thesis
     /// (the thesis's budget: days on 2 cores); see docs/studies.

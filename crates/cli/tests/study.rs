@@ -67,7 +67,10 @@ fn unknown_studies_and_scales_are_refused_with_the_allowed_ones() {
     let store = dir.join("s.sqlite");
     let store = store.to_str().unwrap();
     let stderr = usage_error(&gaitlab(&root(), &["study", "darwin", "--store", store]));
-    assert!(stderr.contains("unknown study \"darwin\"; allowed: darwin-slopes"), "{stderr}");
+    assert!(
+        stderr.contains("unknown study \"darwin\"; allowed: darwin-slopes, icub-friction"),
+        "{stderr}"
+    );
     let stderr = usage_error(&gaitlab(
         &root(),
         &["study", "darwin-slopes", "--scale", "huge", "--store", store],

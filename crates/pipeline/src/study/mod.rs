@@ -314,7 +314,7 @@ mod tests {
     fn unknown_studies_and_scales_list_the_allowed_ones() {
         let error = find("darwin").unwrap_err();
         assert!(error.is_usage());
-        assert!(error.to_string().contains("allowed: darwin-slopes"), "{error}");
+        assert!(error.to_string().contains("allowed: darwin-slopes, icub-friction"), "{error}");
         let error = "huge".parse::<Scale>().unwrap_err();
         assert_eq!(
             error.to_string(),
