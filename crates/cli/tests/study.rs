@@ -30,6 +30,18 @@ fn darwin_slopes_at_the_tiny_scale_sets_our_tables_beside_the_thesis_s() {
     for id in TABLES {
         assert!(stdout.contains(&format!("Thesis Table {id} (")), "{id} not printed:\n{stdout}");
     }
+    // Table 5.17: each front's size is the exploration's (its fronts keep
+    // v_mean ≥ 0.0075 m/s only), beside the thesis's.
+    let fronts = csv("5.17");
+    for slope in ["0", "2", "4"] {
+        let explored = stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("slope={slope}: ")))
+            .and_then(|rest| rest.split("front of ").nth(1)?.split(',').next())
+            .unwrap_or_else(|| panic!("no exploration line of slope {slope}:\n{stdout}"));
+        assert_eq!(row(&fronts, &[&format!("slope={slope}")], "gaitlab")[4], explored);
+    }
+    assert_eq!(row(&fronts, &["slope=0"], "thesis")[2..], ["0.1538", "5.79", "97"]);
     // Table 5.18, the slope-0 front on slope 0: ours, the thesis's 90.4, the difference.
     let rates = csv("5.18");
     assert!(rates.starts_with("front,source,slope=0,slope=2,slope=4,average\n"), "{rates}");
