@@ -71,6 +71,9 @@ pub struct Recipe {
     pub about: String,
     /// The exploration's config, relative to the repository root.
     pub config: PathBuf,
+    /// The config's context variable: the thesis's labels (`slope=3`) and
+    /// the unknown values are read as this variable's (`ramp=3`).
+    pub context: String,
     /// m/s: sensitivity's minimum speed (thesis: 0.0075 for slopes).
     pub min_speed: Option<f64>,
     /// The adaptation's evaluation, if the study has one.
@@ -85,7 +88,7 @@ pub struct Recipe {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AdaptEval {
-    /// `--unknown`, e.g. `slope=0:12:0.5`.
+    /// `--unknown`'s values, e.g. `0:12:0.5`.
     pub unknown: String,
     pub requirements: Vec<String>,
     /// `--reduced`, e.g. `0,2,4,6,8,10,12`.
@@ -150,7 +153,7 @@ impl Recipe {
     pub fn adapt_eval(&self, scale: Scale) -> Option<AdaptEval> {
         let settings = self.settings(scale);
         self.adapt_eval.clone().map(|stage| AdaptEval {
-            unknown: settings.unknown.unwrap_or(stage.unknown),
+            unknown: format!("{}={}", self.context, settings.unknown.unwrap_or(stage.unknown)),
             requirements: stage.requirements,
             reduced: settings.reduced.or(stage.reduced),
             c_s: settings.c_s.or(stage.c_s),
@@ -209,11 +212,23 @@ impl Recipe {
         self.compare
             .iter()
             .filter_map(|c| {
-                let thesis = thesis::table(&c.thesis)?;
+                let thesis = self.relabeled(thesis::table(&c.thesis)?);
                 let ours = ours.iter().find(|t| t.name == c.ours)?;
                 Some(compare::side_by_side(&thesis, ours))
             })
             .collect()
+    }
+
+    /// `thesis` with its context labels (`slope=3`) in the recipe's variable.
+    fn relabeled(&self, mut thesis: thesis::ThesisTable) -> thesis::ThesisTable {
+        let relabel = |label: &mut String| {
+            if let Some((_, value)) = label.split_once('=') {
+                *label = format!("{}={value}", self.context);
+            }
+        };
+        thesis.columns.iter_mut().for_each(relabel);
+        thesis.rows.iter_mut().flat_map(|r| r.key.iter_mut()).for_each(relabel);
+        thesis
     }
 }
 
@@ -271,7 +286,16 @@ mod tests {
         assert!(recipes.iter().any(|r| r.name == "darwin-slopes"));
         let thesis: Vec<String> = thesis::tables().into_iter().map(|t| t.id).collect();
         for recipe in &recipes {
-            assert!(root().join(&recipe.config).is_file(), "{}: {:?}", recipe.name, recipe.config);
+            let config =
+                crate::config::load(&root().join(&recipe.config), &crate::Vocabulary::builtin())
+                    .unwrap_or_else(|e| panic!("{}: {e}", recipe.name));
+            let variable = |c: &features::Context| c.contains_key(&recipe.context);
+            assert!(
+                config.contexts.points.iter().all(variable),
+                "{}: context {}",
+                recipe.name,
+                recipe.context
+            );
             for scale in Scale::ALL {
                 assert!(recipe.scales.contains_key(&scale), "{}: no {scale} scale", recipe.name);
             }
@@ -308,6 +332,19 @@ mod tests {
                 .unwrap();
         assert_eq!(full.canonical(), original.canonical());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_recipe_on_another_variable_reads_the_thesis_s_labels_as_its_own() {
+        let mut recipe = find("darwin-slopes").unwrap();
+        recipe.context = "ramp".into();
+        assert_eq!(recipe.adapt_eval(Scale::Thesis).unwrap().unknown, "ramp=0:12:0.5");
+        let rates = recipe.relabeled(thesis::table("5.18").unwrap());
+        assert_eq!(rates.columns[..2], ["ramp=0", "ramp=1"]);
+        assert_eq!(rates.columns.last().unwrap(), "average");
+        assert_eq!(rates.rows[3].key, ["ramp=3"]);
+        let wilcoxon = recipe.relabeled(thesis::table("7.3").unwrap());
+        assert_eq!(wilcoxon.rows[0].key, ["balanced-slope", "v_mean", "ID vs random"]);
     }
 
     #[test]
