@@ -71,6 +71,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     print_and_save(&tables, &store)?;
     ours.extend(tables);
 
+    let mut adapt_eval_error = None;
     if let Some(eval) = recipe.adapt_eval(scale) {
         stage("3. Adaptation evaluated at unknown contexts: ID vs random vs naive");
         let requirements = eval.requirements.join(",");
@@ -89,8 +90,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
         if let Some(c_s) = &c_s {
             argv.extend(["--c-s", c_s]);
         }
-        if let Some(tables) = crate::adapt_eval::execute(&command(workers(&argv))?)? {
-            ours.extend(tables);
+        match crate::adapt_eval::execute(&command(workers(&argv))?) {
+            Ok(tables) => ours.extend(tables.into_iter().flatten()),
+            // E.g. no solution of D_s walks: the earlier stages' tables
+            // still stand beside the thesis's; the error ends the command.
+            Err(error) => {
+                println!(
+                    "adapt-eval stopped (the error follows at the end): its tables are left out"
+                );
+                adapt_eval_error = Some(error);
+            }
         }
     }
 
@@ -99,7 +108,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if side_by_side.is_empty() {
         return Err(CliError::Failed(anyhow!("no table of {} to compare", recipe.name)));
     }
-    print_and_save(&side_by_side, &store)
+    print_and_save(&side_by_side, &store)?;
+    adapt_eval_error.map_or(Ok(()), Err)
 }
 
 /// Thesis Table 5.17's statistics of the stored fronts, printed.
