@@ -159,8 +159,9 @@ pub const ICUB: Size = Size {
 };
 
 /// The default values the tables were written with, and their robots.
-const REFERENCE_FILES: [(&str, &Size); 3] = [
+const REFERENCE_FILES: [(&str, &Size); 4] = [
     (include_str!("../../../params/cpg-darwin-default.toml"), &DARWIN),
+    (include_str!("../../../params/cpg-feedback-darwin-default.toml"), &DARWIN),
     (include_str!("../../../params/wbc-icub-default.toml"), &ICUB),
     (include_str!("../../../params/zmp_fb-icub-default.toml"), &ICUB),
 ];
@@ -292,12 +293,13 @@ mod tests {
     fn on_the_reference_robot_the_defaults_are_its_files() {
         for (name, file) in [
             ("cpg", include_str!("../../../params/cpg-darwin-default.toml")),
+            ("cpg_feedback", include_str!("../../../params/cpg-feedback-darwin-default.toml")),
             ("zmp", include_str!("../../../params/zmp-icub-default.toml")),
             ("zmp_fb", include_str!("../../../params/zmp_fb-icub-default.toml")),
             ("wbc", include_str!("../../../params/wbc-icub-default.toml")),
         ] {
             let kind = controller(name).unwrap();
-            let size = if name == "cpg" { DARWIN } else { ICUB };
+            let size = if name.starts_with("cpg") { DARWIN } else { ICUB };
             let (_, values) = parse_param_file(file).unwrap();
             let expected = resolve_params(kind.params(), &values).unwrap();
             assert_eq!(default_values(kind, &size), expected, "{name}");

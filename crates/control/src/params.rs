@@ -22,6 +22,7 @@ use crate::ControllerKind;
 /// Parameter sets shipped with gaitlab: (controller, robot, file text).
 const BUILT_IN: &[(&str, &str, &str)] = &[
     ("cpg", "darwin", include_str!("../../../params/cpg-darwin-default.toml")),
+    ("cpg_feedback", "darwin", include_str!("../../../params/cpg-feedback-darwin-default.toml")),
     ("zmp", "icub", include_str!("../../../params/zmp-icub-default.toml")),
     ("zmp_fb", "icub", include_str!("../../../params/zmp_fb-icub-default.toml")),
     ("wbc", "icub", include_str!("../../../params/wbc-icub-default.toml")),

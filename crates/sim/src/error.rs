@@ -32,5 +32,7 @@ pub enum SimError {
     #[error("{origin}: {message}")]
     Params { origin: String, message: String },
     #[error("{0}")]
+    Contexts(String),
+    #[error("{0}")]
     Settings(String),
 }

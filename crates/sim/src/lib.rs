@@ -12,11 +12,13 @@ mod hooks;
 mod joint_map;
 mod manikin;
 mod push;
+mod ramp;
 mod record;
 mod replay;
 mod robot;
 mod sole;
 mod trial;
+mod variants;
 mod workspace;
 
 pub use bench::{TrialCost, trial_cost};
