@@ -77,10 +77,10 @@ fn sensitivity_tests_every_front_solution_and_prints_the_tables() {
     for name in ["success-rate", "successes", "best-v_mean", "best-tau_mean"] {
         let csv =
             std::fs::read_to_string(dir.join(format!("tiny.sensitivity-{name}.csv"))).unwrap();
-        assert!(
-            csv.starts_with("front,solutions,slope=0,slope=1,slope=2,slope=4,average\n"),
-            "{csv}"
-        );
+        // The best-value tables add the mean of the filled cells (thesis Tables 5.20/5.21).
+        let filled = if name.starts_with("best-") { ",average_filled" } else { "" };
+        let header = format!("front,solutions,slope=0,slope=1,slope=2,slope=4,average{filled}\n");
+        assert!(csv.starts_with(&header), "{csv}");
         assert_eq!(csv.lines().count(), 1 + 4, "three fronts and all");
     }
     let export = gaitlab(&dir, &["export", "tiny.sqlite", "--table", "sensitivity"]);
