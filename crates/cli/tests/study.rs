@@ -1,4 +1,4 @@
-//! `gaitlab study` (issue 15): darwin-slopes at the tiny scale end to end,
+//! `gaitlab study` (issue 15): darwin-slopes (on ramps) at the tiny scale end to end,
 //! each of our tables beside the thesis's published one; a rerun resumes
 //! every stage (the store unchanged) and writes the same tables; unknown studies
 //! and scales are refused. About a minute on 2 cores.
@@ -36,18 +36,18 @@ fn darwin_slopes_at_the_tiny_scale_sets_our_tables_beside_the_thesis_s() {
     for slope in ["0", "2", "4"] {
         let explored = stdout
             .lines()
-            .find_map(|l| l.strip_prefix(&format!("slope={slope}: ")))
+            .find_map(|l| l.strip_prefix(&format!("ramp={slope}: ")))
             .and_then(|rest| rest.split("front of ").nth(1)?.split(',').next())
-            .unwrap_or_else(|| panic!("no exploration line of slope {slope}:\n{stdout}"));
-        assert_eq!(row(&fronts, &[&format!("slope={slope}")], "gaitlab")[4], explored);
+            .unwrap_or_else(|| panic!("no exploration line of ramp {slope}:\n{stdout}"));
+        assert_eq!(row(&fronts, &[&format!("ramp={slope}")], "gaitlab")[4], explored);
     }
-    assert_eq!(row(&fronts, &["slope=0"], "thesis")[2..], ["0.1538", "5.79", "97"]);
-    // Table 5.18, the slope-0 front on slope 0: ours, the thesis's 90.4, the difference.
+    assert_eq!(row(&fronts, &["ramp=0"], "thesis")[2..], ["0.1538", "5.79", "97"]);
+    // Table 5.18, the ramp-0 front on ramp 0: ours, the thesis's 90.4, the difference.
     let rates = csv("5.18");
-    assert!(rates.starts_with("front,source,slope=0,slope=2,slope=4,average\n"), "{rates}");
-    let ours: f64 = row(&rates, &["slope=0"], "gaitlab")[2].parse().unwrap();
-    assert_eq!(row(&rates, &["slope=0"], "thesis")[2], "90.4");
-    let difference: f64 = row(&rates, &["slope=0"], "difference")[2].parse().unwrap();
+    assert!(rates.starts_with("front,source,ramp=0,ramp=2,ramp=4,average\n"), "{rates}");
+    let ours: f64 = row(&rates, &["ramp=0"], "gaitlab")[2].parse().unwrap();
+    assert_eq!(row(&rates, &["ramp=0"], "thesis")[2], "90.4");
+    let difference: f64 = row(&rates, &["ramp=0"], "difference")[2].parse().unwrap();
     assert!((difference - (ours - 90.4)).abs() < 1e-9, "{ours} {difference}");
     // Table 7.5: every approach under both requirements, the thesis's rates beside ours.
     let summary = csv("7.5");
