@@ -148,8 +148,8 @@ def trial(
         (with ``joint_map``), or a joint-map file naming its MJCF.
     controller: ``cpg``, ``zmp``, ``zmp_fb`` or ``wbc``.
     params: parameter values by id, replacing those of ``params_file`` (or
-        of the built-in set for this controller and robot; without either,
-        give every parameter).
+        of the robot's default for this controller: its joint map's file, a
+        built-in robot's shipped set, else values derived from its body).
     context: e.g. ``{"slope": 4, "friction": 0.6}``; default: flat floor.
     duration: length of the walk, s (default 20).
     control_period: controller period, s (default 0.008; a whole multiple of

@@ -4,7 +4,7 @@ nothing is written."""
 import pytest
 
 import gaitlab
-from conftest import cli_message, copy, small_config
+from conftest import ROOT, cli_message, copy, small_config
 
 # (keywords of gaitlab.trial, the flags of `gaitlab trial`, a part of the message)
 BAD_TRIALS = [
@@ -32,9 +32,9 @@ def test_a_bad_trial_raises_usage_error_with_the_cli_message(cli, keywords, flag
 def test_bad_trial_input_of_python_only():
     with pytest.raises(gaitlab.UsageError, match="penalty `harsh`: allowed: fixed, time-scaled"):
         gaitlab.trial(penalty="harsh")
-    # No built-in set for cpg on icub: every parameter must be given.
-    with pytest.raises(gaitlab.UsageError, match="missing parameters: "):
-        gaitlab.trial(robot="icub", controller="cpg", params={})
+    # A parameter file for another controller names the file.
+    with pytest.raises(gaitlab.UsageError, match="parameters are for controller `cpg`, not `zmp`"):
+        gaitlab.trial(robot="icub", controller="zmp", params_file=ROOT / "params" / "cpg-darwin-default.toml")
     with pytest.raises(TypeError):
         gaitlab.trial(params={"period": "fast"})
     with pytest.raises(TypeError):

@@ -1,40 +1,28 @@
 //! Controller parameters from files and `NAME=VALUE` overrides.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
-use control::{ControllerKind, builtin_params, file_params};
+use control::ControllerKind;
+use sim::{ParamSource, Robot};
 
 use crate::CliError;
 use crate::error::usage;
 
-/// The full parameter vector: a file (or the built-in set for this
-/// controller and robot), then the overrides.
+/// The full parameter vector and where it came from: `file` (else the
+/// robot's default for this controller: its joint map's file, a built-in
+/// robot's shipped one, or values derived from its body), then the
+/// `--param` overrides.
 pub fn load_params(
+    robot: &Robot,
     kind: &dyn ControllerKind,
-    robot: &str,
     file: Option<&Path>,
     overrides: &[String],
-) -> Result<Vec<f64>, CliError> {
-    let (source, text) = match file {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
-            (path.display().to_string(), text)
-        }
-        None => {
-            let text = builtin_params(kind.name(), robot).ok_or_else(|| {
-                usage(format!("no built-in parameters for controller `{}` on robot `{robot}`; give --params FILE", kind.name()))
-            })?;
-            (format!("(built-in {}-{robot}-default.toml)", kind.name()), text.to_string())
-        }
-    };
-    let mut values = BTreeMap::new();
-    for assignment in overrides {
-        let (name, value) = parse_assignment(assignment, "--param")?;
-        values.insert(name, value);
-    }
-    file_params(kind, &text, &values).map_err(|e| usage(format!("{source}: {e}")))
+) -> Result<(ParamSource, Vec<f64>), CliError> {
+    let overrides = overrides
+        .iter()
+        .map(|assignment| parse_assignment(assignment, "--param"))
+        .collect::<Result<Vec<_>, _>>()?;
+    robot.load_params(kind, file, &overrides).map_err(usage)
 }
 
 /// Parses `NAME=VALUE` with a finite number.

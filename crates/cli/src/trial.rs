@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 use features::{Context, PenaltyMode, TrialOutcome, feature_info};
 use serde_json::json;
-use sim::{Recorder, Robot, TrialSettings};
+use sim::{ParamSource, Recorder, Robot, TrialSettings};
 
 use crate::CliError;
 use crate::error::usage;
@@ -23,7 +23,7 @@ pub struct Args {
     /// Controller name.
     #[arg(long, default_value = "cpg")]
     controller: String,
-    /// Parameter file (default: the built-in set for this controller and robot).
+    /// Parameter file (default: the robot's own for this controller, else values derived from its body).
     #[arg(long)]
     params: Option<PathBuf>,
     /// Override one parameter, e.g. --param period=0.6 (repeatable).
@@ -75,7 +75,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         usage(format!("unknown controller `{}`; allowed: {}", args.controller, names.join(", ")))
     })?;
     robot.check_controller(kind).map_err(usage)?;
-    let params = load_params(kind, &args.robot, args.params.as_deref(), &args.param)?;
+    let (source, params) = load_params(&robot, kind, args.params.as_deref(), &args.param)?;
     let mut context = Context::new();
     for assignment in &args.context {
         let (name, value) = parse_assignment(assignment, "--context")?;
@@ -109,6 +109,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let report = json!({
             "robot": robot.name(),
             "controller": kind.name(),
+            "params_source": source.to_string(),
             "success": outcome.success,
             "failure": outcome.failure,
             "reason": outcome.reason,
@@ -121,13 +122,19 @@ pub fn run(args: Args) -> Result<(), CliError> {
         });
         println!("{report}");
     } else {
-        print!("{}", table(&robot, kind.name(), &context, &outcome));
+        print!("{}", table(&robot, kind.name(), &source, &context, &outcome));
     }
     Ok(())
 }
 
 /// The human-readable report.
-fn table(robot: &Robot, controller: &str, context: &Context, outcome: &TrialOutcome) -> String {
+fn table(
+    robot: &Robot,
+    controller: &str,
+    source: &ParamSource,
+    context: &Context,
+    outcome: &TrialOutcome,
+) -> String {
     let context_text = if context.is_empty() {
         "flat floor, friction 1".to_string()
     } else {
@@ -142,6 +149,7 @@ fn table(robot: &Robot, controller: &str, context: &Context, outcome: &TrialOutc
     };
     let mut text =
         format!("robot {}, controller {controller}, context: {context_text}\n", robot.name());
+    text += &format!("parameters: {source}\n");
     text += &format!("outcome: {verdict}\n");
     if let Some(reason) = &outcome.reason {
         text += &format!("reason: {reason}\n");

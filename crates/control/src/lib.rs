@@ -23,9 +23,7 @@ mod zmp;
 pub use cpg::Cpg;
 pub use defaults::Size;
 pub use dynamics::{DrivenJoint, Dynamics, Frame, Point};
-pub use params::{
-    ParamError, ParamSpec, builtin_params, file_params, parse_param_file, resolve_params,
-};
+pub use params::{ParamError, ParamSpec, parse_param_file, resolve_params};
 pub use role::Role;
 
 /// What a controller sees at one control instant.

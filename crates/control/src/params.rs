@@ -12,26 +12,8 @@
 //! Parsing ([`parse_param_file`]) only checks the file's shape; checking the
 //! values against a controller's table ([`resolve_params`]) is separate, so
 //! the caller can look the controller up by the name the file gives.
-//! [`file_params`] does both for a known controller, with overrides, and
-//! [`builtin_params`] gives the sets shipped in `params/`.
 
 use std::collections::BTreeMap;
-
-use crate::ControllerKind;
-
-/// Parameter sets shipped with gaitlab: (controller, robot, file text).
-const BUILT_IN: &[(&str, &str, &str)] = &[
-    ("cpg", "darwin", include_str!("../../../params/cpg-darwin-default.toml")),
-    ("zmp", "icub", include_str!("../../../params/zmp-icub-default.toml")),
-    ("zmp_fb", "icub", include_str!("../../../params/zmp_fb-icub-default.toml")),
-    ("wbc", "icub", include_str!("../../../params/wbc-icub-default.toml")),
-    ("wbc", "manikin", include_str!("../../../params/wbc-manikin-default.toml")),
-];
-
-/// The parameter file shipped for `controller` on the built-in `robot`, if any.
-pub fn builtin_params(controller: &str, robot: &str) -> Option<&'static str> {
-    BUILT_IN.iter().find(|(c, r, _)| *c == controller && *r == robot).map(|(_, _, text)| *text)
-}
 
 /// One open parameter of a controller, with the range the optimizer searches.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,8 +100,6 @@ pub enum ParamError {
     Missing { ids: Vec<String> },
     #[error("parameter `{id}` = {value:?} is outside its range {range}")]
     OutOfRange { id: String, value: f64, range: String },
-    #[error("parameters are for controller `{found}`, not `{expected}`")]
-    OtherController { found: String, expected: &'static str },
 }
 
 /// A parameter file: `controller = "cpg"` then a `[params]` table of
@@ -188,21 +168,6 @@ pub fn resolve_params(
             }
         })
         .collect()
-}
-
-/// The full vector of `kind`'s parameters from a parameter file's text,
-/// with `overrides` replacing (or adding) values before they are checked.
-pub fn file_params(
-    kind: &dyn ControllerKind,
-    text: &str,
-    overrides: &BTreeMap<String, f64>,
-) -> Result<Vec<f64>, ParamError> {
-    let (controller, mut values) = parse_param_file(text)?;
-    if controller != kind.name() {
-        return Err(ParamError::OtherController { found: controller, expected: kind.name() });
-    }
-    values.extend(overrides.iter().map(|(id, value)| (id.clone(), *value)));
-    resolve_params(kind.params(), &values)
 }
 
 /// 1-based line of byte offset `offset` in `text`.
@@ -297,25 +262,6 @@ mod tests {
     fn missing_parameters_are_all_named() {
         let error = resolve_params(&SPECS, &BTreeMap::new()).unwrap_err();
         assert_eq!(error.to_string(), "missing parameters: alpha, period");
-    }
-
-    #[test]
-    fn built_in_sets_resolve_for_their_controller_with_overrides() {
-        let cpg = crate::controller("cpg").unwrap();
-        let text = builtin_params("cpg", "darwin").unwrap();
-        let defaults = file_params(cpg, text, &BTreeMap::new()).unwrap();
-        let period = cpg.params().iter().position(|p| p.id == "period").unwrap();
-        let changed = file_params(cpg, text, &named(&[("period", 0.7)])).unwrap();
-        assert_eq!(changed[period], 0.7);
-        assert_eq!(changed.len(), defaults.len());
-        assert!(builtin_params("cpg", "icub").is_none());
-        let zmp = crate::controller("zmp").unwrap();
-        assert_eq!(
-            file_params(zmp, text, &BTreeMap::new()).unwrap_err().to_string(),
-            "parameters are for controller `cpg`, not `zmp`"
-        );
-        let error = file_params(cpg, text, &named(&[("speed", 1.0)])).unwrap_err();
-        assert!(error.to_string().starts_with("unknown parameter `speed`; allowed: "), "{error}");
     }
 
     #[test]

@@ -93,10 +93,7 @@ min = { speed = 0.1 }
         "params.tune: unknown parameter `wings` of controller `toy`; allowed: gain, stiffness, lean, period",
     );
     has(&found, "params.tune: parameter `gain` is listed twice");
-    has(
-        &found,
-        "params.ranges.lean: [-40.0, 0.0] is outside the controller's range [-30.0, 30.0] deg",
-    );
+    has(&found, "params.ranges.lean: [-40.0, 0.0] is outside the allowed range [-30.0, 30.0] deg");
     has(&found, "params.ranges.gain: [1.5, 1.5] must be [min, max] with min < max");
     has(&found, "params.ranges.period: `period` is not tuned");
     has(&found, "context.name: unknown context variable `altitude`; allowed: slope, friction");
@@ -286,4 +283,73 @@ fn a_duration_that_is_no_number_is_its_only_error() {
         assert_eq!(found.len(), 1, "{found:?}");
         has(&found, "trial.duration: ");
     }
+}
+
+/// A MuJoCo config on `robot` (TOML string) tuning `tune` with `ranges`.
+fn robot_config(robot: &str, tune: &str, ranges: &str) -> String {
+    format!(
+        r#"
+robot = {robot}
+controller = "cpg"
+objectives = ["v_mean"]
+seed = 1
+[params]
+{tune}
+[params.ranges]
+{ranges}
+[context]
+name = "slope"
+values = [0]
+[trial]
+duration = 1.0
+[nsga2]
+population = 4
+generations = 1
+"#
+    )
+}
+
+#[test]
+fn without_base_params_the_robot_gives_the_defaults_and_its_search_ranges() {
+    let dir = scratch!("config-robot");
+    let cpg = control::controller("cpg").unwrap();
+    let load = |config: &str| {
+        let path = dir.join("robot.toml");
+        std::fs::write(&path, config).unwrap();
+        pipeline::config::load(&path, &Vocabulary::builtin()).unwrap_or_else(|e| panic!("{e}"))
+    };
+    // darwin: its shipped file for the untuned parameters, the thesis table
+    // searched (so its stores read and resume as before).
+    let experiment = load(&robot_config("\"darwin\"", "tune = [\"period\"]", ""));
+    let darwin = sim::Robot::load("darwin", None).unwrap();
+    let (_, defaults) = darwin.default_params(cpg).unwrap();
+    let period = cpg.params().iter().position(|spec| spec.id == "period").unwrap();
+    for (index, base) in experiment.space.base.iter().enumerate() {
+        assert_eq!(*base, Some(defaults[index]), "parameter {index}");
+    }
+    let spec = &cpg.params()[period];
+    assert_eq!(experiment.space.tuned[0].min, spec.min);
+    assert_eq!(experiment.space.tuned[0].max, spec.max);
+
+    // OP3: every parameter tuned in its ranges scaled to OP3's body; an
+    // explicit range outside what OP3 allows is refused.
+    let op3 = testkit::root().join("models/op3.joints.toml");
+    if !testkit::root().join("../shared/robots/robotis_op3").is_dir() {
+        return testkit::missing("../shared/robots/robotis_op3 is absent");
+    }
+    let name = format!("{:?}", op3.display().to_string());
+    let experiment = load(&robot_config(&name, "", ""));
+    let search = sim::Robot::load(op3.to_str().unwrap(), None).unwrap().param_ranges(cpg).search;
+    let tuned: Vec<(f64, f64)> = experiment.space.tuned.iter().map(|p| (p.min, p.max)).collect();
+    let scaled: Vec<(f64, f64)> = search.iter().map(|spec| (spec.min, spec.max)).collect();
+    assert_eq!(tuned, scaled);
+    assert!(search.iter().zip(cpg.params()).any(|(s, t)| (s.min, s.max) != (t.min, t.max)));
+    let path = dir.join("wide.toml");
+    std::fs::write(&path, robot_config(&name, "tune = [\"period\"]", "period = [0.01, 9]"))
+        .unwrap();
+    let error = pipeline::config::load(&path, &Vocabulary::builtin()).err().unwrap().to_string();
+    assert!(
+        error.contains("params.ranges.period: [0.01, 9.0] is outside the allowed range"),
+        "{error}"
+    );
 }

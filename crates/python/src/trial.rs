@@ -79,7 +79,7 @@ impl Spec {
             ))
         })?;
         robot.check_controller(kind).map_err(usage)?;
-        let params = params(kind, &request)?;
+        let params = params(&robot, kind, &request)?;
         let context = request.context.unwrap_or_default();
         robot.check_context(&context).map_err(usage)?;
         let defaults = TrialSettings::default();
@@ -144,33 +144,15 @@ impl Spec {
     }
 }
 
-/// The full parameter vector: `params_file` (or the built-in set of the
-/// controller and robot), with `params` replacing its values; without
-/// either file, `params` must name every parameter.
-fn params(kind: &dyn ControllerKind, request: &Request) -> PyResult<Vec<f64>> {
-    let overrides = request.params.clone().unwrap_or_default();
-    let (source, text) = match &request.params_file {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
-            (path.display().to_string(), Some(text))
-        }
-        None => (
-            format!("(built-in {}-{}-default.toml)", kind.name(), request.robot),
-            control::builtin_params(kind.name(), &request.robot).map(str::to_owned),
-        ),
-    };
-    match text {
-        Some(text) => control::file_params(kind, &text, &overrides)
-            .map_err(|e| usage(format!("{source}: {e}"))),
-        None => control::resolve_params(kind.params(), &overrides).map_err(|e| {
-            usage(format!(
-                "params: {e} (controller `{}` has no built-in parameters on robot `{}`: give them all, or params_file)",
-                kind.name(),
-                request.robot
-            ))
-        }),
-    }
+/// The full parameter vector, as `gaitlab trial` resolves it:
+/// `params_file` (else the robot's default for the controller), with
+/// `params` replacing its values.
+fn params(robot: &Robot, kind: &dyn ControllerKind, request: &Request) -> PyResult<Vec<f64>> {
+    let overrides: Vec<(String, f64)> =
+        request.params.clone().unwrap_or_default().into_iter().collect();
+    let (_, values) =
+        robot.load_params(kind, request.params_file.as_deref(), &overrides).map_err(usage)?;
+    Ok(values)
 }
 
 /// One walk.

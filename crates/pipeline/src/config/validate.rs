@@ -9,7 +9,7 @@ use features::{Context, FeatureInfo};
 
 use super::raw::{Preset, RawConfig, RawContext, RawFront, RawNsga2, RawParams, RawTrial};
 use evaluate::RobotChoice;
-use sim::TrialSettings;
+use sim::{ParamRanges, TrialSettings};
 
 use super::{Contexts, Experiment, FrontFilter, Problem, Vocabulary};
 use crate::objectives::Objective;
@@ -97,8 +97,20 @@ pub(super) fn validate(
         ),
         Some(_) => {}
     }
+    // The robot's model, where validation may load it: its body scales the
+    // search ranges and gives the untuned parameters' defaults.
+    let loaded =
+        match robot.as_ref().and_then(|robot| vocabulary.models.and_then(|load| load(robot))) {
+            Some(Ok(loaded)) => Some(loaded),
+            Some(Err(message)) => {
+                problems.add("robot", message);
+                None
+            }
+            None => None,
+        };
     let space = controller.and_then(|kind| {
-        params(kind, &raw.params, raw.base_params.as_deref(), folder, &mut problems)
+        let base = raw.base_params.as_deref();
+        params(kind, &raw.params, base, folder, loaded.as_ref(), &mut problems)
     });
     let objectives = objectives(&raw.objectives, catalog, &mut problems);
     let contexts = contexts(&raw.context, vocabulary, &mut problems);
@@ -131,8 +143,8 @@ pub(super) fn validate(
             );
         }
     }
-    if let (Some(robot), Some(trial), Some(load)) = (&robot, &trial, vocabulary.models) {
-        check_control_period(robot, trial, load, &mut problems);
+    if let (Some(robot), Some(trial)) = (&loaded, &trial) {
+        check_control_period(robot, trial, &mut problems);
     }
     if !problems.0.is_empty() {
         return Err(problems.0);
@@ -208,14 +220,26 @@ fn robot(
         .then(|| RobotChoice::File { robot: absolute(robot), joint_map: joint_map.map(absolute) })
 }
 
+/// The tuned parameters and the untuned ones' values. On a robot MuJoCo
+/// loads, a tuned parameter's default range is the robot's search range
+/// (the controller's table on the built-in robots, else scaled to its
+/// body), an explicit range may use the robot's allowed ranges, and the
+/// untuned parameters take the robot's defaults unless `base_params` is
+/// given; without a model (an external backend), the controller's table and
+/// a base file.
 fn params(
     kind: &'static dyn ControllerKind,
     raw: &RawParams,
     base_params: Option<&str>,
     folder: &Path,
+    robot: Option<&sim::Robot>,
     problems: &mut Problems,
 ) -> Option<ParameterSpace> {
     let specs: &'static [ParamSpec] = kind.params();
+    let ranges = robot.map_or_else(
+        || ParamRanges { search: specs.to_vec(), allowed: specs.to_vec() },
+        |robot| robot.param_ranges(kind),
+    );
     let unknown = |id: &str| {
         let allowed = list(specs.iter().map(|s| s.id));
         format!("unknown parameter `{id}` of controller `{}`; allowed: {allowed}", kind.name())
@@ -260,7 +284,7 @@ fn params(
             );
             continue;
         }
-        let spec = &specs[index];
+        let spec = &ranges.allowed[index];
         let [min, max] = *range;
         let unit = if spec.unit.is_empty() { String::new() } else { format!(" {}", spec.unit) };
         if !(min.is_finite() && max.is_finite()) || min >= max {
@@ -269,7 +293,7 @@ fn params(
             problems.add(
                 field,
                 format!(
-                    "[{min:?}, {max:?}] is outside the controller's range [{:?}, {:?}]{unit}",
+                    "[{min:?}, {max:?}] is outside the allowed range [{:?}, {:?}]{unit}",
                     spec.min, spec.max
                 ),
             );
@@ -280,7 +304,7 @@ fn params(
         .iter()
         .map(|&id| {
             let spec_index = index_of(id).expect("filtered to known ids");
-            let spec = &specs[spec_index];
+            let spec = &ranges.search[spec_index];
             let [min, max] = raw.ranges.get(id).copied().unwrap_or([spec.min, spec.max]);
             TunedParam { spec_index, id: spec.id, min, max }
         })
@@ -288,10 +312,23 @@ fn params(
 
     let untuned: Vec<&str> =
         specs.iter().map(|s| s.id).filter(|id| !tuned_ids.contains(id)).collect();
-    let base = match base_params {
-        Some(file) => base_values(kind, &folder.join(file), problems),
-        None if untuned.is_empty() => Some(vec![None; specs.len()]),
-        None => {
+    let base = match (base_params, robot) {
+        (Some(file), _) => base_values(kind, &folder.join(file), &ranges.allowed, problems),
+        (None, _) if untuned.is_empty() => Some(vec![None; specs.len()]),
+        (None, Some(robot)) => match robot.default_params(kind) {
+            Ok((_, values)) => Some(values.into_iter().map(Some).collect()),
+            Err(error) => {
+                problems.add(
+                    "base_params",
+                    format!(
+                        "required here: the untuned parameters ({}) have no default on this robot: {error}",
+                        list(&untuned)
+                    ),
+                );
+                None
+            }
+        },
+        (None, None) => {
             problems.add(
                 "base_params",
                 format!(
@@ -311,10 +348,12 @@ fn params(
     })
 }
 
-/// The full value vector of a base parameter file, checked against the table.
+/// The full value vector of a base parameter file, checked against the
+/// `allowed` ranges.
 fn base_values(
     kind: &dyn ControllerKind,
     file: &Path,
+    allowed: &[ParamSpec],
     problems: &mut Problems,
 ) -> Option<Vec<Option<f64>>> {
     let shown = file.display();
@@ -336,7 +375,7 @@ fn base_values(
             );
             return Ok(None);
         }
-        control::resolve_params(kind.params(), &values).map(Some)
+        control::resolve_params(allowed, &values).map(Some)
     });
     match result {
         Ok(values) => values.map(|values| values.into_iter().map(Some).collect()),
@@ -512,18 +551,8 @@ fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSettings> {
 
 /// The control period must be a whole number of the robot's physics steps;
 /// the robot's model says how long one is.
-fn check_control_period(
-    robot: &RobotChoice,
-    trial: &TrialSettings,
-    load: super::vocabulary::LoadModel,
-    problems: &mut Problems,
-) {
-    let Some(loaded) = load(robot) else { return };
-    let robot = match loaded {
-        Ok(robot) => robot,
-        Err(message) => return problems.add("robot", message),
-    };
-    if trial.check(&robot).is_err() {
+fn check_control_period(robot: &sim::Robot, trial: &TrialSettings, problems: &mut Problems) {
+    if trial.check(robot).is_err() {
         let step = robot.timestep();
         let nearest = (trial.control_period / step).round().max(1.0) * step;
         problems.add(

@@ -5,9 +5,9 @@
 use control::ControllerKind;
 use evaluate::RobotChoice;
 
-/// Loads a robot's MuJoCo model, for the checks that need it (whether the
-/// control period is a whole number of physics steps); None for a robot
-/// that MuJoCo does not run.
+/// Loads a robot's MuJoCo model, for what depends on it (whether the
+/// control period is a whole number of physics steps, the parameters'
+/// search ranges and defaults); None for a robot that MuJoCo does not run.
 pub type LoadModel = fn(&RobotChoice) -> Option<Result<sim::Robot, String>>;
 
 /// A context variable and the values it accepts (inclusive).
