@@ -10,6 +10,7 @@ mod explore;
 mod export;
 mod params;
 mod report;
+mod robot;
 mod sensitivity;
 mod trial;
 
@@ -32,6 +33,8 @@ struct Cli {
 enum Command {
     /// Run one walking trial and print its features.
     Trial(trial::Args),
+    /// Check a robot before exploring it: body, joint map, actuators, directions, standing.
+    Robot(robot::Args),
     /// Tune the controller's parameters with NSGA-II in each context of a config; store every trial.
     Explore(explore::Args),
     /// Write a run store's table as CSV.
@@ -62,6 +65,7 @@ fn main() {
 fn run(command: Command) -> Result<(), CliError> {
     match command {
         Command::Trial(args) => trial::run(args),
+        Command::Robot(args) => robot::run(args),
         Command::Explore(args) => explore::run(args),
         Command::Export(args) => export::run(args),
         Command::Report(args) => report::run(args),
