@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use evaluate::Evaluator;
+use evaluate::RobotChoice;
 use pipeline::Experiment;
-use pipeline::explore::{self, ExploreEnd};
+use pipeline::explore::{self, ContextSummary, ExploreEnd, Survival};
 use pipeline::progress::Progress;
 
 use crate::CliError;
@@ -65,7 +66,12 @@ fn explore_with(
     }
     let mut progress = Progress::terminal();
     match explore::run(experiment, &mut store, evaluator, &mut progress).map_err(pipeline_error)? {
-        ExploreEnd::Complete(_) => {
+        ExploreEnd::Complete(summaries) => {
+            for summary in &summaries {
+                if let Some(survival) = &summary.no_walk {
+                    println!("{}", no_walk(experiment, summary, survival));
+                }
+            }
             eprintln!(
                 "store: {} (export with `gaitlab export {} --table trials`)",
                 store_path.display(),
@@ -110,4 +116,47 @@ fn estimate(
         );
     }
     Ok(Some(note))
+}
+
+/// What to say of a context in which no trial walked: not a dead end, but
+/// the longest survival and what to try next.
+fn no_walk(experiment: &Experiment, summary: &ContextSummary, survival: &Survival) -> String {
+    let params: Vec<String> =
+        survival.params.iter().map(|(id, value)| format!("{id}={value:.4}")).collect();
+    let robot = match &experiment.robot {
+        RobotChoice::Builtin(name) => Some(name.clone()),
+        RobotChoice::File { robot, joint_map } => Some(match joint_map {
+            Some(map) => format!("{} --joint-map {}", robot.display(), map.display()),
+            None => robot.display().to_string(),
+        }),
+        RobotChoice::External(_) => None,
+    };
+    let mut tries: Vec<String> = robot
+        .map(|robot| {
+            format!("`gaitlab robot {robot}` (the robot check: signs, actuators, standing)")
+        })
+        .into_iter()
+        .collect();
+    tries.push(
+        "other ranges (`params.ranges`: wider, or around the robot's defaults) or fewer tuned \
+         parameters"
+            .into(),
+    );
+    let feedback: Vec<&str> = ["zmp_fb", "wbc"]
+        .into_iter()
+        .filter(|name| *name != experiment.controller_name())
+        .collect();
+    if !feedback.is_empty() {
+        tries.push(format!("a controller with balance feedback (`{}`)", feedback.join("` or `")));
+    }
+    format!(
+        "{}: no gait walked: all {} trials failed; the longest lasted {:.2} s of {} s (trial {}: {})\n  try: {}",
+        summary.label,
+        summary.totals.trials,
+        survival.time,
+        features::number(survival.duration),
+        survival.trial_id,
+        params.join(" "),
+        tries.join("; ")
+    )
 }

@@ -117,3 +117,63 @@ fn export_of_a_missing_store_exits_2() {
     );
     assert!(!dir.join("nowhere.sqlite").exists());
 }
+
+#[test]
+fn an_exploration_in_which_every_trial_falls_says_so_and_what_to_try() {
+    let dir = scratch!("fallen");
+    // Hips rolled far out with big steps: darwin falls within a second. No
+    // base file: the untuned parameters take darwin's defaults.
+    let config = r#"
+robot = "darwin"
+controller = "cpg"
+objectives = ["v_mean", "tau_mean"]
+seed = 1
+
+[params]
+tune = ["o_hip_roll", "a_flexion_hip"]
+
+[params.ranges]
+o_hip_roll = [-60, -50]
+a_flexion_hip = [70, 80]
+
+[context]
+name = "slope"
+values = [0, 2]
+
+[trial]
+duration = 3.0
+
+[nsga2]
+population = 4
+generations = 2
+"#;
+    std::fs::write(dir.join("fallen.toml"), config).unwrap();
+    let output = gaitlab(&dir, &["explore", "fallen.toml", "--store", "fallen.sqlite"]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let stdout = text(&output.stdout);
+    let store = dir.join("fallen.sqlite");
+    for (context, label) in ["slope=0", "slope=2"].iter().enumerate() {
+        // The longest survival of the context, as the store has it.
+        let (trial, time): (i64, f64) = store::inspect::open(&store)
+            .query_row(
+                "SELECT trial_id, fall_time FROM trials WHERE context_id = ?1
+                 ORDER BY fall_time DESC, trial_id LIMIT 1",
+                [context as i64],
+                |row| Ok((row.get(0)?, row.get(1)?)),
+            )
+            .unwrap();
+        let note = format!(
+            "{label}: no gait walked: all 8 trials failed; the longest lasted {time:.2} s of 3 s (trial {trial}: o_hip_roll="
+        );
+        assert!(stdout.contains(&note), "no {note:?} in\n{stdout}");
+    }
+    assert_eq!(stdout.matches("  try: `gaitlab robot darwin` (the robot check").count(), 2);
+    assert!(stdout.contains("a controller with balance feedback (`zmp_fb` or `wbc`)"), "{stdout}");
+    // The untuned parameters were darwin's shipped defaults.
+    let base = testkit::count(
+        &store,
+        "SELECT count(*) FROM parameters WHERE NOT tuned AND id = 'period' AND base_value = 0.4",
+    );
+    assert_eq!(base, 1, "period's base value is cpg-darwin-default.toml's");
+    std::fs::remove_dir_all(dir).unwrap();
+}

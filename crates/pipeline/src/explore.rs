@@ -63,6 +63,21 @@ pub struct ContextSummary {
     /// Trials run and seconds spent in this session (0 when already complete).
     pub session_trials: usize,
     pub session_seconds: f64,
+    /// When no trial of the context walked its whole duration: the one
+    /// that lasted longest.
+    pub no_walk: Option<Survival>,
+}
+
+/// The longest-lasting trial of a context in which every trial failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Survival {
+    pub trial_id: i64,
+    /// Seconds walked before the fall (or explosion, or error).
+    pub time: f64,
+    /// The trial's requested duration, s.
+    pub duration: f64,
+    /// Its tuned parameters, `id = value`, in genome order.
+    pub params: Vec<(&'static str, f64)>,
 }
 
 /// Watches an exploration. `trial_done` is called from the worker threads.
@@ -255,15 +270,49 @@ fn explore_context(
             return Ok(None);
         }
     }
+    let totals = store.context_totals(context_id)?;
+    let no_walk = match totals.failures == totals.trials {
+        true => longest_survival(experiment, context_id, store)?,
+        false => None,
+    };
     let summary = ContextSummary {
         context_id,
         label,
-        totals: store.context_totals(context_id)?,
+        totals,
         objective: first.feature,
         best,
         session_trials,
         session_seconds: session_start.elapsed().as_secs_f64(),
+        no_walk,
     };
     observer.context_done(&summary);
     Ok(Some(summary))
+}
+
+/// The trial of context `context_id` that lasted longest (the first of
+/// equals), or `None` when the context has no trial.
+fn longest_survival(
+    experiment: &Experiment,
+    context_id: usize,
+    store: &Store,
+) -> Result<Option<Survival>, Error> {
+    let mut longest: Option<Survival> = None;
+    store.each_trial(store::Trials::Context(context_id as i64), |trial| {
+        // A trial that failed without a time (a simulator error) lasted 0 s.
+        let time = trial.fall_time.unwrap_or(0.0);
+        if longest.as_ref().is_none_or(|l| time > l.time) {
+            let params = experiment
+                .space
+                .tuned
+                .iter()
+                .map(|p| {
+                    (p.id, trial.params.get(&(p.spec_index as i64)).copied().unwrap_or(f64::NAN))
+                })
+                .collect();
+            longest =
+                Some(Survival { trial_id: trial.trial_id, time, duration: trial.duration, params });
+        }
+        Ok::<_, Error>(())
+    })?;
+    Ok(longest)
 }
