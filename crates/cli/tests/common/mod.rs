@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod pipeline;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
