@@ -142,12 +142,18 @@ fn no_walk(experiment: &Experiment, summary: &ContextSummary, survival: &Surviva
          parameters"
             .into(),
     );
-    let feedback: Vec<&str> = ["zmp_fb", "wbc"]
+    let feedback: Vec<String> = ["cpg_feedback", "zmp_fb", "wbc"]
         .into_iter()
         .filter(|name| *name != experiment.controller_name())
+        .map(|name| format!("`{name}`"))
         .collect();
-    if !feedback.is_empty() {
-        tries.push(format!("a controller with balance feedback (`{}`)", feedback.join("` or `")));
+    if let Some((last, others)) = feedback.split_last() {
+        let names = if others.is_empty() {
+            last.clone()
+        } else {
+            format!("{} or {last}", others.join(", "))
+        };
+        tries.push(format!("a controller with feedback ({names})"));
     }
     format!(
         "{}: no gait walked: all {} trials failed; the longest lasted {:.2} s of {} s (trial {}: {})\n  try: {}",

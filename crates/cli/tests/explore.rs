@@ -168,7 +168,8 @@ generations = 2
         assert!(stdout.contains(&note), "no {note:?} in\n{stdout}");
     }
     assert_eq!(stdout.matches("  try: `gaitlab robot darwin` (the robot check").count(), 2);
-    assert!(stdout.contains("a controller with balance feedback (`zmp_fb` or `wbc`)"), "{stdout}");
+    let feedback = "a controller with feedback (`cpg_feedback`, `zmp_fb` or `wbc`)";
+    assert!(stdout.contains(feedback), "{stdout}");
     // The untuned parameters were darwin's shipped defaults.
     let base = testkit::count(
         &store,

@@ -163,7 +163,13 @@ pub struct Leg {
 
 /// All registered controller kinds.
 pub fn controllers() -> &'static [&'static dyn ControllerKind] {
-    &[&cpg::CpgKind, &zmp::ZmpKind::OPEN_LOOP, &zmp::ZmpKind::STABILIZED, &wbc::WbcKind]
+    &[
+        &cpg::CpgKind::OPEN_LOOP,
+        &cpg::CpgKind::FEEDBACK,
+        &zmp::ZmpKind::OPEN_LOOP,
+        &zmp::ZmpKind::STABILIZED,
+        &wbc::WbcKind,
+    ]
 }
 
 /// The controller kind registered under `name`.
