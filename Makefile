@@ -44,6 +44,16 @@ bench-mpi: setup
 	@bash scripts/setup-mpi.sh
 	$(CARGO) bench -p pipeline --features mpi --bench mpi
 
+# The thesis's ramp study (configs/darwin-ramps.toml: 13 ramps × 100 × 100
+# of 20-s trials, then sensitivity and adapt-eval) projected onto this
+# machine from a measured sample (ramps 0, 6, 12°, 3 generations at full
+# population: 2–3 minutes on 2 busy cores), beside the goal of under an hour;
+# GAITLAB_PROJECTION_RAMPS=0,3,6,9,12 GAITLAB_PROJECTION_GENERATIONS=6 for a
+# bigger sample.
+.PHONY: bench-projection
+bench-projection: setup
+	$(CARGO) bench -p pipeline --bench projection
+
 # gaitlab against the Python peer baseline (../shared/peer) on the same OP3
 # exploration, in one run: simulated seconds per wall second of each and
 # their ratio (scripts/bench-peer.sh; installs the peer's venv once).
