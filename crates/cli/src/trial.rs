@@ -86,8 +86,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Penalty::Fixed => PenaltyMode::Fixed,
         Penalty::TimeScaled => PenaltyMode::TimeScaled,
     };
-    let settings =
-        TrialSettings { duration: args.duration, control_period: args.control_period, penalty };
+    let settings = TrialSettings {
+        duration: args.duration,
+        control_period: args.control_period,
+        penalty,
+        ..TrialSettings::default()
+    };
     settings.check(&robot).map_err(usage)?;
 
     let mut recorder = match &args.record {

@@ -115,9 +115,66 @@ pub fn feature_info(name: &str) -> Option<&'static FeatureInfo> {
     CATALOG.iter().find(|f| f.name == name)
 }
 
+/// Some features of the catalog, as a plain value (one bit per catalog
+/// entry) so that settings holding one stay `Copy`; written as the list of
+/// their names, in catalog order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FeatureSet(u32);
+
+impl FeatureSet {
+    /// The catalog features called `names`; the first unknown name is the error.
+    pub fn of<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<FeatureSet, String> {
+        names.into_iter().try_fold(FeatureSet(0), |set, name| {
+            let index = CATALOG.iter().position(|f| f.name == name).ok_or_else(|| {
+                let known: Vec<_> = CATALOG.iter().map(|f| f.name).collect();
+                format!("`{name}` is not a built-in feature; allowed: {}", known.join(", "))
+            })?;
+            Ok(FeatureSet(set.0 | 1 << index))
+        })
+    }
+
+    /// Their names, in catalog order.
+    pub fn names(self) -> impl Iterator<Item = &'static str> {
+        CATALOG.iter().enumerate().filter(move |(i, _)| self.0 >> i & 1 == 1).map(|(_, f)| f.name)
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
+
+impl Serialize for FeatureSet {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.names())
+    }
+}
+
+impl<'de> Deserialize<'de> for FeatureSet {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let names = Vec::<String>::deserialize(deserializer)?;
+        FeatureSet::of(names.iter().map(String::as_str)).map_err(serde::de::Error::custom)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn feature_sets_keep_catalog_order_and_read_back() {
+        let set = FeatureSet::of(["tau_mean", "v_mean", "tau_mean"]).unwrap();
+        assert_eq!(set.names().collect::<Vec<_>>(), ["v_mean", "tau_mean"]);
+        let json = serde_json::to_string(&set).unwrap();
+        assert_eq!(json, r#"["v_mean","tau_mean"]"#);
+        assert_eq!(serde_json::from_str::<FeatureSet>(&json).unwrap(), set);
+        assert!(FeatureSet::of([]).unwrap().is_empty());
+        let unknown = FeatureSet::of(["speed"]).unwrap_err();
+        assert!(
+            unknown.contains("`speed` is not a built-in feature; allowed: v_mean"),
+            "{unknown}"
+        );
+        assert!(serde_json::from_str::<FeatureSet>(r#"["speed"]"#).is_err());
+    }
 
     #[test]
     fn directions_read_back_from_their_words() {

@@ -17,7 +17,7 @@ mod support;
 use std::collections::BTreeMap;
 
 pub use accumulator::{ContactPoint, FeatureAccumulator, Sample, centre_of_pressure};
-pub use catalog::{Direction, FeatureInfo, catalog, feature_info};
+pub use catalog::{Direction, FeatureInfo, FeatureSet, catalog, feature_info};
 pub use outcome::{
     FIXED_TORQUE_PENALTY, Failure, PenaltyMode, TrialOutcome, TrialResult, V_PENALTY,
 };

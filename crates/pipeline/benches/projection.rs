@@ -32,6 +32,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
+mod common;
+
+use common::{cpu_seconds, load_average};
 use evaluate::TrialResult;
 use pipeline::explore::{self, ContextStart, ExploreEnd, GenerationReport, Observer};
 use pipeline::sensitivity::{self, Plan};
@@ -135,16 +138,6 @@ impl Collector {
     }
 }
 
-/// User and system CPU seconds of this process so far (every thread).
-fn cpu_seconds() -> f64 {
-    // SAFETY: getrusage fills the struct it is given.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let status = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) };
-    assert_eq!(status, 0, "getrusage(RUSAGE_SELF) failed");
-    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    seconds(usage.ru_utime) + seconds(usage.ru_stime)
-}
-
 impl Observer for Collector {
     fn context_started(&mut self, _: &ContextStart) {
         self.start();
@@ -177,11 +170,6 @@ fn env_list(name: &str, default: &str) -> Vec<f64> {
         .split(',')
         .map(|v| v.trim().parse().unwrap_or_else(|_| panic!("{name}: comma-separated numbers")))
         .collect()
-}
-
-fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map_or("unknown".into(), |text| text.split(' ').next().unwrap_or("?").to_owned())
 }
 
 fn main() {

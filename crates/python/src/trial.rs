@@ -95,6 +95,7 @@ impl Spec {
             duration: request.duration.unwrap_or(defaults.duration),
             control_period: request.control_period.unwrap_or(defaults.control_period),
             penalty,
+            ..defaults
         };
         settings.check(&robot).map_err(usage)?;
         Ok(Spec { robot, kind, params, context, settings, record: request.record })

@@ -17,6 +17,7 @@ mod record;
 mod replay;
 mod robot;
 mod sole;
+mod steady;
 mod trial;
 mod variants;
 mod workspace;
@@ -33,6 +34,7 @@ pub use push::{Push, run_trial_pushed};
 pub use record::Recorder;
 pub use replay::{ReplayRecording, run_trial_replay};
 pub use robot::{ContextRobot, ParamRanges, ParamSource, Robot, StartPose, robot_names};
+pub use steady::{MIN_SWING, PERIOD_TOLERANCE, Steady, Stop};
 pub use trial::{
     CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, MAX_DURATION,
     TrialSettings, run_trial, run_trial_recorded,

@@ -178,6 +178,17 @@ impl Ground {
         [&buffer[0], &buffer[1]]
     }
 
+    /// Whether forward position `forward` (see [`Ground::forward`]) is
+    /// where the context's terrain is: past the foot of a ramp's incline,
+    /// anywhere on the flat floor. A steady gait counts its periods there
+    /// only, so a walk does not end on the run-up.
+    pub fn on_incline(&self, forward: f64) -> bool {
+        match self {
+            Ground::Flat => true,
+            Ground::Ramp(ramp) => forward > ramp.foot,
+        }
+    }
+
     /// The height of world point `p` above the start's ground level plus
     /// the ground's rise below it: z itself on the flat floor.
     pub fn height(&self, p: [f64; 3]) -> f64 {

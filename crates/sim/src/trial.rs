@@ -13,6 +13,7 @@ use crate::dynamics::Probe;
 use crate::push::Push;
 use crate::record::Recorder;
 use crate::robot::{GeomKind, Robot};
+use crate::steady::{SteadyWatch, Stop};
 use crate::workspace::{self, Physics};
 use crate::{SimError, hooks};
 
@@ -36,11 +37,19 @@ pub struct TrialSettings {
     /// Controller period, s (a whole multiple of the physics timestep).
     pub control_period: f64,
     pub penalty: PenaltyMode,
+    /// When a walk may end before `duration` (absent from stores = full).
+    #[serde(default, skip_serializing_if = "Stop::is_full")]
+    pub stop: Stop,
 }
 
 impl Default for TrialSettings {
     fn default() -> Self {
-        TrialSettings { duration: 20.0, control_period: 0.008, penalty: PenaltyMode::TimeScaled }
+        TrialSettings {
+            duration: 20.0,
+            control_period: 0.008,
+            penalty: PenaltyMode::TimeScaled,
+            stop: Stop::Full,
+        }
     }
 }
 
@@ -214,6 +223,11 @@ fn walk(
     let min_height = FALL_HEIGHT_FRACTION * robot.standing_height;
     let max_tilt_cos = FALL_TILT_DEGREES.to_radians().cos();
     let mut failure = None;
+    let mut steady = match settings.stop {
+        Stop::Full => None,
+        Stop::Steady(steady) => Some((SteadyWatch::new(steady), steady.watch)),
+    };
+    let mut walked = settings.duration;
 
     for step in 0..steps {
         if step % steps_per_control == 0 {
@@ -282,8 +296,20 @@ fn walk(
             failure = Some((Failure::Fall, time, format!("{what} at t = {time:.3} s")));
             break;
         }
+        if let Some((watch, features)) = &mut steady {
+            let touching = foot_force[0] > threshold;
+            let means = || {
+                let values = accumulator.features();
+                features.names().map(|name| values[name]).collect()
+            };
+            if watch.step(time, touching, ground.on_incline(torso[0]), means) {
+                walked = time;
+                break;
+            }
+        }
     }
-    Ok(TrialOutcome::new(accumulator.features(), failure, settings.duration, settings.penalty))
+    // A steady stop walked less than asked: its duration says how long.
+    Ok(TrialOutcome::new(accumulator.features(), failure, walked, settings.penalty))
 }
 
 /// The reason the simulation is unstable, if it is.

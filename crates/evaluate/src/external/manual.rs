@@ -303,6 +303,7 @@ mod tests {
             duration: 10.0,
             control_period: 0.008,
             penalty: PenaltyMode::TimeScaled,
+            ..TrialSettings::default()
         };
         ManualTrial::new(
             vec![named("gain", "1"), named("lean", "deg")],

@@ -155,6 +155,15 @@ impl Experiment {
             .filter(|(index, _)| !self.space.is_tuned(*index))
             .map(|(_, (spec, value))| (spec.id, *value))
             .collect();
+        let mut trial = serde_json::json!({
+            "duration": self.trial.duration,
+            "control_period": self.trial.control_period,
+            "penalty": self.trial.penalty,
+        });
+        // Stores of full-length trials (all before `stop`) keep their form.
+        if !self.trial.stop.is_full() {
+            trial["stop"] = serde_json::to_value(self.trial.stop).expect("sim::Stop serialises");
+        }
         serde_json::json!({
             "robot": robot,
             "controller": self.controller.name(),
@@ -162,11 +171,7 @@ impl Experiment {
             "fixed": fixed,
             "objectives": self.objectives.iter().map(|o| o.feature).collect::<Vec<_>>(),
             "contexts": self.contexts.points,
-            "trial": {
-                "duration": self.trial.duration,
-                "control_period": self.trial.control_period,
-                "penalty": self.trial.penalty,
-            },
+            "trial": trial,
             "nsga2": serde_json::to_value(&self.nsga2).expect("moo::Settings serialises"),
             "front": { "successful_only": self.front.successful_only, "min": self.front.min },
             "seed": self.seed,

@@ -63,6 +63,23 @@ pub struct RawTrial {
     pub control_period: Option<f64>,
     #[serde(default)]
     pub penalty: PenaltyMode,
+    /// When a walk may end early; absent = `full`.
+    #[serde(default)]
+    pub stop: RawStop,
+    /// The `steady` stop's relative tolerance and periods; absent = sim's defaults.
+    pub steady_tolerance: Option<f64>,
+    pub steady_periods: Option<u32>,
+}
+
+/// `trial.stop`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RawStop {
+    /// Every walk runs the whole duration.
+    #[default]
+    Full,
+    /// A walk ends once its gait is steady (thesis 8.5.4).
+    Steady,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]

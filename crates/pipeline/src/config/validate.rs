@@ -5,11 +5,11 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use control::{ControllerKind, ParamSpec};
-use features::{Context, FeatureInfo};
+use features::{Context, FeatureInfo, FeatureSet};
 
-use super::raw::{Preset, RawConfig, RawContext, RawFront, RawNsga2, RawParams, RawTrial};
+use super::raw::{Preset, RawConfig, RawContext, RawFront, RawNsga2, RawParams, RawStop, RawTrial};
 use evaluate::RobotChoice;
-use sim::TrialSettings;
+use sim::{Steady, Stop, TrialSettings};
 
 use super::{Contexts, Experiment, FrontFilter, Problem, Vocabulary};
 use crate::objectives::Objective;
@@ -102,7 +102,8 @@ pub(super) fn validate(
     });
     let objectives = objectives(&raw.objectives, catalog, &mut problems);
     let contexts = contexts(&raw.context, vocabulary, &mut problems);
-    let trial = trial(&raw.trial, &mut problems);
+    let stop = stop(&raw.trial, declared.is_some(), &objectives, &mut problems);
+    let trial = trial(&raw.trial, &mut problems).map(|trial| TrialSettings { stop, ..trial });
     let nsga2 = nsga2(&raw.nsga2, &mut problems);
     let front = front(&raw.front, catalog, &mut problems);
     match raw.workers {
@@ -507,7 +508,44 @@ fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSettings> {
         duration: raw.duration,
         control_period,
         penalty: raw.penalty,
+        stop: Stop::Full,
     })
+}
+
+/// `trial.stop` and its settings: a steady stop watches the objectives.
+fn stop(raw: &RawTrial, external: bool, objectives: &[Objective], problems: &mut Problems) -> Stop {
+    if raw.stop == RawStop::Full {
+        for (field, given) in [
+            ("trial.steady_tolerance", raw.steady_tolerance.is_some()),
+            ("trial.steady_periods", raw.steady_periods.is_some()),
+        ] {
+            if given {
+                problems.add(field, "only with trial.stop = \"steady\"");
+            }
+        }
+        return Stop::Full;
+    }
+    if external {
+        problems.add(
+            "trial.stop",
+            "\"steady\" is for MuJoCo trials; an external backend's worker decides how long its trials run",
+        );
+    }
+    let tolerance = raw.steady_tolerance.unwrap_or(Steady::TOLERANCE);
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        problems.add(
+            "trial.steady_tolerance",
+            format!("{tolerance:?} must be a relative change between 0 and 1 (e.g. 0.01 for 1 %)"),
+        );
+    }
+    let periods = raw.steady_periods.unwrap_or(Steady::PERIODS);
+    if periods == 0 {
+        problems.add("trial.steady_periods", "must be at least 1");
+    }
+    // A total grows with the walk: its running mean is the mean feature.
+    let mean = |feature| if feature == "tau_total" { "tau_mean" } else { feature };
+    let watch = FeatureSet::of(objectives.iter().map(|o| mean(o.feature))).unwrap_or_default();
+    Stop::Steady(Steady { tolerance, periods, watch })
 }
 
 /// The control period must be a whole number of the robot's physics steps;
