@@ -49,6 +49,32 @@ impl Nsga2 {
         }
     }
 
+    /// Starts the initial population from `genomes` (a warm start from
+    /// solutions found elsewhere), filled up with random genomes drawn from
+    /// the optimizer's own generator. Without seeds the population is the
+    /// one [`ask`](Nsga2::ask) would draw.
+    ///
+    /// # Panics
+    /// After the first ask, with more genomes than the population, or with
+    /// a genome of the wrong length or outside [0, 1].
+    pub fn seed_population(&mut self, genomes: Vec<Vec<f64>>) {
+        assert!(
+            self.generation == 0 && self.pending.is_empty(),
+            "only the initial population can be seeded"
+        );
+        let count = self.settings.population;
+        assert!(genomes.len() <= count, "{} seeds for a population of {count}", genomes.len());
+        for (i, genome) in genomes.iter().enumerate() {
+            assert!(
+                genome.len() == self.n_var && genome.iter().all(|g| (0.0..=1.0).contains(g)),
+                "seed {i} is not a genome of {} genes in [0, 1]: {genome:?}",
+                self.n_var
+            );
+        }
+        let random = uniform(count - genomes.len(), self.n_var, &mut self.rng);
+        self.pending = genomes.into_iter().chain(random).collect();
+    }
+
     /// The genomes to evaluate next: the random initial population on the
     /// first call, `population` offspring afterwards. Asking again before
     /// telling returns the same batch.
@@ -204,6 +230,28 @@ mod tests {
             nsga2.tell(genomes.iter().map(|g| vec![g[0]]).collect());
         }
         assert!(nsga2.front().iter().all(|i| i.genome[0] > 0.95));
+    }
+
+    #[test]
+    fn a_seeded_population_starts_with_the_seeds_then_draws_the_rest() {
+        let seeds = vec![vec![0.5, 0.5, 0.5], vec![1.0, 0.0, 0.25]];
+        let mut seeded = Nsga2::new(3, vec![Minimize], small(), 1);
+        seeded.seed_population(seeds.clone());
+        let first = seeded.ask();
+        assert_eq!(first.len(), 20);
+        assert_eq!(first[..2], seeds[..]);
+        // The random rest is the start of what the unseeded optimizer draws.
+        let cold = Nsga2::new(3, vec![Minimize], small(), 1).ask();
+        assert_eq!(first[2..], cold[..18]);
+        let mut empty = Nsga2::new(3, vec![Minimize], small(), 1);
+        empty.seed_population(Vec::new());
+        assert_eq!(empty.ask(), cold);
+    }
+
+    #[test]
+    #[should_panic(expected = "seed 0 is not a genome of 2 genes")]
+    fn a_seed_outside_the_unit_cube_panics() {
+        Nsga2::new(2, vec![Minimize], small(), 0).seed_population(vec![vec![0.5, 1.5]]);
     }
 
     #[test]

@@ -8,7 +8,10 @@
 //! and a resumed run is identical to an uninterrupted one.
 //!
 //! Contexts are explored one after the other; the trials of a generation run
-//! in parallel.
+//! in parallel. With `nsga2.warm_start = "neighbours"` a context's initial
+//! population starts from the stored fronts of the contexts before it in
+//! config order (thesis 8.4.1), which are complete whenever it starts, so a
+//! resumed run seeds it alike.
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -16,7 +19,7 @@ use std::time::Instant;
 
 use moo::Nsga2;
 
-use crate::config::{Experiment, Vocabulary};
+use crate::config::{Contexts, Experiment, Vocabulary, WarmStart};
 use crate::error::Error;
 use crate::objectives::{Objective, objective_vector};
 use crate::seeds::{EXPLORE, derive_seed};
@@ -174,12 +177,61 @@ fn optimizer(
         None => {
             let directions = experiment.objectives.iter().map(|o| o.direction).collect();
             let seed = derive_seed(experiment.seed, EXPLORE, context_id as u64);
-            Ok((
-                Nsga2::new(experiment.space.n_var(), directions, experiment.nsga2.clone(), seed),
-                0,
-            ))
+            let mut optimizer =
+                Nsga2::new(experiment.space.n_var(), directions, experiment.nsga2.clone(), seed);
+            if experiment.warm_start == WarmStart::Neighbours {
+                optimizer.seed_population(warm_seeds(experiment, context_id, store)?);
+            }
+            Ok((optimizer, 0))
         }
     }
+}
+
+/// A warm start for context `context_id`: the distinct front genomes of the
+/// contexts before it, nearest in θ first (ties: config order), front by
+/// front in position order, at most a population.
+fn warm_seeds(
+    experiment: &Experiment,
+    context_id: usize,
+    store: &Store,
+) -> Result<Vec<Vec<f64>>, StoreError> {
+    let distance = |other: usize| context_distance(&experiment.contexts, context_id, other);
+    let mut earlier: Vec<usize> = (0..context_id).collect();
+    earlier.sort_by(|&a, &b| distance(a).total_cmp(&distance(b)));
+    let population = experiment.nsga2.population;
+    let mut seeds: Vec<Vec<f64>> = Vec::with_capacity(population);
+    for other in earlier {
+        for genome in store.front_genomes(other)? {
+            if seeds.len() == population {
+                return Ok(seeds);
+            }
+            if !seeds.contains(&genome) {
+                seeds.push(genome);
+            }
+        }
+    }
+    Ok(seeds)
+}
+
+/// The Euclidean distance between contexts `a` and `b`, each variable
+/// scaled by its range over the config's contexts (variables that never
+/// change are left out).
+fn context_distance(contexts: &Contexts, a: usize, b: usize) -> f64 {
+    let points = &contexts.points;
+    contexts
+        .variables
+        .iter()
+        .map(|variable| {
+            let values = points.iter().map(|p| p[variable]);
+            let span = values.clone().fold(f64::NEG_INFINITY, f64::max)
+                - values.fold(f64::INFINITY, f64::min);
+            match span > 0.0 {
+                true => ((points[a][variable] - points[b][variable]) / span).powi(2),
+                false => 0.0,
+            }
+        })
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Runs the remaining generations of one context; None when stopped.

@@ -295,6 +295,32 @@ impl Store {
             .map_err(|e| self.error(e))
     }
 
+    /// The optimizer genomes (genes in [0, 1], in genome order) of context
+    /// `context_id`'s stored front, by position; empty before its last
+    /// generation is committed.
+    pub fn front_genomes(&self, context_id: usize) -> Result<Vec<Vec<f64>>, StoreError> {
+        let run = || -> rusqlite::Result<Vec<Vec<f64>>> {
+            let mut genes = self.conn.prepare_cached(
+                "SELECT tp.genome FROM trial_params tp
+                   JOIN parameters p ON p.param_index = tp.param_index
+                  WHERE tp.trial_id = ?1 AND p.genome_index IS NOT NULL
+                  ORDER BY p.genome_index",
+            )?;
+            let trials: Vec<i64> = self
+                .conn
+                .prepare_cached(
+                    "SELECT trial_id FROM fronts WHERE context_id = ?1 ORDER BY position",
+                )?
+                .query_map([context_id as i64], |row| row.get(0))?
+                .collect::<rusqlite::Result<_>>()?;
+            trials
+                .into_iter()
+                .map(|trial| genes.query_map([trial], |row| row.get(0))?.collect())
+                .collect()
+        };
+        run().map_err(|e| self.error(e))
+    }
+
     /// Every stored front solution, by context and position.
     pub fn front_members(&self) -> Result<Vec<FrontMember>, StoreError> {
         self.front_trials()?

@@ -23,7 +23,7 @@ use sim::TrialSettings;
 use crate::objectives::Objective;
 use crate::space::ParameterSpace;
 
-pub use raw::Preset;
+pub use raw::{Preset, WarmStart};
 pub use validate::{MIN_POPULATION, limits};
 pub use vocabulary::{ContextVariable, LoadModel, Vocabulary};
 
@@ -40,6 +40,8 @@ pub struct Experiment {
     pub contexts: Contexts,
     pub trial: TrialSettings,
     pub nsga2: moo::Settings,
+    /// Whether a context starts from its explored neighbours' fronts.
+    pub warm_start: WarmStart,
     pub front: FrontFilter,
     pub seed: u64,
     /// Worker threads asked for by the config (the CLI may override it); it
@@ -164,6 +166,11 @@ impl Experiment {
         if !self.trial.stop.is_full() {
             trial["stop"] = serde_json::to_value(self.trial.stop).expect("sim::Stop serialises");
         }
+        let mut nsga2 = serde_json::to_value(&self.nsga2).expect("moo::Settings serialises");
+        // Stores of cold starts (all before `warm_start`) keep their form.
+        if self.warm_start != WarmStart::Off {
+            nsga2["warm_start"] = serde_json::to_value(self.warm_start).expect("serialises");
+        }
         serde_json::json!({
             "robot": robot,
             "controller": self.controller.name(),
@@ -172,7 +179,7 @@ impl Experiment {
             "objectives": self.objectives.iter().map(|o| o.feature).collect::<Vec<_>>(),
             "contexts": self.contexts.points,
             "trial": trial,
-            "nsga2": serde_json::to_value(&self.nsga2).expect("moo::Settings serialises"),
+            "nsga2": nsga2,
             "front": { "successful_only": self.front.successful_only, "min": self.front.min },
             "seed": self.seed,
         })

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use features::PenaltyMode;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -92,11 +92,25 @@ pub enum Preset {
     Pymoo,
 }
 
+/// `nsga2.warm_start`: where a context's initial population comes from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarmStart {
+    /// Every genome random.
+    #[default]
+    Off,
+    /// The stored fronts of the contexts explored before it, nearest in θ
+    /// first (thesis 8.4.1), then random genomes.
+    Neighbours,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawNsga2 {
     #[serde(default)]
     pub preset: Preset,
+    #[serde(default)]
+    pub warm_start: WarmStart,
     pub population: usize,
     pub generations: usize,
     pub crossover_rate: Option<f64>,

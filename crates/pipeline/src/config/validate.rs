@@ -161,6 +161,7 @@ pub(super) fn validate(
         contexts: contexts.expect("context validated"),
         trial: trial.expect("trial validated"),
         nsga2: nsga2.expect("nsga2 validated"),
+        warm_start: raw.nsga2.warm_start,
         front,
         seed: raw.seed,
         workers: raw.workers,
