@@ -109,14 +109,14 @@ pub enum WarmStart {
 pub struct RawNsga2 {
     #[serde(default)]
     pub preset: Preset,
-    #[serde(default)]
-    pub warm_start: WarmStart,
     pub population: usize,
     pub generations: usize,
     pub crossover_rate: Option<f64>,
     pub eta_c: Option<f64>,
     pub mutation_rate: Option<f64>,
     pub eta_m: Option<f64>,
+    #[serde(default)]
+    pub warm_start: WarmStart,
 }
 
 #[derive(Debug, Default, Deserialize)]
