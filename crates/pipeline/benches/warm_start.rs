@@ -16,12 +16,24 @@
 mod common;
 
 use std::path::Path;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use common::{cpu_seconds, load_average};
+use evaluate::TrialResult;
 use moo::Direction;
-use pipeline::explore::{self, ExploreEnd, Silent};
+use pipeline::explore::{self, ExploreEnd, Observer};
 use pipeline::{Experiment, Store, Vocabulary};
+
+/// Simulated seconds (to the fall, or the whole walk).
+struct Simulated(Mutex<f64>);
+
+impl Observer for Simulated {
+    fn trial_done(&self, result: &TrialResult) {
+        let outcome = &result.outcome;
+        *self.0.lock().unwrap() += outcome.fall_time.unwrap_or(outcome.duration);
+    }
+}
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -68,11 +80,13 @@ fn main() {
             let evaluator =
                 experiment.setup().evaluator(&experiment.contexts.points, workers, &dir).unwrap();
             let (start, cpu) = (Instant::now(), cpu_seconds());
+            let mut simulated = Simulated(Mutex::new(0.0));
             let end =
-                explore::run(experiment, &mut store, evaluator.as_ref(), &mut Silent).unwrap();
+                explore::run(experiment, &mut store, evaluator.as_ref(), &mut simulated).unwrap();
             assert!(matches!(end, ExploreEnd::Complete(_)));
             println!(
-                "seed {seed} {label}: {:.1} s wall, {:.1} CPU-s, load average {}",
+                "seed {seed} {label}: {:.0} sim-s, {:.1} s wall, {:.1} CPU-s, load average {}",
+                *simulated.0.lock().unwrap(),
                 start.elapsed().as_secs_f64(),
                 cpu_seconds() - cpu,
                 load_average()
