@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use features::PenaltyMode;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -92,6 +92,18 @@ pub enum Preset {
     Pymoo,
 }
 
+/// `nsga2.warm_start`: where a context's initial population comes from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarmStart {
+    /// Every genome random.
+    #[default]
+    Off,
+    /// The stored fronts of the contexts explored before it, nearest in θ
+    /// first (thesis 8.4.1), then random genomes.
+    Neighbours,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawNsga2 {
@@ -103,6 +115,8 @@ pub struct RawNsga2 {
     pub eta_c: Option<f64>,
     pub mutation_rate: Option<f64>,
     pub eta_m: Option<f64>,
+    #[serde(default)]
+    pub warm_start: WarmStart,
 }
 
 #[derive(Debug, Default, Deserialize)]
