@@ -37,5 +37,5 @@ pub use robot::{ContextRobot, ParamRanges, ParamSource, Robot, StartPose, robot_
 pub use steady::{MIN_SWING, PERIOD_TOLERANCE, Steady, Stop};
 pub use trial::{
     CONTACT_THRESHOLD_WEIGHT_FRACTION, FALL_HEIGHT_FRACTION, FALL_TILT_DEGREES, MAX_DURATION,
-    TrialSettings, run_trial, run_trial_recorded,
+    TrialSettings, duration_problem, run_trial, run_trial_recorded,
 };

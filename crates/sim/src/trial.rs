@@ -53,14 +53,21 @@ impl Default for TrialSettings {
     }
 }
 
+/// What is wrong with a trial duration of `duration` s, if anything: the
+/// one rule a trial's settings and an experiment config's share.
+pub fn duration_problem(duration: f64) -> Option<String> {
+    (!(duration > 0.0 && duration <= MAX_DURATION)).then(|| {
+        format!("must be a positive number of seconds, at most {MAX_DURATION} (an hour of walking)")
+    })
+}
+
 impl TrialSettings {
     /// Checks the settings against a robot's physics timestep.
     pub fn check(&self, robot: &Robot) -> Result<(), SimError> {
         let dt = robot.timestep();
-        if !(self.duration > 0.0 && self.duration <= MAX_DURATION) {
+        if let Some(problem) = duration_problem(self.duration) {
             return Err(SimError::Settings(format!(
-                "duration = {} s: must be a positive number of seconds, at most {MAX_DURATION} (an \
-                 hour of walking)",
+                "duration = {} s: {problem}",
                 features::number(self.duration)
             )));
         }

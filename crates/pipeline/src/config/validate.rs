@@ -522,15 +522,8 @@ fn contexts(
 fn trial(raw: &RawTrial, problems: &mut Problems) -> Option<TrialSettings> {
     let before = problems.0.len();
     let duration_ok = raw.duration.is_finite() && raw.duration > 0.0;
-    if !(duration_ok && raw.duration <= sim::MAX_DURATION) {
-        problems.add(
-            "trial.duration",
-            format!(
-                "{:?} must be a positive number of seconds, at most {} (an hour of walking)",
-                raw.duration,
-                sim::MAX_DURATION
-            ),
-        );
+    if let Some(problem) = sim::duration_problem(raw.duration) {
+        problems.add("trial.duration", format!("{:?} {problem}", raw.duration));
     }
     let control_period =
         raw.control_period.unwrap_or_else(|| TrialSettings::default().control_period);
