@@ -146,7 +146,7 @@ def trial(
 
     robot: a built-in robot's name (``darwin``, ``icub``, ``manikin``), an MJCF file
         (with ``joint_map``), or a joint-map file naming its MJCF.
-    controller: ``cpg``, ``zmp``, ``zmp_fb`` or ``wbc``.
+    controller: ``cpg``, ``cpg_feedback``, ``zmp``, ``zmp_fb`` or ``wbc``.
     params: parameter values by id, replacing those of ``params_file`` (or
         of the robot's default for this controller: its joint map's file, a
         built-in robot's shipped set, else values derived from its body).
