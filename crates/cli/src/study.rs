@@ -6,9 +6,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use pipeline::Store;
 use pipeline::study::{self, Scale};
 use pipeline::table::{Table, output_path, write_atomic};
+use pipeline::{Store, StudyRecord};
 
 use crate::CliError;
 use crate::chain::{command, stage, strings, with_workers};
@@ -54,7 +54,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
 
     stage(&format!("1. Exploration of {} at scale {scale}", recipe.config.display()));
     crate::explore::run(command(workers(&["explore", &config_text, "--store", &store_text]))?)?;
-    let mut ours = vec![fronts(&store, recipe.min_speed)?];
+    let opened = Store::open_existing(&store).map_err(store_error)?;
+    let record = StudyRecord { name: recipe.name.clone(), scale: scale.to_string() };
+    opened.record_study(&record).map_err(store_error)?;
+    let mut ours = vec![fronts(&opened, recipe.min_speed)?];
+    drop(opened);
 
     stage("2. Sensitivity: every front solution in every explored context (D_s)");
     let min_speed = recipe.min_speed.map(|m| m.to_string());
@@ -76,6 +80,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         stage("3. Adaptation evaluated at unknown contexts: ID vs random vs naive");
         let requirements = eval.requirements.join(",");
         let c_s = eval.c_s.map(|c| c.to_string());
+        let success_speed = study::SUCCESS_SPEED.to_string();
         let mut argv = vec![
             "adapt-eval",
             store_text.as_str(),
@@ -83,6 +88,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             &eval.unknown,
             "--requirements",
             &requirements,
+            "--min-speed",
+            &success_speed,
         ];
         if let Some(reduced) = &eval.reduced {
             argv.extend(["--reduced", reduced]);
@@ -113,9 +120,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
 }
 
 /// Thesis Table 5.17's statistics of the stored fronts, printed.
-fn fronts(store: &Path, min_speed: Option<f64>) -> Result<Table, CliError> {
-    let opened = Store::open_existing(store).map_err(store_error)?;
-    let table = study::fronts_table(&opened, min_speed).map_err(pipeline_error)?;
+fn fronts(store: &Store, min_speed: Option<f64>) -> Result<Table, CliError> {
+    let table = study::fronts_table(store, min_speed).map_err(pipeline_error)?;
     println!("{}\n\n{}", table.title, table.markdown());
     Ok(table)
 }

@@ -193,6 +193,10 @@ fn a_report_of_an_exploration_has_its_figures_and_a_replay_per_front() {
         );
     }
     assert!(!html.contains("differs from the stored"), "the replays are the stored trials");
+    assert!(
+        !html.contains("<section id=\"thesis\">") && !html.contains("href=\"#thesis\""),
+        "no study made this store: no side-by-side section"
+    );
 
     // Without replays: same figures, no replay data; the earlier report is replaced.
     succeeds(

@@ -1,7 +1,8 @@
 //! `gaitlab study` (issue 15): darwin-slopes (on ramps) at the tiny scale end to end,
-//! each of our tables beside the thesis's published one; a rerun resumes
-//! every stage (the store unchanged) and writes the same tables; unknown studies
-//! and scales are refused. About a minute on 2 cores.
+//! each of our tables beside the thesis's published one, and `gaitlab report`
+//! of its store showing the same tables; a rerun resumes every stage (the
+//! store unchanged) and writes the same tables; unknown studies and scales
+//! are refused. About a minute on 2 cores.
 
 mod common;
 
@@ -18,6 +19,44 @@ fn row(csv: &str, key: &[&str], source: &str) -> Vec<String> {
             cells.len() > key.len() && cells[..key.len()] == *key && cells[key.len()] == source
         })
         .unwrap_or_else(|| panic!("no row {key:?} {source} in\n{csv}"))
+}
+
+/// The cells of the markdown table printed under `Thesis Table ID (`.
+fn printed_cells(stdout: &str, id: &str) -> Vec<Vec<String>> {
+    let (_, after) = stdout
+        .split_once(&format!("Thesis Table {id} ("))
+        .unwrap_or_else(|| panic!("{id} not printed:\n{stdout}"));
+    after
+        .lines()
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .filter(|l| !l.contains("---"))
+        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
+        .collect()
+}
+
+/// The cells of the report's table `study-ID` (header first).
+fn html_cells(html: &str, id: &str) -> Vec<Vec<String>> {
+    let (_, after) = html
+        .split_once(&format!("<table id=\"study-{id}\">"))
+        .unwrap_or_else(|| panic!("no table study-{id} in the report"));
+    let table = after.split("</table>").next().unwrap();
+    let unescape = |c: &str| c.replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&");
+    table
+        .split("<tr>")
+        .skip(1)
+        .map(|row| {
+            // `<td>a</td><td>b</td>`: each cell's text follows its last `>`.
+            let row = row.split("</tr>").next().unwrap();
+            let mut cells: Vec<String> = row
+                .split("</t")
+                .filter_map(|c| c.rsplit_once('>'))
+                .map(|(_, t)| unescape(t))
+                .collect();
+            cells.pop(); // what follows the last cell's `</td>`
+            cells
+        })
+        .collect()
 }
 
 #[test]
@@ -64,6 +103,18 @@ fn darwin_slopes_at_the_tiny_scale_sets_our_tables_beside_the_thesis_s() {
         row(&wilcoxon, &["speed", "tau_mean", "ID vs naive"], "thesis")[4..],
         ["228.0", "52.0", "0.0072"]
     );
+
+    // The report of the store: the same side-by-side tables, cell for cell.
+    let out = dir.join("report");
+    let out_text = out.to_str().unwrap();
+    ok(&gaitlab(&root(), &["report", store.to_str().unwrap(), "--no-replay", "--out", out_text]));
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("gaitlab study darwin-slopes --scale tiny"), "no study section");
+    for id in TABLES {
+        let cells = html_cells(&html, id);
+        assert!(cells.len() > 1 && cells[1].len() > 2, "Table {id}: {cells:?}");
+        assert_eq!(cells, printed_cells(&stdout, id), "Table {id}");
+    }
 
     let stored = dump(&store);
     let before: Vec<String> = TABLES.iter().map(|id| csv(id)).collect();

@@ -82,4 +82,4 @@ pub use config::{ConfigError, Experiment, Vocabulary};
 pub use error::Error;
 pub use evaluate;
 pub use explore::{ExploreEnd, Observer};
-pub use store::{Store, StoreError};
+pub use store::{Store, StoreError, StudyRecord};

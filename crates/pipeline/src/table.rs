@@ -30,13 +30,18 @@ impl Value {
         Value::Text(text.into())
     }
 
-    fn markdown(&self) -> String {
+    /// As people read it: a real rounded to its decimals, empty for `Empty`.
+    pub fn shown(&self) -> String {
         match self {
             Value::Empty => String::new(),
             Value::Int(v) => v.to_string(),
             Value::Real(v, decimals) => rounded(*v, *decimals),
-            Value::Text(text) => text.replace('|', "\\|"),
+            Value::Text(text) => text.clone(),
         }
+    }
+
+    fn markdown(&self) -> String {
+        self.shown().replace('|', "\\|")
     }
 
     fn cell(&self) -> Cell {

@@ -21,6 +21,8 @@ pub struct Report {
     pub sensitivity: Option<Sensitivity>,
     pub correlation: Option<Correlation>,
     pub adaptation: Option<Adaptation>,
+    /// When `gaitlab study` made the store: its tables beside the thesis's.
+    pub study: Option<Study>,
     pub replays: Vec<Replay>,
     /// Lines for the reader about what could not be shown and why (e.g. a
     /// replay that could not be re-run).
@@ -204,6 +206,28 @@ pub struct WilcoxonTest {
     pub pairs: usize,
     /// `None` when the test is undefined (all differences zero).
     pub p_value: Option<f64>,
+}
+
+/// A thesis study (`gaitlab study NAME --scale SCALE`) and each of its
+/// tables beside the thesis's published one, as the command prints them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Study {
+    pub name: String,
+    pub scale: String,
+    /// One line: robot, controller, contexts, the thesis's sections.
+    pub about: String,
+    pub tables: Vec<TextTable>,
+}
+
+/// A table as printed: its cells as text (numbers already rounded; an
+/// empty cell is undefined or not applicable).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TextTable {
+    /// As its CSV file is named, e.g. `study-5.18`.
+    pub name: String,
+    pub title: String,
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
 }
 
 /// A recorded walk to replay in the page: the robot's geoms (fixed shapes

@@ -87,6 +87,7 @@ pub(crate) fn page(report: &Report, figures: &Figures, replay_json: &str) -> Str
     );
     identification_table(&mut html, report);
     wilcoxon_table(&mut html, report);
+    study_section(&mut html, report);
     replay_section(&mut html, report);
     notes(&mut html, report);
     let _ = writeln!(
@@ -142,9 +143,12 @@ fn header(html: &mut String, report: &Report, title: &str) {
         ("sensitivity", "Sensitivity"),
         ("correlation", "Correlation"),
         ("adaptation", "Adaptation"),
+        ("thesis", "Beside the thesis"),
         ("replay", "Replay"),
     ] {
-        let _ = write!(html, "<a href=\"#{id}\">{name}</a>");
+        if id != "thesis" || report.study.is_some() {
+            let _ = write!(html, "<a href=\"#{id}\">{name}</a>");
+        }
     }
     html.push_str("</nav>\n</header>\n");
 }
@@ -292,6 +296,44 @@ fn wilcoxon_table(html: &mut String, report: &Report) {
     html.push_str("</tbody>\n</table>\n</section>\n");
 }
 
+/// A study's tables beside the thesis's, when a study made the store.
+fn study_section(html: &mut String, report: &Report) {
+    let Some(study) = &report.study else { return };
+    let _ = write!(
+        html,
+        "<section id=\"thesis\">\n<h2>Beside the thesis</h2>\n<p>This store is `gaitlab study {} --scale {}`: \
+         {}. Each of its tables beside the thesis's published one (data/thesis-tables.toml), as the command \
+         prints them.</p>\n",
+        escape(&study.name),
+        escape(&study.scale),
+        escape(&study.about)
+    );
+    if study.tables.is_empty() {
+        html.push_str("<p class=\"absent\">No table of the study is in the store yet.</p>\n");
+    }
+    for table in &study.tables {
+        let _ = write!(
+            html,
+            "<table id=\"{}\">\n<caption>{}</caption>\n<thead><tr>",
+            escape(&table.name),
+            escape(&table.title)
+        );
+        for name in &table.header {
+            let _ = write!(html, "<th>{}</th>", escape(name));
+        }
+        html.push_str("</tr></thead>\n<tbody>\n");
+        for row in &table.rows {
+            html.push_str("<tr>");
+            for cell in row {
+                let _ = write!(html, "<td>{}</td>", escape(cell));
+            }
+            html.push_str("</tr>\n");
+        }
+        html.push_str("</tbody>\n</table>\n");
+    }
+    html.push_str("</section>\n");
+}
+
 fn replay_section(html: &mut String, report: &Report) {
     html.push_str("<section id=\"replay\">\n<h2>Replay</h2>\n");
     if report.replays.is_empty() {
@@ -340,6 +382,35 @@ mod tests {
             script_safe(r#"{"title":"</script><script>"}"#),
             r#"{"title":"<\/script><script>"}"#
         );
+    }
+
+    #[test]
+    fn a_study_s_tables_are_shown_cell_for_cell_and_only_for_a_study() {
+        let plain = Report::default();
+        let html = page(&plain, &Figures::default(), "");
+        assert!(!html.contains("id=\"thesis\""), "no study, no section");
+        let study = crate::data::Study {
+            name: "darwin-slopes".into(),
+            scale: "tiny".into(),
+            about: "DARwIn-OP on ramps".into(),
+            tables: vec![crate::data::TextTable {
+                name: "study-5.18".into(),
+                title: "Thesis Table 5.18 beside gaitlab's <rates>".into(),
+                header: vec!["front".into(), "source".into(), "ramp=0".into()],
+                rows: vec![
+                    vec!["ramp=0".into(), "gaitlab".into(), "80.0".into()],
+                    vec!["ramp=0".into(), "thesis".into(), "90.4".into()],
+                    vec!["ramp=0".into(), "difference".into(), "-10.4".into()],
+                ],
+            }],
+        };
+        let html = page(&Report { study: Some(study), ..plain }, &Figures::default(), "");
+        assert!(html.contains("<a href=\"#thesis\">Beside the thesis</a>"));
+        assert!(html.contains("`gaitlab study darwin-slopes --scale tiny`: DARwIn-OP on ramps."));
+        assert!(html.contains(
+            "<table id=\"study-5.18\">\n<caption>Thesis Table 5.18 beside gaitlab&#39;s &lt;rates&gt;</caption>"
+        ));
+        assert!(html.contains("<tr><td>ramp=0</td><td>difference</td><td>-10.4</td></tr>"));
     }
 
     #[test]

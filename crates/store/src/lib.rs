@@ -56,7 +56,7 @@ pub use explore::{
 };
 pub use generation::{Candidate, Checkpoint, FrontRequest, GenerationRecord};
 pub use lock::lock_path;
-pub use run::{RunDescription, RunRecord, RunTotals};
+pub use run::{RunDescription, RunRecord, RunTotals, StudyRecord};
 pub use sensitivity::{SensitivityStart, SolutionRow};
 pub use trial_sets::{SolutionTrial, StoredTrial, TrialSet};
 

@@ -1,6 +1,7 @@
 //! The experiment a store belongs to (tables `run`, `meta`, `contexts`,
-//! `parameters`, `objectives`, written once when the store is created) and
-//! what a report shows of it: its description and totals.
+//! `parameters`, `objectives`, written once when the store is created), the
+//! study that made it (`meta` rows `study` and `study.scale`, written by
+//! `gaitlab study`) and what a report shows of it: its description and totals.
 
 use features::Context;
 use rusqlite::{OptionalExtension, params};
@@ -37,6 +38,13 @@ pub struct RunRecord {
     pub finished_at: Option<String>,
     /// The canonical experiment (JSON), as compared on resume.
     pub experiment: String,
+}
+
+/// The `gaitlab study NAME --scale SCALE` that made a store.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StudyRecord {
+    pub name: String,
+    pub scale: String,
 }
 
 /// Totals over every stored exploration trial.
@@ -148,6 +156,33 @@ impl Store {
             )
             .optional()
             .map_err(|e| self.error(e))
+    }
+
+    /// Records the study that runs its stages on this store; a store already
+    /// recorded as this study is left as it is.
+    pub fn record_study(&self, study: &StudyRecord) -> Result<(), StoreError> {
+        if self.study()?.as_ref() == Some(study) {
+            return Ok(());
+        }
+        self.write(
+            "INSERT OR REPLACE INTO meta (key, value) VALUES ('study', ?1), ('study.scale', ?2)",
+            params![study.name, study.scale],
+        )?;
+        Ok(())
+    }
+
+    /// The study that made the store, if a study did.
+    pub fn study(&self) -> Result<Option<StudyRecord>, StoreError> {
+        let value = |key: &str| {
+            self.conn
+                .query_row("SELECT value FROM meta WHERE key = ?1", [key], |r| r.get(0))
+                .optional()
+                .map_err(|e| self.error(e))
+        };
+        let (Some(name), Some(scale)) = (value("study")?, value("study.scale")?) else {
+            return Ok(None);
+        };
+        Ok(Some(StudyRecord { name, scale }))
     }
 
     /// Marks the exploration complete (first completion only).

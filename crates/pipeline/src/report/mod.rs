@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 
 use report::{
     ContextConvergence, Correlation, Front, Generation, Objective, Report, RunInfo, Sensitivity,
-    Spread, Totals,
+    Spread, Study, TextTable, Totals,
 };
 use store::{FrontValues, GenerationRow, GenerationStat, Store};
 
@@ -48,6 +48,7 @@ fn report(store: &Store, adaptation: Option<&StoredAdaptation>) -> Result<Report
         sensitivity: sensitivity(store, &objectives)?,
         correlation: correlation(store, &generations, &mut notes),
         adaptation: adaptation.and_then(|a| adaptation::adaptation(a, &mut notes)),
+        study: study(store, &mut notes),
         objectives,
         replays: Vec::new(),
         notes,
@@ -198,6 +199,33 @@ fn sensitivity(store: &Store, objectives: &[Objective]) -> Result<Option<Sensiti
         speed,
         torque,
     }))
+}
+
+/// The study that made the store, its tables beside the thesis's; a study
+/// this program does not know is a note, not a failed report.
+fn study(store: &Store, notes: &mut Vec<String>) -> Option<Study> {
+    let stored = match crate::study::stored::read(store) {
+        Ok(stored) => stored?,
+        Err(e) => {
+            notes.push(format!("no side-by-side tables with the thesis: {e}"));
+            return None;
+        }
+    };
+    Some(Study {
+        name: stored.recipe.name,
+        scale: stored.scale.to_string(),
+        about: stored.recipe.about,
+        tables: stored
+            .side_by_side
+            .into_iter()
+            .map(|t| TextTable {
+                rows: t.rows.iter().map(|r| r.iter().map(|v| v.shown()).collect()).collect(),
+                name: t.name,
+                title: t.title,
+                header: t.header,
+            })
+            .collect(),
+    })
 }
 
 /// Parameter × (objectives, success) correlations over D_t and the

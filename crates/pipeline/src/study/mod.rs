@@ -5,6 +5,7 @@
 //! prints [`compare`]'s side-by-side tables.
 
 pub mod compare;
+pub mod stored;
 pub mod thesis;
 
 use std::collections::BTreeMap;
@@ -16,6 +17,10 @@ use serde::Deserialize;
 
 use crate::table::{Table, Value};
 use crate::{Error, Store};
+
+/// m/s: adapt-eval's second success rate in a study counts walks at least
+/// this fast (the thesis's 0.0075, Table 7.5).
+pub const SUCCESS_SPEED: f64 = 0.0075;
 
 /// How big a study runs: the explorations' population × generations, the
 /// trials' length, and (below the thesis's) fewer contexts.
