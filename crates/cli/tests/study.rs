@@ -11,10 +11,24 @@ use testkit::{dump, root, scratch};
 
 const TABLES: [&str; 8] = ["5.17", "5.18", "5.19", "5.20", "5.21", "7.3", "7.4", "7.5"];
 
+/// A CSV line's cells (a quoted cell may hold commas: `"height=1.6,mass=51.2"`).
+fn cells(line: &str) -> Vec<String> {
+    let (mut cells, mut cell, mut quoted) = (Vec::new(), String::new(), false);
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(std::mem::take(&mut cell)),
+            c => cell.push(c),
+        }
+    }
+    cells.push(cell);
+    cells
+}
+
 /// The rows of a side-by-side CSV whose first cells are `key` and `source`.
 fn row(csv: &str, key: &[&str], source: &str) -> Vec<String> {
     csv.lines()
-        .map(|line| line.split(',').map(String::from).collect::<Vec<_>>())
+        .map(cells)
         .find(|cells| {
             cells.len() > key.len() && cells[..key.len()] == *key && cells[key.len()] == source
         })
@@ -124,6 +138,51 @@ fn darwin_slopes_at_the_tiny_scale_sets_our_tables_beside_the_thesis_s() {
     assert_eq!(before, after);
 }
 
+/// manikin-sizes at the tiny scale: points of two variables (height × mass),
+/// explore → sensitivity, Table 5.25 beside ours, in the printout and the
+/// report. About 10 s on 2 cores.
+#[test]
+fn manikin_sizes_at_the_tiny_scale_compares_its_fronts_on_two_variables() {
+    let dir = scratch!("study", "manikin-sizes");
+    let store = dir.join("tiny.sqlite");
+    let args = ["study", "manikin-sizes", "--scale", "tiny", "--store", store.to_str().unwrap()];
+    let stdout = ok(&gaitlab(&root(), &args));
+    let csv = |name: &str| std::fs::read_to_string(dir.join(format!("tiny.{name}.csv"))).unwrap();
+    let fronts = csv("study-5.25");
+    assert!(
+        fronts.starts_with(
+            "context,source,v_mean_max,tau_total_min,fr_global_min,traj_error_mean_min,tau_total_at_v_mean_max,size\n"
+        ),
+        "{fronts}"
+    );
+    for (size, thesis) in [("height=1.6,mass=51.2", "70"), ("height=1.9,mass=108.3", "125")] {
+        let explored = stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("{size}: ")))
+            .and_then(|rest| rest.split("front of ").nth(1)?.split(',').next())
+            .unwrap_or_else(|| panic!("no exploration line of {size}:\n{stdout}"));
+        assert_eq!(row(&fronts, &[size], "gaitlab")[7], explored);
+        assert_eq!(row(&fronts, &[size], "thesis")[7], thesis);
+    }
+    assert_eq!(row(&fronts, &["height=1.9,mass=108.3"], "thesis")[2], "0.5955");
+    // Sensitivity over both sizes; no adaptation (one variable only).
+    let rates = csv("sensitivity-success-rate");
+    let header = cells(rates.lines().next().unwrap());
+    assert_eq!(
+        header,
+        ["front", "solutions", "height=1.6,mass=51.2", "height=1.9,mass=108.3", "average"]
+    );
+    assert!(!stdout.contains("adapt-eval"), "{stdout}");
+
+    let out = dir.join("report");
+    ok(&gaitlab(
+        &root(),
+        &["report", store.to_str().unwrap(), "--no-replay", "--out", out.to_str().unwrap()],
+    ));
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert_eq!(html_cells(&html, "5.25"), printed_cells(&stdout, "5.25"));
+}
+
 #[test]
 fn unknown_studies_and_scales_are_refused_with_the_allowed_ones() {
     let dir = scratch!("study", "refused");
@@ -131,7 +190,9 @@ fn unknown_studies_and_scales_are_refused_with_the_allowed_ones() {
     let store = store.to_str().unwrap();
     let stderr = usage_error(&gaitlab(&root(), &["study", "darwin", "--store", store]));
     assert!(
-        stderr.contains("unknown study \"darwin\"; allowed: darwin-slopes, icub-friction"),
+        stderr.contains(
+            "unknown study \"darwin\"; allowed: darwin-slopes, icub-friction, manikin-sizes"
+        ),
         "{stderr}"
     );
     let stderr = usage_error(&gaitlab(

@@ -76,9 +76,12 @@ pub struct Recipe {
     pub about: String,
     /// The exploration's config, relative to the repository root.
     pub config: PathBuf,
-    /// The config's context variable: the thesis's labels (`slope=3`) and
-    /// the unknown values are read as this variable's (`ramp=3`).
-    pub context: String,
+    /// The config's context variables. With one, the thesis's labels
+    /// (`slope=3`) and the unknown values are read as this variable's
+    /// (`ramp=3`); a study of points of several (`height`, `mass`) keys the
+    /// thesis's rows with gaitlab's labels (`height=1.6,mass=51.2`) and has
+    /// no adaptation (it needs one variable).
+    pub context: Vec<String>,
     /// m/s: sensitivity's minimum speed (thesis: 0.0075 for slopes).
     pub min_speed: Option<f64>,
     /// The adaptation's evaluation, if the study has one.
@@ -120,6 +123,8 @@ pub struct Settings {
     pub duration: Option<f64>,
     /// The explored values of the config's context variable.
     pub contexts: Option<Vec<f64>>,
+    /// The explored points of the config's context variables.
+    pub points: Option<Vec<BTreeMap<String, f64>>>,
     pub unknown: Option<String>,
     pub reduced: Option<String>,
     pub c_s: Option<usize>,
@@ -158,7 +163,7 @@ impl Recipe {
     pub fn adapt_eval(&self, scale: Scale) -> Option<AdaptEval> {
         let settings = self.settings(scale);
         self.adapt_eval.clone().map(|stage| AdaptEval {
-            unknown: format!("{}={}", self.context, settings.unknown.unwrap_or(stage.unknown)),
+            unknown: format!("{}={}", self.context[0], settings.unknown.unwrap_or(stage.unknown)),
             requirements: stage.requirements,
             reduced: settings.reduced.or(stage.reduced),
             c_s: settings.c_s.or(stage.c_s),
@@ -204,6 +209,14 @@ impl Recipe {
                 .contexts
                 .map(|v| toml::Value::Array(v.into_iter().map(toml::Value::Float).collect())),
         );
+        let point = |p: BTreeMap<String, f64>| {
+            toml::Value::Table(p.into_iter().map(|(k, v)| (k, toml::Value::Float(v))).collect())
+        };
+        set(
+            "context",
+            "points",
+            settings.points.map(|p| toml::Value::Array(p.into_iter().map(point).collect())),
+        );
         let body = toml::to_string(&config).map_err(|e| Error::Failed(e.to_string()))?;
         Ok(format!(
             "# {} at scale {scale}, written by `gaitlab study {} --scale {scale}`.\n\n{body}",
@@ -224,11 +237,13 @@ impl Recipe {
             .collect()
     }
 
-    /// `thesis` with its context labels (`slope=3`) in the recipe's variable.
+    /// `thesis` with its context labels (`slope=3`) in the recipe's variable
+    /// (a study of several variables keys them as gaitlab does already).
     fn relabeled(&self, mut thesis: thesis::ThesisTable) -> thesis::ThesisTable {
+        let [variable] = self.context.as_slice() else { return thesis };
         let relabel = |label: &mut String| {
-            if let Some((_, value)) = label.split_once('=') {
-                *label = format!("{}={value}", self.context);
+            if let Some((_, value)) = label.split_once('=').filter(|(_, v)| !v.contains('=')) {
+                *label = format!("{variable}={value}");
             }
         };
         thesis.columns.iter_mut().for_each(relabel);
@@ -237,24 +252,39 @@ impl Recipe {
     }
 }
 
-/// Thesis Table 5.17's statistics of each explored context's stored front,
-/// restricted to v_mean ≥ `min_speed`: the best v_mean, the best value of
-/// the torque objective, and the size.
+/// Thesis Tables 5.6, 5.17 and 5.25's statistics of each explored
+/// context's stored front, restricted to v_mean ≥ `min_speed`: the best
+/// v_mean, the best value of every other objective, the torque objective's
+/// value at the best v_mean, and the size.
 pub fn fronts_table(store: &Store, min_speed: Option<f64>) -> Result<Table, Error> {
     let torque = crate::sensitivity::torque_objective(store)?;
-    let mut features = vec!["v_mean".to_owned()];
-    features.extend(torque.clone());
+    let mut objectives = vec![("v_mean".to_owned(), true)];
+    objectives.extend(
+        store
+            .objectives()?
+            .into_iter()
+            .filter(|o| o.feature != "v_mean")
+            .map(|o| (o.feature, o.direction == features::Direction::Maximize)),
+    );
+    let mut features: Vec<String> = objectives.iter().map(|(f, _)| f.clone()).collect();
+    let at_best_speed = torque.as_ref().map(|t| {
+        features.push(t.clone());
+        features.len() - 1
+    });
     let members = store.front_values(&features)?;
-    let mut header = vec!["context".to_owned(), "v_mean_max".to_owned()];
-    header.extend(torque.iter().map(|t| format!("{t}_min")));
+    let mut header = vec!["context".to_owned()];
+    header.extend(
+        objectives.iter().map(|(f, max)| format!("{f}_{}", if *max { "max" } else { "min" })),
+    );
+    header.extend(torque.iter().map(|t| format!("{t}_at_v_mean_max")));
     header.push("size".to_owned());
     let floor = min_speed.unwrap_or(f64::NEG_INFINITY);
     let mut table = Table::new(
         "explore-fronts",
         format!(
-            "Each explored context's front{}: best v_mean (m/s){}, size",
+            "Each explored context's front{}: each objective's best value{}, size",
             min_speed.map_or(String::new(), |m| format!(", restricted to v_mean ≥ {m} m/s")),
-            torque.as_ref().map_or(String::new(), |t| format!(", best {t}"))
+            torque.as_ref().map_or(String::new(), |t| format!(", {t} of the fastest solution"))
         ),
         header,
     );
@@ -265,11 +295,17 @@ pub fn fronts_table(store: &Store, min_speed: Option<f64>) -> Result<Table, Erro
             .map(|m| &m.values)
             .filter(|v| v[0].is_some_and(|speed| speed >= floor))
             .collect();
-        let best =
-            |k: usize, pick: fn(f64, f64) -> f64| kept.iter().filter_map(|v| v[k]).reduce(pick);
-        let mut row = vec![Value::text(context.label), Value::real(best(0, f64::max), 4)];
-        if torque.is_some() {
-            row.push(Value::real(best(1, f64::min), 4));
+        let mut row = vec![Value::text(context.label)];
+        for (k, (_, maximize)) in objectives.iter().enumerate() {
+            let pick = if *maximize { f64::max } else { f64::min };
+            row.push(Value::real(kept.iter().filter_map(|v| v[k]).reduce(pick), 4));
+        }
+        if let Some(k) = at_best_speed {
+            let fastest = kept
+                .iter()
+                .filter(|v| v[0].is_some())
+                .max_by(|a, b| a[0].partial_cmp(&b[0]).expect("speeds are numbers"));
+            row.push(Value::real(fastest.and_then(|v| v[k]), 4));
         }
         row.push(Value::Int(kept.len() as i64));
         table.rows.push(row);
@@ -294,13 +330,21 @@ mod tests {
             let config =
                 crate::config::load(&root().join(&recipe.config), &crate::Vocabulary::builtin())
                     .unwrap_or_else(|e| panic!("{}: {e}", recipe.name));
-            let variable = |c: &features::Context| c.contains_key(&recipe.context);
+            let variables = |c: &features::Context| c.keys().eq(recipe.context.iter());
             assert!(
-                config.contexts.points.iter().all(variable),
-                "{}: context {}",
+                config.contexts.points.iter().all(variables),
+                "{}: context {:?}",
                 recipe.name,
                 recipe.context
             );
+            if recipe.adapt_eval.is_some() {
+                assert_eq!(
+                    recipe.context.len(),
+                    1,
+                    "{}: adaptation needs one variable",
+                    recipe.name
+                );
+            }
             for scale in Scale::ALL {
                 assert!(recipe.scales.contains_key(&scale), "{}: no {scale} scale", recipe.name);
             }
@@ -336,13 +380,21 @@ mod tests {
             crate::config::load(&root().join(&recipe.config), &crate::Vocabulary::builtin())
                 .unwrap();
         assert_eq!(full.canonical(), original.canonical());
+        // A study of points of two variables: the scale's points.
+        let recipe = find("manikin-sizes").unwrap();
+        let path = dir.join("manikin-sizes-tiny.toml");
+        let text = recipe.scaled_config(&root(), Scale::Tiny).unwrap();
+        let tiny = crate::config::parse(&path, text, &crate::Vocabulary::builtin()).unwrap();
+        let labels: Vec<String> =
+            tiny.contexts.points.iter().map(features::context_label).collect();
+        assert_eq!(labels, ["height=1.6,mass=51.2", "height=1.9,mass=108.3"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn a_recipe_on_another_variable_reads_the_thesis_s_labels_as_its_own() {
         let mut recipe = find("darwin-slopes").unwrap();
-        recipe.context = "ramp".into();
+        recipe.context = vec!["ramp".into()];
         assert_eq!(recipe.adapt_eval(Scale::Thesis).unwrap().unknown, "ramp=0:12:0.5");
         let rates = recipe.relabeled(thesis::table("5.18").unwrap());
         assert_eq!(rates.columns[..2], ["ramp=0", "ramp=1"]);
@@ -350,13 +402,21 @@ mod tests {
         assert_eq!(rates.rows[3].key, ["ramp=3"]);
         let wilcoxon = recipe.relabeled(thesis::table("7.3").unwrap());
         assert_eq!(wilcoxon.rows[0].key, ["balanced-slope", "v_mean", "ID vs random"]);
+        // Two variables: the thesis's rows are keyed with gaitlab's labels already.
+        let sizes = find("manikin-sizes").unwrap();
+        let fronts = sizes.relabeled(thesis::table("5.25").unwrap());
+        assert_eq!(fronts.rows[8].key, ["height=1.9,mass=108.3"]);
+        assert_eq!(fronts.rows[8].values[0], Some(0.5955));
     }
 
     #[test]
     fn unknown_studies_and_scales_list_the_allowed_ones() {
         let error = find("darwin").unwrap_err();
         assert!(error.is_usage());
-        assert!(error.to_string().contains("allowed: darwin-slopes, icub-friction"), "{error}");
+        assert!(
+            error.to_string().contains("allowed: darwin-slopes, icub-friction, manikin-sizes"),
+            "{error}"
+        );
         let error = "huge".parse::<Scale>().unwrap_err();
         assert_eq!(
             error.to_string(),
