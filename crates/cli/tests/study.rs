@@ -183,6 +183,69 @@ fn manikin_sizes_at_the_tiny_scale_compares_its_fronts_on_two_variables() {
     assert_eq!(html_cells(&html, "5.25"), printed_cells(&stdout, "5.25"));
 }
 
+/// darwin-stage1 at the tiny scale: stage 1 → correlate → stage 2 on the
+/// proposed config (its own store) → sensitivity; Tables 5.13–5.15 beside
+/// stage 1's correlation, 5.17–5.21 beside stage 2's tables, and each
+/// store's report with its own; a rerun changes neither store. About 30 s
+/// on 2 cores.
+#[test]
+fn darwin_stage1_correlates_then_explores_the_proposed_config_in_stage_2() {
+    let dir = scratch!("study", "darwin-stage1");
+    let (first, second) = (dir.join("tiny.sqlite"), dir.join("tiny-stage2.sqlite"));
+    let args = ["study", "darwin-stage1", "--scale", "tiny", "--store", first.to_str().unwrap()];
+    let stdout = ok(&gaitlab(&root(), &args));
+    let csv = |name: &str| std::fs::read_to_string(dir.join(format!("{name}.csv"))).unwrap();
+    // Stage 2 tunes the 7 parameters stage 1's correlation kept, on ramps 0 and 2.
+    let kept: Vec<String> = csv("tiny.correlation-choice")
+        .lines()
+        .skip(1)
+        .map(cells)
+        .filter(|c| c[6] == "yes")
+        .map(|c| c[0].clone())
+        .collect();
+    assert_eq!(kept.len(), 7, "{kept:?}");
+    let config = std::fs::read_to_string(dir.join("tiny-stage2.config.toml")).unwrap();
+    let tune = config.lines().find(|l| l.starts_with("tune = [")).expect("a tune list");
+    assert_eq!(tune.matches(',').count(), 6, "{tune}");
+    assert!(kept.iter().all(|k| tune.contains(&format!("{k:?}"))), "{kept:?} vs {tune}");
+    assert!(
+        config.contains("objectives = [\"v_mean\", \"tau_mean\", \"traj_mse\", \"cop_distance\"]")
+    );
+    for id in ["5.13", "5.14", "5.15", "5.17", "5.18", "5.19", "5.20", "5.21"] {
+        assert!(stdout.contains(&format!("Thesis Table {id} (")), "{id} not printed:\n{stdout}");
+    }
+    let correlation = csv("tiny.study-5.13");
+    assert_eq!(
+        row(&correlation, &["o_hip_yaw"], "thesis")[2..],
+        ["25.8", "0.1949", "0.4815", "-0.6519", "0.3576", "-0.3917", "-0.36", "-0.6466"]
+    );
+    let ours: f64 = row(&correlation, &["o_hip_yaw"], "gaitlab")[5].parse().unwrap();
+    let difference: f64 = row(&correlation, &["o_hip_yaw"], "difference")[5].parse().unwrap();
+    assert!((difference - (ours + 0.6519)).abs() < 1e-9, "{ours} {difference}");
+    let rates = csv("tiny.study-5.18");
+    assert!(rates.starts_with("front,source,ramp=0,ramp=2,average\n"), "{rates}");
+    assert_eq!(row(&rates, &["ramp=2"], "thesis")[2..], ["94.3", "94.3", "46.3"]);
+
+    // Each store's report shows its stage's tables, as printed.
+    for (store, ids) in [(&first, &["5.13", "5.15"][..]), (&second, &["5.17", "5.18"][..])] {
+        let out = dir.join(format!("{}-report", store.file_stem().unwrap().to_string_lossy()));
+        ok(&gaitlab(
+            &root(),
+            &["report", store.to_str().unwrap(), "--no-replay", "--out", out.to_str().unwrap()],
+        ));
+        let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+        for id in ids {
+            assert_eq!(html_cells(&html, id), printed_cells(&stdout, id), "Table {id}");
+        }
+        let other = if ids[0] == "5.13" { "5.17" } else { "5.13" };
+        assert!(!html.contains(&format!("id=\"study-{other}\"")), "{other} in {}", store.display());
+    }
+
+    let stored = [dump(&first), dump(&second)];
+    ok(&gaitlab(&root(), &args));
+    assert!([dump(&first), dump(&second)] == stored, "the rerun changed a store");
+}
+
 #[test]
 fn unknown_studies_and_scales_are_refused_with_the_allowed_ones() {
     let dir = scratch!("study", "refused");
@@ -191,7 +254,7 @@ fn unknown_studies_and_scales_are_refused_with_the_allowed_ones() {
     let stderr = usage_error(&gaitlab(&root(), &["study", "darwin", "--store", store]));
     assert!(
         stderr.contains(
-            "unknown study \"darwin\"; allowed: darwin-slopes, icub-friction, manikin-sizes"
+            "unknown study \"darwin\"; allowed: darwin-slopes, icub-friction, manikin-sizes, darwin-stage1"
         ),
         "{stderr}"
     );

@@ -1,7 +1,7 @@
 //! The experiment a store belongs to (tables `run`, `meta`, `contexts`,
 //! `parameters`, `objectives`, written once when the store is created), the
-//! study that made it (`meta` rows `study` and `study.scale`, written by
-//! `gaitlab study`) and what a report shows of it: its description and totals.
+//! study that made it (`meta` rows `study`, `study.scale` and `study.stage`,
+//! written by `gaitlab study`) and what a report shows of it: its description and totals.
 
 use features::Context;
 use rusqlite::{OptionalExtension, params};
@@ -45,6 +45,9 @@ pub struct RunRecord {
 pub struct StudyRecord {
     pub name: String,
     pub scale: String,
+    /// Which of the study's explorations the store holds: 1, or 2 for the
+    /// stage 2 of a study that has one.
+    pub stage: u8,
 }
 
 /// Totals over every stored exploration trial.
@@ -165,8 +168,9 @@ impl Store {
             return Ok(());
         }
         self.write(
-            "INSERT OR REPLACE INTO meta (key, value) VALUES ('study', ?1), ('study.scale', ?2)",
-            params![study.name, study.scale],
+            "INSERT OR REPLACE INTO meta (key, value)
+             VALUES ('study', ?1), ('study.scale', ?2), ('study.stage', ?3)",
+            params![study.name, study.scale, study.stage.to_string()],
         )?;
         Ok(())
     }
@@ -175,14 +179,20 @@ impl Store {
     pub fn study(&self) -> Result<Option<StudyRecord>, StoreError> {
         let value = |key: &str| {
             self.conn
-                .query_row("SELECT value FROM meta WHERE key = ?1", [key], |r| r.get(0))
+                .query_row("SELECT value FROM meta WHERE key = ?1", [key], |r| {
+                    r.get::<_, String>(0)
+                })
                 .optional()
                 .map_err(|e| self.error(e))
         };
-        let (Some(name), Some(scale)) = (value("study")?, value("study.scale")?) else {
+        let (Some(name), Some(scale), Some(stage)) =
+            (value("study")?, value("study.scale")?, value("study.stage")?)
+        else {
             return Ok(None);
         };
-        Ok(Some(StudyRecord { name, scale }))
+        let stage =
+            stage.parse().map_err(|_| self.corrupt(format!("meta study.stage {stage:?}")))?;
+        Ok(Some(StudyRecord { name, scale, stage }))
     }
 
     /// Marks the exploration complete (first completion only).

@@ -18,6 +18,21 @@ use serde::Deserialize;
 use crate::table::{Table, Value};
 use crate::{Error, Store};
 
+/// A config file as a table, its base parameter file's path made absolute
+/// (so that the config may be written anywhere); `hint` follows a read error.
+fn read_config(path: &Path, hint: &str) -> Result<toml::Table, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::usage(format!("{}: {e}; {hint}", path.display())))?;
+    let mut config: toml::Table =
+        toml::from_str(&text).map_err(|e| Error::usage(format!("{}: {e}", path.display())))?;
+    let folder = path.parent().unwrap_or(Path::new(""));
+    if let Some(toml::Value::String(base)) = config.get_mut("base_params") {
+        let absolute = folder.join(&*base);
+        *base = absolute.canonicalize().unwrap_or(absolute).display().to_string();
+    }
+    Ok(config)
+}
+
 /// m/s: adapt-eval's second success rate in a study counts walks at least
 /// this fast (the thesis's 0.0075, Table 7.5).
 pub const SUCCESS_SPEED: f64 = 0.0075;
@@ -86,6 +101,9 @@ pub struct Recipe {
     pub min_speed: Option<f64>,
     /// The adaptation's evaluation, if the study has one.
     pub adapt_eval: Option<AdaptEval>,
+    /// Stage 1 → correlation → stage 2, if the study has them (then
+    /// sensitivity and adapt-eval are stage 2's).
+    pub correlate: Option<Correlate>,
     /// Our table (by name) beside the thesis's (by number).
     #[serde(default)]
     pub compare: Vec<Comparison>,
@@ -105,11 +123,31 @@ pub struct AdaptEval {
     pub c_s: Option<usize>,
 }
 
+/// Thesis 5.2.2–5.2.4: `gaitlab correlate` chooses the parameters of stage
+/// 1's exploration and proposes the next config, which stage 2 explores.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Correlate {
+    /// `--select K`: the parameters kept (thesis: 7).
+    pub select: usize,
+    /// What stage 2 changes in the proposed config, section by section
+    /// (thesis 5.2.4: the ramps, Table 5.16's objectives, 100 × 100).
+    pub stage2: toml::Table,
+}
+
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Comparison {
     pub thesis: String,
     pub ours: String,
+    /// Which exploration's store holds our table: 1, or 2 for a study's
+    /// stage 2.
+    #[serde(default = "first_stage")]
+    pub stage: u8,
+}
+
+fn first_stage() -> u8 {
+    1
 }
 
 /// What a scale changes in the config and the stages; nothing (the thesis
@@ -121,7 +159,8 @@ pub struct Settings {
     pub generations: Option<usize>,
     /// s: each trial's length.
     pub duration: Option<f64>,
-    /// The explored values of the config's context variable.
+    /// The explored values of the recipe's context variable (in the
+    /// exploration that explores it: stage 2 of a two-stage study).
     pub contexts: Option<Vec<f64>>,
     /// The explored points of the config's context variables.
     pub points: Option<Vec<BTreeMap<String, f64>>>,
@@ -175,20 +214,38 @@ impl Recipe {
     /// beside the store.
     pub fn scaled_config(&self, root: &Path, scale: Scale) -> Result<String, Error> {
         let path = root.join(&self.config);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            Error::usage(format!(
-                "{}: {e}; run `gaitlab study` from the repository root",
-                path.display()
-            ))
-        })?;
-        let mut config: toml::Table =
-            toml::from_str(&text).map_err(|e| Error::usage(format!("{}: {e}", path.display())))?;
-        let folder = path.parent().unwrap_or(Path::new(""));
-        if let Some(toml::Value::String(base)) = config.get_mut("base_params") {
-            let absolute = folder.join(&*base);
-            *base = absolute.canonicalize().unwrap_or(absolute).display().to_string();
+        let mut config = read_config(&path, "run `gaitlab study` from the repository root")?;
+        self.scale(&mut config, scale);
+        self.written(&config, &self.config.display().to_string(), scale)
+    }
+
+    /// Stage 2's config at `scale`: the config `gaitlab correlate` proposed
+    /// (at `proposed`) with the recipe's stage-2 sections.
+    pub fn stage2_config(&self, proposed: &Path, scale: Scale) -> Result<String, Error> {
+        let mut config = read_config(proposed, "`gaitlab correlate --out` writes it")?;
+        if let Some(correlate) = &self.correlate {
+            config.extend(correlate.stage2.clone());
         }
+        self.scale(&mut config, scale);
+        self.written(&config, &format!("stage 2 ({})", proposed.display()), scale)
+    }
+
+    fn written(&self, config: &toml::Table, what: &str, scale: Scale) -> Result<String, Error> {
+        let body = toml::to_string(config).map_err(|e| Error::Failed(e.to_string()))?;
+        Ok(format!(
+            "# {what} at scale {scale}, written by `gaitlab study {} --scale {scale}`.\n\n{body}",
+            self.name
+        ))
+    }
+
+    /// What `scale` changes in `config`.
+    fn scale(&self, config: &mut toml::Table, scale: Scale) {
         let settings = self.settings(scale);
+        let explores_the_variable = config
+            .get("context")
+            .and_then(|c| c.get("name"))
+            .and_then(toml::Value::as_str)
+            .is_some_and(|name| self.context == [name]);
         let mut set = |section: &str, key: &str, value: Option<toml::Value>| {
             if let Some(value) = value {
                 let table =
@@ -202,13 +259,11 @@ impl Recipe {
         set("nsga2", "population", integer(settings.population));
         set("nsga2", "generations", integer(settings.generations));
         set("trial", "duration", settings.duration.map(toml::Value::Float));
-        set(
-            "context",
-            "values",
-            settings
-                .contexts
-                .map(|v| toml::Value::Array(v.into_iter().map(toml::Value::Float).collect())),
-        );
+        let values = settings
+            .contexts
+            .filter(|_| explores_the_variable)
+            .map(|v| toml::Value::Array(v.into_iter().map(toml::Value::Float).collect()));
+        set("context", "values", values);
         let point = |p: BTreeMap<String, f64>| {
             toml::Value::Table(p.into_iter().map(|(k, v)| (k, toml::Value::Float(v))).collect())
         };
@@ -217,18 +272,13 @@ impl Recipe {
             "points",
             settings.points.map(|p| toml::Value::Array(p.into_iter().map(point).collect())),
         );
-        let body = toml::to_string(&config).map_err(|e| Error::Failed(e.to_string()))?;
-        Ok(format!(
-            "# {} at scale {scale}, written by `gaitlab study {} --scale {scale}`.\n\n{body}",
-            self.config.display(),
-            self.name
-        ))
     }
 
-    /// Each comparison of the recipe whose two tables exist, side by side.
-    pub fn side_by_side(&self, ours: &[Table]) -> Vec<Table> {
+    /// Each comparison of the recipe's `stage` whose two tables exist, side by side.
+    pub fn side_by_side(&self, ours: &[Table], stage: u8) -> Vec<Table> {
         self.compare
             .iter()
+            .filter(|c| c.stage == stage)
             .filter_map(|c| {
                 let thesis = self.relabeled(thesis::table(&c.thesis)?);
                 let ours = ours.iter().find(|t| t.name == c.ours)?;
@@ -331,12 +381,18 @@ mod tests {
                 crate::config::load(&root().join(&recipe.config), &crate::Vocabulary::builtin())
                     .unwrap_or_else(|e| panic!("{}: {e}", recipe.name));
             let variables = |c: &features::Context| c.keys().eq(recipe.context.iter());
-            assert!(
-                config.contexts.points.iter().all(variables),
-                "{}: context {:?}",
-                recipe.name,
-                recipe.context
-            );
+            match &recipe.correlate {
+                None => assert!(
+                    config.contexts.points.iter().all(variables),
+                    "{}: context {:?}",
+                    recipe.name,
+                    recipe.context
+                ),
+                Some(correlate) => {
+                    let stage2 = correlate.stage2["context"]["name"].as_str();
+                    assert_eq!(stage2, Some(recipe.context[0].as_str()), "{}", recipe.name);
+                }
+            }
             if recipe.adapt_eval.is_some() {
                 assert_eq!(
                     recipe.context.len(),
@@ -414,7 +470,9 @@ mod tests {
         let error = find("darwin").unwrap_err();
         assert!(error.is_usage());
         assert!(
-            error.to_string().contains("allowed: darwin-slopes, icub-friction, manikin-sizes"),
+            error
+                .to_string()
+                .contains("allowed: darwin-slopes, icub-friction, manikin-sizes, darwin-stage1"),
             "{error}"
         );
         let error = "huge".parse::<Scale>().unwrap_err();
