@@ -37,6 +37,10 @@ fn the_page_renders_offline_without_console_errors_and_replays_the_walk() {
         "every figure loads: {images}"
     );
     std::fs::write(dir.join("page-top.png"), browser.screenshot()).unwrap();
+    let thesis = browser.script(
+        "return [...document.querySelectorAll('#thesis tbody tr')].map(r => r.cells.length);",
+    );
+    assert_eq!(thesis, serde_json::json!([4, 4, 4]), "the study's table beside the thesis's");
 
     browser.script("document.getElementById('replay').scrollIntoView();");
     // Saved before the checks, so a failure can be looked at.

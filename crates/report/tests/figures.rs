@@ -53,6 +53,8 @@ fn a_full_study_draws_every_figure_as_png_and_svg_and_embeds_them() {
         "<td>ID vs random</td><td>20</td><td>4.0e-4</td><td>yes</td>",
         "<td>undefined</td><td>no</td>",
         "a note for the reader",
+        "<a href=\"#thesis\">Beside the thesis</a>",
+        "<tr><td>slope=0</td><td>difference</td><td>-10.4</td><td>45.6</td></tr>",
     ] {
         assert!(html.contains(fragment), "index.html lacks {fragment:?}");
     }

@@ -322,6 +322,26 @@ pub fn full() -> Report {
     report.sensitivity = Some(sensitivity(3));
     report.correlation = Some(correlation());
     report.adaptation = Some(adaptation());
+    report.study = Some(Study {
+        name: "darwin-slopes".into(),
+        scale: "tiny".into(),
+        about: "DARwIn-OP on ramps".into(),
+        tables: vec![TextTable {
+            name: "study-5.18".into(),
+            title: "Thesis Table 5.18 beside gaitlab's sensitivity-success-rate".into(),
+            header: ["front", "source", "slope=0", "average"].map(String::from).to_vec(),
+            rows: [
+                ["gaitlab", "80.0", "80.0"],
+                ["thesis", "90.4", "34.4"],
+                ["difference", "-10.4", "45.6"],
+            ]
+            .iter()
+            .map(|r| {
+                std::iter::once("slope=0").chain(r.iter().copied()).map(String::from).collect()
+            })
+            .collect(),
+        }],
+    });
     report.replays = vec![
         replay("slope=0: fastest solution of the front"),
         replay("slope=2: fastest solution of the front"),
