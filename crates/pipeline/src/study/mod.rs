@@ -448,6 +448,39 @@ mod tests {
     }
 
     #[test]
+    fn stage_2_is_the_proposed_config_with_the_recipe_s_sections_at_the_scale() {
+        let recipe = find("darwin-stage1").unwrap();
+        let dir = std::env::temp_dir().join(format!("pipeline-stage2-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A proposal as `gaitlab correlate --out` writes one: stage 1's
+        // flat floor and objectives, a base parameter file beside it.
+        let proposed = dir.join("s.stage2-proposed.toml");
+        let stage1 = std::fs::read_to_string(root().join(&recipe.config)).unwrap();
+        std::fs::write(&proposed, format!("base_params = \"s.params.toml\"\n{stage1}")).unwrap();
+        let text = recipe.stage2_config(&proposed, Scale::Tiny).unwrap();
+        let config: toml::Table = toml::from_str(&text).unwrap();
+        let base = dir.join("s.params.toml");
+        assert_eq!(config["base_params"].as_str(), Some(base.to_str().unwrap()));
+        assert_eq!(config["objectives"], recipe.correlate.as_ref().unwrap().stage2["objectives"]);
+        assert_eq!(config["context"]["name"].as_str(), Some("ramp"));
+        let settings = recipe.settings(Scale::Tiny);
+        let values: Vec<f64> = config["context"]["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_float().unwrap())
+            .collect();
+        assert_eq!(Some(values), settings.contexts);
+        assert_eq!(config["nsga2"]["population"].as_integer(), Some(32));
+        assert_eq!(config["front"]["min"]["v_mean"].as_float(), Some(0.0075));
+        // Stage 1 keeps its flat floor: the scale's ramps are stage 2's.
+        let stage1 = recipe.scaled_config(&root(), Scale::Tiny).unwrap();
+        let stage1: toml::Table = toml::from_str(&stage1).unwrap();
+        assert_eq!(stage1["context"]["values"].as_array().unwrap().len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn a_recipe_on_another_variable_reads_the_thesis_s_labels_as_its_own() {
         let mut recipe = find("darwin-slopes").unwrap();
         recipe.context = vec!["ramp".into()];
