@@ -1,6 +1,7 @@
 //! The experiment a store belongs to (tables `run`, `meta`, `contexts`,
-//! `parameters`, `objectives`, written once when the store is created) and
-//! what a report shows of it: its description and totals.
+//! `parameters`, `objectives`, written once when the store is created), the
+//! study that made it (`meta` rows `study`, `study.scale` and `study.stage`,
+//! written by `gaitlab study`) and what a report shows of it: its description and totals.
 
 use features::Context;
 use rusqlite::{OptionalExtension, params};
@@ -37,6 +38,16 @@ pub struct RunRecord {
     pub finished_at: Option<String>,
     /// The canonical experiment (JSON), as compared on resume.
     pub experiment: String,
+}
+
+/// The `gaitlab study NAME --scale SCALE` that made a store.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StudyRecord {
+    pub name: String,
+    pub scale: String,
+    /// Which of the study's explorations the store holds: 1, or 2 for the
+    /// stage 2 of a study that has one.
+    pub stage: u8,
 }
 
 /// Totals over every stored exploration trial.
@@ -148,6 +159,40 @@ impl Store {
             )
             .optional()
             .map_err(|e| self.error(e))
+    }
+
+    /// Records the study that runs its stages on this store; a store already
+    /// recorded as this study is left as it is.
+    pub fn record_study(&self, study: &StudyRecord) -> Result<(), StoreError> {
+        if self.study()?.as_ref() == Some(study) {
+            return Ok(());
+        }
+        self.write(
+            "INSERT OR REPLACE INTO meta (key, value)
+             VALUES ('study', ?1), ('study.scale', ?2), ('study.stage', ?3)",
+            params![study.name, study.scale, study.stage.to_string()],
+        )?;
+        Ok(())
+    }
+
+    /// The study that made the store, if a study did.
+    pub fn study(&self) -> Result<Option<StudyRecord>, StoreError> {
+        let value = |key: &str| {
+            self.conn
+                .query_row("SELECT value FROM meta WHERE key = ?1", [key], |r| {
+                    r.get::<_, String>(0)
+                })
+                .optional()
+                .map_err(|e| self.error(e))
+        };
+        let (Some(name), Some(scale), Some(stage)) =
+            (value("study")?, value("study.scale")?, value("study.stage")?)
+        else {
+            return Ok(None);
+        };
+        let stage =
+            stage.parse().map_err(|_| self.corrupt(format!("meta study.stage {stage:?}")))?;
+        Ok(Some(StudyRecord { name, scale, stage }))
     }
 
     /// Marks the exploration complete (first completion only).
