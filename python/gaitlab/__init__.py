@@ -347,6 +347,8 @@ def adapt(
     c_d: Optional[float] = None,
     mode: str = "thesis",
     features: str = "objectives",
+    max_trials: int = 4,
+    min_speed: float = 0.0075,
     workers: Optional[int] = None,
     progress: Progress = None,
 ) -> Dict[str, Any]:
@@ -354,7 +356,7 @@ def adapt(
     identification solution x_id there, identifies the context θ_id,
     chooses x* on D_id for the requirements and walks it. Returns the
     report of ``gaitlab adapt --json`` as a dict (``b_star`` is x*'s trial,
-    ``walked`` whether it walked).
+    ``feedback`` the choices after it, ``walked`` whether the last one walked).
 
     context: the unknown context, one variable of D_s, e.g. ``{"slope": 3}``.
     requirements: ``speed``, ``balanced-friction``, ``balanced-slope``, or a
@@ -364,13 +366,28 @@ def adapt(
         (``thesis`` or ``normalized``); defaults as the thesis's.
     features: what identifies: ``objectives`` (the thesis's, 7.3.1), ``all``
         or a comma-separated list of D_s's features.
+    max_trials: trials at the unknown context at most, x_id's included: after
+        a fall or a walk slower than ``min_speed`` (m/s), another choice at a
+        neighbouring context (2: the thesis's, no feedback).
     """
     name, value = _one_context(context)
     text = _run(
         "adapt",
         progress,
         lambda callback: _gaitlab.adapt(
-            os.fspath(store), name, value, requirements, naive, c_s, c_d, mode, features, workers, callback
+            os.fspath(store),
+            name,
+            value,
+            requirements,
+            naive,
+            c_s,
+            c_d,
+            mode,
+            features,
+            max_trials,
+            min_speed,
+            workers,
+            callback,
         ),
     )
     return json.loads(text)
@@ -389,11 +406,15 @@ def adapt_eval(
     features: str = "objectives",
     zero_method: str = "pratt",
     min_speed: float = 0.0075,
+    max_trials: int = 4,
+    margin: float = 0.8,
+    neighbours: int = 5,
     workers: Optional[int] = None,
     progress: Progress = None,
 ) -> Dict[str, Any]:
     """Evaluates the adaptation like the thesis (``gaitlab adapt-eval``):
-    ID vs random vs naive (and the oracle) at every unknown value; returns
+    ID vs random vs naive (and the oracle), and the approaches beyond the
+    thesis (feedback, between, robust) at every unknown value; returns
     the result tables by name, as DataFrames; ``Store(store).adaptation()``
     has every decision.
 
@@ -404,7 +425,13 @@ def adapt_eval(
     features: what identifies, as for ``adapt``.
     zero_method: equal pairs in the Wilcoxon tests, as scipy names them:
         ``pratt`` (the thesis's), ``wilcox`` or ``zsplit``.
-    min_speed: m/s; the second success rate counts walks at least this fast.
+    min_speed: m/s; the second success rate counts walks at least this fast
+        (and the feedback approach stops at the first such walk).
+    max_trials: the feedback approach's trials at one unknown value, the
+        identification trial included (at least 2).
+    margin, neighbours: the robust approach's transferability margin: the
+        fraction of a solution's nearest neighbours in parameter space that
+        must walk where it is chosen.
     """
     unknown_text = _contexts_text(unknown)
     if isinstance(requirements, str):
@@ -426,6 +453,9 @@ def adapt_eval(
             features,
             zero_method,
             min_speed,
+            max_trials,
+            margin,
+            neighbours,
             workers,
             callback,
         ),

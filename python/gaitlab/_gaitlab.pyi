@@ -39,6 +39,8 @@ def adapt(
     c_d: Optional[float],
     mode: Optional[str],
     features: Optional[str],
+    max_trials: int,
+    min_speed: float,
     workers: Optional[int] = None,
     progress: _Callback = None,
 ) -> str: ...
@@ -54,6 +56,9 @@ def adapt_eval(
     features: Optional[str],
     zero_method: Optional[str],
     min_speed: float,
+    max_trials: int,
+    margin: float,
+    neighbours: int,
     workers: Optional[int] = None,
     progress: _Callback = None,
 ) -> List[_Table]: ...

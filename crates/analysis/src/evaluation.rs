@@ -17,25 +17,46 @@ pub enum Approach {
     Naive,
     /// Alg. 8 on every solution's true trial at the unknown context.
     Oracle,
+    /// ID, then feedback after an unsatisfactory final trial (8.5.2):
+    /// another choice at a neighbouring context, up to a trial budget.
+    Feedback,
+    /// θ estimated between the samples from x_id's fitted features (8.5.6),
+    /// then Alg. 8 on D_s's rows interpolated there.
+    Between,
+    /// ID's θ_id, then Alg. 8 among the rows whose neighbours in parameter
+    /// space also walk there (a transferability margin, 8.4.1).
+    Robust,
 }
 
 impl Approach {
-    /// In report order; the oracle when asked for.
+    /// In report order: the thesis's three, the three beyond it, and the
+    /// oracle when asked for.
     pub fn in_order(oracle: bool) -> Vec<Approach> {
-        let mut list = vec![Approach::Id, Approach::Random, Approach::Naive];
+        let mut list = vec![
+            Approach::Id,
+            Approach::Random,
+            Approach::Naive,
+            Approach::Feedback,
+            Approach::Between,
+            Approach::Robust,
+        ];
         if oracle {
             list.push(Approach::Oracle);
         }
         list
     }
 
-    /// `id`, `random`, `naive`, `oracle`: the stored and printed name.
+    /// `id`, `random`, `naive`, `oracle`, `feedback`, `between`, `robust`:
+    /// the stored and printed name.
     pub fn as_str(self) -> &'static str {
         match self {
             Approach::Id => "id",
             Approach::Random => "random",
             Approach::Naive => "naive",
             Approach::Oracle => "oracle",
+            Approach::Feedback => "feedback",
+            Approach::Between => "between",
+            Approach::Robust => "robust",
         }
     }
 }
@@ -122,6 +143,9 @@ pub struct Run {
     pub v_mean_measured: Option<f64>,
     /// The torque objective, penalized.
     pub torque: Option<f64>,
+    /// Trials this approach ran at the unknown value, identification
+    /// included (`None`: not recorded, in a store read back).
+    pub trials: Option<usize>,
 }
 
 /// The identification of one unknown value.
@@ -133,6 +157,9 @@ pub struct Identification {
     pub theta_id: f64,
     pub distance: f64,
     pub random_theta: f64,
+    /// θ estimated between the samples (the `between` approach), if x_id's
+    /// features could be fitted.
+    pub theta_between: Option<f64>,
 }
 
 /// The results over one dataset (D_s or the reduced one).
@@ -188,7 +215,7 @@ mod tests {
         for approach in Approach::in_order(true) {
             assert_eq!(approach.as_str().parse::<Approach>(), Ok(approach));
         }
-        assert_eq!(Approach::in_order(false).len(), 3);
+        assert_eq!(Approach::in_order(false).len(), 6);
         assert!("ID".parse::<Approach>().is_err());
         let reduced = DatasetVariant::Reduced(vec![0.0, 2.5, -4.0, 0.1]);
         assert_eq!(reduced.to_string(), "reduced:0,2.5,-4,0.1");

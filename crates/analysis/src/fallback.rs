@@ -31,10 +31,17 @@ pub enum Fallback {
     /// Alg. 8: the best value of the feature was negative, so its bound was
     /// mirrored.
     Mirrored(String),
+    /// Between the samples: no identification feature of x_id could be
+    /// fitted, so θ_id (Alg. 7's) was used.
+    NotFitted,
+    /// Transferability: no row at θ reached the margin, so the rows of the
+    /// highest margin were the candidates.
+    MarginRelaxed { margin: f64, highest: f64 },
 }
 
 impl Fallback {
-    /// The thesis's algorithm the fallback belongs to: `Alg. 5`, `Alg. 7`, `Alg. 8`.
+    /// The thesis's algorithm the fallback belongs to (`Alg. 5`, `Alg. 7`,
+    /// `Alg. 8`), or the approach beyond it (`between`, `robust`).
     pub fn algorithm(&self) -> &'static str {
         match self {
             Fallback::IdCutOffs { .. } => "Alg. 5",
@@ -42,6 +49,8 @@ impl Fallback {
             | Fallback::Unobserved(_)
             | Fallback::Undefined(_) => "Alg. 7",
             Fallback::AmongFalls | Fallback::StageSkipped(_) | Fallback::Mirrored(_) => "Alg. 8",
+            Fallback::NotFitted => "between",
+            Fallback::MarginRelaxed { .. } => "robust",
         }
     }
 }
@@ -82,6 +91,13 @@ impl fmt::Display for Fallback {
             Fallback::Mirrored(feature) => write!(
                 f,
                 "the best {feature} was negative: its bound was mirrored, so that the best row passes"
+            ),
+            Fallback::NotFitted => f.write_str(
+                "no identification feature of x_id had enough samples to fit: θ_id of Alg. 7 was used",
+            ),
+            Fallback::MarginRelaxed { margin, highest } => write!(
+                f,
+                "no row reached the margin {margin}: the candidates were those of the highest margin, {highest:.2}"
             ),
         }
     }

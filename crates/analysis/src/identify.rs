@@ -54,35 +54,13 @@ pub fn identify_context(
     id: &IdSolution,
     observation: &Observation,
 ) -> Result<IdentifiedContext, AnalysisError> {
-    let (mut observed, mut unobserved) = (Vec::new(), Vec::new());
-    for &f in &id.features {
-        let value = observation.features.get(&data.feature_names()[f]).copied().flatten();
-        match value.and_then(|v| norm.normalize(f, v)) {
-            Some(b) => observed.push((f, b)),
-            None => unobserved.push(f),
-        }
-    }
-    if observed.is_empty() {
-        let names: Vec<&str> =
-            id.features.iter().map(|&f| data.feature_names()[f].as_str()).collect();
-        return Err(AnalysisError::NoObservedFeatures { allowed: names.join(", ") });
-    }
-
+    let (observed, unobserved) = observed_features(data, norm, &id.features, observation)?;
     let same_outcome = id.rows.clone().filter(|&r| data.rows()[r].success == observation.success);
     let outcome_matched = same_outcome.clone().next().is_some();
     let candidates: Vec<usize> =
         if outcome_matched { same_outcome.collect() } else { id.rows.clone().collect() };
 
-    let distance = |r: usize| {
-        observed
-            .iter()
-            .map(|&(f, b)| match data.value(r, f).and_then(|v| norm.normalize(f, v)) {
-                Some(v) => (v - b) * (v - b),
-                None => 1.0,
-            })
-            .sum::<f64>()
-            .sqrt()
-    };
+    let distance = |r: usize| row_distance(data, norm, &observed, r);
     let undefined = observed
         .iter()
         .map(|&(f, _)| f)
@@ -103,6 +81,50 @@ pub fn identify_context(
         unobserved,
         undefined,
     })
+}
+
+/// The features b_new defines, normalized ((index in D_s, b)), and those it does not.
+type Observed = (Vec<(usize, f64)>, Vec<usize>);
+
+/// The features of `features` that b_new defines, normalized ((index, b)),
+/// and those it does not; an error when it defines none.
+pub(crate) fn observed_features(
+    data: &SensitivityData,
+    norm: &Normalization,
+    features: &[usize],
+    observation: &Observation,
+) -> Result<Observed, AnalysisError> {
+    let (mut observed, mut unobserved) = (Vec::new(), Vec::new());
+    for &f in features {
+        let value = observation.features.get(&data.feature_names()[f]).copied().flatten();
+        match value.and_then(|v| norm.normalize(f, v)) {
+            Some(b) => observed.push((f, b)),
+            None => unobserved.push(f),
+        }
+    }
+    if observed.is_empty() {
+        let names: Vec<&str> = features.iter().map(|&f| data.feature_names()[f].as_str()).collect();
+        return Err(AnalysisError::NoObservedFeatures { allowed: names.join(", ") });
+    }
+    Ok((observed, unobserved))
+}
+
+/// The Euclidean distance of row `row` to the observed (normalized) values;
+/// a feature the row does not define counts the whole normalized range (1).
+pub(crate) fn row_distance(
+    data: &SensitivityData,
+    norm: &Normalization,
+    observed: &[(usize, f64)],
+    row: usize,
+) -> f64 {
+    observed
+        .iter()
+        .map(|&(f, b)| match data.value(row, f).and_then(|v| norm.normalize(f, v)) {
+            Some(v) => (v - b) * (v - b),
+            None => 1.0,
+        })
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[cfg(test)]

@@ -21,6 +21,10 @@
 //! - [`select_solution`], [`select_at_context`] — SELECT_SOLUTION (Alg. 8):
 //!   x* on D_id under [`Requirements`] (h_p, w_p; presets and files).
 //! - [`adapt`] — the above end to end, given the identification trial.
+//! - Beyond the thesis (its perspectives): feedback after an unsatisfactory
+//!   final trial ([`next_choice`], 8.5.2), contexts between the samples
+//!   ([`estimate_context`], [`rows_at`], 8.5.6), a transferability-aware
+//!   choice ([`select_robust`], 8.4.1).
 //! - Baselines: [`id_choice`], [`random_choice`], [`naive_choice`],
 //!   [`oracle_choice`].
 //! - [`Fallback`]: each case below where an algorithm could not do what the
@@ -106,6 +110,7 @@
 
 mod adapt;
 mod baseline;
+mod between;
 mod context;
 pub mod correlation;
 mod dataset;
@@ -113,12 +118,14 @@ mod dispersion;
 mod error;
 mod evaluation;
 mod fallback;
+mod feedback;
 mod generation;
 mod id_solution;
 mod identify;
 mod normal;
 mod normalize;
 mod requirements;
+mod robust;
 mod select;
 pub mod sensitivity;
 mod summary;
@@ -126,17 +133,20 @@ mod wilcoxon;
 
 pub use adapt::{Adaptation, adapt};
 pub use baseline::{id_choice, naive_choice, oracle_choice, random_choice, random_context};
+pub use between::{EstimatedContext, FitKind, MIN_CONTEXTS_TO_CHOOSE, estimate_context, rows_at};
 pub use context::ContextKey;
 pub use dataset::{Row, SensitivityData};
 pub use dispersion::{IdentificationMode, SolutionScore, solution_scores};
 pub use error::AnalysisError;
 pub use evaluation::{Approach, DatasetResults, DatasetVariant, Identification, Run};
 pub use fallback::Fallback;
+pub use feedback::{Tried, next_choice, satisfied};
 pub use generation::{FeatureStats, GenerationStats};
 pub use id_solution::{IdSolution, IdentificationOptions, select_id_solution};
 pub use identify::{IdentifiedContext, Observation, identify_context};
 pub use normalize::Normalization;
 pub use requirements::{Requirement, Requirements, RequirementsFile};
+pub use robust::{RobustOptions, RobustSelection, margins, select_robust};
 pub use select::{Selection, Stage, select_at_context, select_solution};
 pub use summary::{Summary, mean, success_rate, summarize};
 pub use wilcoxon::{

@@ -17,7 +17,7 @@ use pipeline::table::{Table, Value, rounded};
 
 use crate::CliError;
 use crate::common::store_error;
-use crate::common::{IdentificationArgs, pipeline_error, workers};
+use crate::common::{IdentificationArgs, min_speed, pipeline_error, workers};
 use crate::params::parse_assignment;
 
 #[derive(clap::Args)]
@@ -36,6 +36,14 @@ pub struct Args {
     /// Also run the naive choice (no identification: Alg. 8 over all of D_s) there, for comparison.
     #[arg(long)]
     pub(crate) naive: bool,
+    /// Trials at the unknown context at most, x_id's included: after a fall
+    /// or a walk slower than --min-speed, another choice at a neighbouring
+    /// context (2: the thesis's, no feedback).
+    #[arg(long, value_name = "K", default_value_t = 4)]
+    pub(crate) max_trials: usize,
+    /// m/s: a final walk slower than this calls for feedback.
+    #[arg(long, value_name = "V", default_value_t = 0.0075, allow_negative_numbers = true)]
+    pub(crate) min_speed: f64,
     /// Print one JSON object instead of the report.
     #[arg(long)]
     pub(crate) json: bool,
@@ -52,6 +60,8 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let (name, unknown) = parse_assignment(&args.context, "--context")?;
     let workers = workers(args.workers)?;
+    let min_speed = min_speed(Some(args.min_speed))?.expect("given");
+    adaptation::evaluation::check_max_trials(args.max_trials).map_err(crate::error::usage)?;
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(pipeline_error)?;
     dataset.check_variable(&name, &args.context, "--context").map_err(pipeline_error)?;
@@ -78,7 +88,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
         backend.evaluator(&[context], &format!("--context {}", args.context), workers)?
     };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
-    let plan = AdaptPlan { dataset, unknown, options, requirements, naive: args.naive };
+    let plan = AdaptPlan {
+        dataset,
+        unknown,
+        options,
+        requirements,
+        naive: args.naive,
+        max_trials: args.max_trials,
+        min_speed,
+    };
     let result = online::run(&plan, &mut store, evaluator.as_ref(), &mut progress)
         .map_err(pipeline_error)?;
     if args.json {
@@ -198,6 +216,18 @@ impl Report<'_> {
         out += &format!("   {}\n", describe(self.params(r.selection.solution)?));
         out +=
             &format!("4. its trial at {unknown}: {} (b*)\n", walk(&r.final_trial, self.duration));
+        for (k, step) in r.feedback.iter().enumerate() {
+            out += &format!(
+                "{}. feedback (the last walk fell or was slower than the minimum speed): θ = {}, solution {} (front {}): its trial at {unknown}: {}\n",
+                5 + k,
+                self.label(step.context.value()),
+                step.selection.solution,
+                self.dataset.solutions[step.selection.solution].front,
+                walk(&step.trial, self.duration),
+            );
+            out += &fallback_lines(&step.selection.fallbacks());
+            out += &format!("   {}\n", describe(self.params(step.selection.solution)?));
+        }
         if let Some((naive, trial)) = &r.naive {
             out += &format!(
                 "naive choice (no identification; Alg. 8 over all of D_s): solution {}: {}\n",

@@ -1,7 +1,8 @@
 //! `gaitlab adapt-eval STORE --unknown LIST --requirements R…`: the thesis's
 //! evaluation of the adaptation (7.2, 7.3): ID vs random vs naive (and the
-//! oracle) at many unknown context values, with Wilcoxon tests, success
-//! rates and the identification table.
+//! oracle), and the approaches beyond the thesis (feedback, between,
+//! robust), at many unknown context values, with Wilcoxon tests, success
+//! rates and the identification tables.
 
 use std::path::PathBuf;
 
@@ -47,6 +48,19 @@ pub struct Args {
     /// before ranking), zsplit (ranks split between the two sums).
     #[arg(long, value_name = "pratt|wilcox|zsplit", default_value = "pratt")]
     pub(crate) zero_method: pipeline::analysis::ZeroMethod,
+    /// The feedback approach's trials at one unknown value, the
+    /// identification trial included (≥ 2): after a fall or a walk slower
+    /// than --min-speed, another choice at a neighbouring context.
+    #[arg(long, value_name = "K", default_value_t = 4)]
+    pub(crate) max_trials: usize,
+    /// The robust approach's margin: the fraction of a solution's nearest
+    /// neighbours in parameter space (--neighbours) that must walk where it
+    /// is chosen.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.8)]
+    pub(crate) margin: f64,
+    /// The robust approach's neighbours in parameter space.
+    #[arg(long, value_name = "K", default_value_t = 5)]
+    pub(crate) neighbours: usize,
     #[command(flatten)]
     pub(crate) run: RunArgs,
 }
@@ -76,6 +90,8 @@ fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
         None => None,
     };
     let min_speed = min_speed(Some(args.min_speed))?.expect("given");
+    let robust = evaluation::robust_options(args.margin, args.neighbours).map_err(usage)?;
+    evaluation::check_max_trials(args.max_trials).map_err(usage)?;
     let store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(pipeline_error)?;
     let name = unknown_contexts[0].keys().next().expect("one variable").clone();
@@ -103,6 +119,8 @@ fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
         min_speed,
         seed,
         zero_method: args.zero_method,
+        max_trials: args.max_trials,
+        robust,
     };
     let what = format!("--unknown {}", args.unknown);
     Ok(Prepared { input: (store, plan), backend, contexts: unknown_contexts, what, workers: None })

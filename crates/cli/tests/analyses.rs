@@ -343,7 +343,8 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
     assert!(output.status.success(), "{}", text(&output.stderr));
     let stdout = text(&output.stdout);
     assert!(
-        stdout.contains("| requirements   | feature  | comparison   | pairs | equal |"),
+        stdout.contains("| requirements   | feature  | comparison     | pairs | equal |")
+            && stdout.contains("| ID vs feedback |"),
         "{stdout}"
     );
     assert!(
@@ -356,19 +357,21 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
         "wilcoxon",
         "summary",
         "identification",
+        "identification-error",
         "fallbacks",
         "wilcoxon-reduced",
         "summary-reduced",
         "identification-reduced",
+        "identification-error-reduced",
         "fallbacks-reduced",
     ] {
         assert!(dir.join(format!("tiny.adapt-eval-{name}.csv")).exists(), "{name}");
     }
     let summary = std::fs::read_to_string(dir.join("tiny.adapt-eval-summary.csv")).unwrap();
-    assert_eq!(summary.lines().count(), 1 + 2 * 4, "requirements × approaches");
+    assert_eq!(summary.lines().count(), 1 + 2 * 7, "requirements × approaches");
     assert!(
         summary.starts_with(
-            "requirements,approach,trials,success_percent,success_min_speed_percent,\
+            "requirements,approach,trials,trials_used_mean,success_percent,success_min_speed_percent,\
              v_mean_measured_all,v_mean_measured_min_speed,v_mean_penalized_all,v_mean_successful,"
         ),
         "{summary}"
@@ -379,7 +382,7 @@ fn adapt_eval_runs_every_approach_on_a_tiny_store() {
     assert!(csv.starts_with("settings,dataset,test_context_id,test_context,slope,requirements,approach,theta,solution_id,"), "{csv}");
     assert_eq!(
         csv.lines().count(),
-        1 + 2 * 2 * 2 * 4,
+        1 + 2 * 2 * 2 * 7,
         "datasets × unknowns × requirements × approaches"
     );
     // The oracle ran every solution at both unknown values; a rerun runs nothing.

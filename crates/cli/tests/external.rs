@@ -205,8 +205,8 @@ fn sensitivity_adapt_eval_and_a_manual_adapt_run_on_an_externally_explored_store
     let summary = std::fs::read_to_string(dir.join("example.adapt-eval-summary.csv")).unwrap();
     assert_eq!(
         summary.lines().filter(|l| l.starts_with("cheap.toml,")).count(),
-        3,
-        "ID, random, naive: {summary}"
+        6,
+        "ID, random, naive, feedback, between, robust: {summary}"
     );
 
     let adapt = [

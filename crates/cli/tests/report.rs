@@ -48,7 +48,8 @@ const UNKNOWN: [f64; 2] = [1.0, 3.0];
 const DATASETS: [(&str, &str, &[f64]); 2] =
     [("full", "", &[0.0, 2.0, 4.0]), ("reduced", ", reduced:0,4", &[0.0, 4.0])];
 const REQUIREMENTS: [&str; 2] = ["speed", "balanced-slope"];
-const APPROACHES: usize = 4;
+/// ID, random, naive, feedback, between, robust and the oracle.
+const APPROACHES: usize = 7;
 
 /// A copy of the exploration taken on: D_s over its three slopes, adapt-eval
 /// at [`UNKNOWN`] with every approach, and once more with other settings

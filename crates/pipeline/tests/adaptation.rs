@@ -8,8 +8,8 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use analysis::{
-    DatasetResults, Fallback, Identification, IdentificationOptions, Requirements, Run, ZeroMethod,
-    select_at_context, wilcoxon,
+    DatasetResults, Fallback, Identification, IdentificationOptions, Requirements, RobustOptions,
+    Run, ZeroMethod, select_at_context, wilcoxon,
 };
 use common::*;
 use features::Context;
@@ -64,6 +64,8 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
             options: options(),
             requirements: speed.clone(),
             naive: true,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -104,6 +106,8 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
             options: options(),
             requirements: speed.clone(),
             naive: true,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -121,6 +125,9 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     );
 }
 
+/// m/s: adapt-eval's minimum speed in these tests.
+const MIN_SPEED: f64 = 0.5;
+
 fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
     EvalPlan {
         dataset: data.clone(),
@@ -129,9 +136,12 @@ fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
         reduced: Some(vec![0.0, 4.0, 8.0]),
         options: options(),
         oracle,
-        min_speed: 0.0075,
+        // Fast enough that some final trials call for feedback.
+        min_speed: MIN_SPEED,
         seed: 7,
         zero_method: ZeroMethod::Pratt,
+        max_trials: 4,
+        robust: RobustOptions::default(),
     }
 }
 
@@ -175,7 +185,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
     assert_eq!(result.results[1].dataset.to_string(), "reduced:0,4,8");
     let full = &result.results[0];
     assert_eq!(full.identifications.len(), 9);
-    assert_eq!(full.runs.len(), 9 * 2 * 4, "unknowns × requirements × approaches");
+    assert_eq!(full.runs.len(), 9 * 2 * 7, "unknowns × requirements × approaches");
     // The oracle ran every solution at every unknown value.
     let solutions = count(&path, "SELECT count(*) FROM sensitivity_solutions");
     assert_eq!(count(&path, "SELECT count(*) FROM adaptation_trials"), solutions * 9);
@@ -191,6 +201,31 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
             assert!(oracle.success && run.v_mean <= oracle.v_mean, "{run:?} beats {oracle:?}");
         }
     }
+    // Feedback: ID's choice when that walked fast enough; otherwise more
+    // trials, within the budget of 4.
+    let mut fed_back = 0;
+    for id in full.runs.iter().filter(|r| r.approach.as_str() == "id") {
+        let feedback = full
+            .runs
+            .iter()
+            .find(|r| {
+                r.approach.as_str() == "feedback"
+                    && (r.unknown, r.requirements) == (id.unknown, id.requirements)
+            })
+            .unwrap();
+        let fast = id.success && id.v_mean_measured.is_some_and(|v| v >= MIN_SPEED);
+        if fast {
+            assert_eq!((feedback.solution, feedback.trials), (id.solution, Some(2)), "{id:?}");
+        } else {
+            let trials = feedback.trials.unwrap();
+            assert!((3..=4).contains(&trials), "{feedback:?}");
+            assert_ne!(feedback.solution, id.solution);
+            fed_back += 1;
+        }
+    }
+    assert!(fed_back > 0, "the toy's ID choice is unsatisfactory somewhere");
+    let between = full.identifications.iter().filter(|i| i.theta_between.is_some()).count();
+    assert_eq!(between, 9, "x_id's features are fitted at every unknown");
     let tables = result.tables();
     let names: Vec<&str> = tables.iter().map(|t| t.name.as_str()).collect();
     assert_eq!(
@@ -199,15 +234,17 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
             "adapt-eval-wilcoxon",
             "adapt-eval-summary",
             "adapt-eval-identification",
+            "adapt-eval-identification-error",
             "adapt-eval-fallbacks",
             "adapt-eval-wilcoxon-reduced",
             "adapt-eval-summary-reduced",
             "adapt-eval-identification-reduced",
+            "adapt-eval-identification-error-reduced",
             "adapt-eval-fallbacks-reduced"
         ]
     );
-    assert_eq!(tables[1].rows.len(), 2 * 4);
-    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_results"), 2 * 9 * 2 * 4);
+    assert_eq!(tables[1].rows.len(), 2 * 7);
+    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_results"), 2 * 9 * 2 * 7);
 
     // One worker gives the same store; so does a run stopped after its first batch, resumed.
     evaluate(&other, &experiment, 1, true, &mut Quiet);
@@ -230,7 +267,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
         panic!()
     };
     assert!(count(&lean, "SELECT count(*) FROM adaptation_trials") < solutions * 9);
-    assert_eq!(lean_result.results[0].runs.len(), 9 * 2 * 3);
+    assert_eq!(lean_result.results[0].runs.len(), 9 * 2 * 6);
 }
 
 /// A final trial; a fall (v < 0) measured −v/10 m/s before it.
@@ -245,6 +282,7 @@ fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) ->
         v_mean: Some(v),
         v_mean_measured: Some(if success { v } else { -v / 10.0 }),
         torque: Some(tau),
+        trials: Some(if approach == "id" { 2 } else { 1 }),
     }
 }
 
@@ -260,6 +298,7 @@ fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
             theta_id: u + 0.5,
             distance: 0.1,
             random_theta: 0.0,
+            theta_between: Some(u + 0.25),
         })
         .collect();
     Evaluation {
@@ -269,6 +308,7 @@ fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
         min_speed: 0.1,
         oracle: false,
         zero_method,
+        max_trials: 4,
         results: vec![DatasetResults { dataset: "full".parse().unwrap(), identifications, runs }],
         fallbacks: Vec::new(),
     }
@@ -287,8 +327,8 @@ fn the_tables_of_hand_made_runs() {
         runs.push(run(u, "naive", true, 0.07, 2.0));
     }
     let tables = hand_made(runs, ZeroMethod::Pratt).tables();
-    let [wilcoxon_table, summary, identification, fallbacks] = &tables[..] else {
-        panic!("four tables")
+    let [wilcoxon_table, summary, identification, errors, fallbacks] = &tables[..] else {
+        panic!("five tables")
     };
     // ID vs random on v_mean, as analysis::wilcoxon computes it; ID better in 3 of 4.
     let test = wilcoxon(&id_v, &random_v, ZeroMethod::Pratt).unwrap();
@@ -322,8 +362,11 @@ fn the_tables_of_hand_made_runs() {
     let cells = |approach: &str| {
         summary.rows.iter().find(|r| r[1] == Value::text(approach)).unwrap().clone()
     };
+    assert_eq!(summary.header[3], "trials_used_mean");
+    assert_eq!(cells("id")[3], Value::Real(2.0, 2));
+    assert_eq!(cells("random")[3], Value::Real(1.0, 2));
     assert_eq!(
-        summary.header[3..9],
+        summary.header[4..10],
         [
             "success_percent",
             "success_min_speed_percent",
@@ -334,7 +377,7 @@ fn the_tables_of_hand_made_runs() {
         ]
     );
     assert_eq!(
-        cells("id")[3..9],
+        cells("id")[4..10],
         [
             Value::Real(100.0, 1),
             Value::Real(75.0, 1),
@@ -345,25 +388,38 @@ fn the_tables_of_hand_made_runs() {
         ]
     );
     let random = cells("random");
-    assert_eq!(random[3..5], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
+    assert_eq!(random[4..6], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
     // The fall at 2.5: measured 0.06 m/s before it, penalized −0.6.
     let real = |value: &Value| match value {
         Value::Real(v, _) => *v,
         other => panic!("{other:?}"),
     };
-    assert!((real(&random[5]) - (0.05 + 0.13 + 0.06 + 0.02) / 4.0).abs() < 1e-12);
-    assert_eq!(random[6], Value::Real(0.13, 4), "the one success at least 0.1 m/s");
-    assert!((real(&random[7]) - (-0.4 / 4.0)).abs() < 1e-12);
-    assert_eq!(random[8], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
+    assert!((real(&random[6]) - (0.05 + 0.13 + 0.06 + 0.02) / 4.0).abs() < 1e-12);
+    assert_eq!(random[7], Value::Real(0.13, 4), "the one success at least 0.1 m/s");
+    assert!((real(&random[8]) - (-0.4 / 4.0)).abs() < 1e-12);
+    assert_eq!(random[9], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
     assert_eq!(
-        (cells("naive")[4].clone(), cells("naive")[6].clone()),
+        (cells("naive")[5].clone(), cells("naive")[7].clone()),
         (Value::Real(0.0, 1), Value::Empty)
     );
     assert!(summary.title.contains("thesis Table 7.5's two rates"), "{}", summary.title);
     assert!(fallbacks.rows.is_empty() && fallbacks.title.ends_with("; none"), "{fallbacks:?}");
     assert_eq!(
-        identification.rows[0][..3],
-        [Value::Real(0.5, 2), Value::Real(1.0, 2), Value::Real(0.5, 2)]
+        identification.rows[0][..5],
+        [
+            Value::Real(0.5, 2),
+            Value::Real(1.0, 2),
+            Value::Real(0.5, 2),
+            Value::Real(0.75, 2),
+            Value::Real(0.25, 2)
+        ]
+    );
+    // Mean |error|: 0.5 for the nearest sample, 0.25 between, 0.5 + 1.5 + 2.5 + 3.5 over 4 random.
+    let error_of =
+        |method: &str| errors.rows.iter().find(|r| r[0] == Value::text(method)).unwrap()[2].clone();
+    assert_eq!(
+        [error_of("id"), error_of("between"), error_of("random")],
+        [Value::Real(0.5, 3), Value::Real(0.25, 3), Value::Real(2.0, 3)]
     );
 }
 
@@ -384,6 +440,8 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
             options: options(),
             requirements: speed.clone(),
             naive: true,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -398,6 +456,8 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
             options: options(),
             requirements: speed.clone(),
             naive: false,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -426,6 +486,8 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
                 .unwrap()
         });
         results.runs.dedup();
+        // The trials an approach used are not stored (a decision keeps its final choice).
+        results.runs.iter_mut().for_each(|r| r.trials = None);
         results
     };
     let read: Vec<DatasetResults> = evaluation.datasets.iter().map(|(_, r)| ordered(r)).collect();

@@ -196,6 +196,8 @@ mod later_phases {
                 min_speed: 0.0075,
                 seed: 7,
                 zero_method: analysis::ZeroMethod::Pratt,
+                max_trials: 4,
+                robust: analysis::RobustOptions::default(),
             };
             let EvalEnd::Complete(result) =
                 evaluation::run(&plan, &mut store, evaluator, &mut Quiet).unwrap()
@@ -251,6 +253,8 @@ mod later_phases {
                 options: options(),
                 requirements: speed.clone(),
                 naive: false,
+                max_trials: 2,
+                min_speed: 0.0075,
             },
             &mut store,
             evaluator.as_ref(),
@@ -282,6 +286,8 @@ mod later_phases {
                 options: options(),
                 requirements: speed.clone(),
                 naive: false,
+                max_trials: 2,
+                min_speed: 0.0075,
             },
             &mut store,
             &operator,

@@ -144,7 +144,7 @@ fn options(
 /// One online adaptation to the unknown context `name = unknown`; returns
 /// `gaitlab adapt --json`'s report (JSON text).
 #[pyfunction]
-#[pyo3(signature = (store, name, unknown, requirements, naive, c_s, c_d, mode, features, workers=None, progress=None))]
+#[pyo3(signature = (store, name, unknown, requirements, naive, c_s, c_d, mode, features, max_trials, min_speed, workers=None, progress=None))]
 #[allow(clippy::too_many_arguments)] // the keywords of `gaitlab.adapt`
 pub fn adapt(
     py: Python<'_>,
@@ -157,9 +157,14 @@ pub fn adapt(
     c_d: Option<f64>,
     mode: Option<String>,
     features: Option<String>,
+    max_trials: usize,
+    min_speed: f64,
     workers: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
+    if !min_speed.is_finite() {
+        return Err(usage(format!("min_speed = {min_speed}: must be a finite number of m/s")));
+    }
     let mut watch = Watch::new("adapt", progress);
     let result = py.detach(|| {
         let given = format!("{name}={unknown}");
@@ -175,7 +180,8 @@ pub fn adapt(
         let evaluator = backend
             .evaluator(&[context], &format!("context {given}"), workers)
             .map_err(|e| errors::setup(e, usage))?;
-        let plan = AdaptPlan { dataset, unknown, options, requirements, naive };
+        let plan =
+            AdaptPlan { dataset, unknown, options, requirements, naive, max_trials, min_speed };
         let result = online::run(&plan, &mut store, evaluator.as_ref(), &mut watch)
             .map_err(errors::pipeline)?;
         let report = online::report(&store, &plan, &result).map_err(errors::pipeline)?;
@@ -187,7 +193,7 @@ pub fn adapt(
 /// The evaluation of the adaptation at many unknown values (`gaitlab
 /// adapt-eval`); returns its tables.
 #[pyfunction]
-#[pyo3(signature = (store, unknown, requirements, reduced, oracle, c_s, c_d, mode, features, zero_method, min_speed, workers=None, progress=None))]
+#[pyo3(signature = (store, unknown, requirements, reduced, oracle, c_s, c_d, mode, features, zero_method, min_speed, max_trials, margin, neighbours, workers=None, progress=None))]
 #[allow(clippy::too_many_arguments)] // the keywords of `gaitlab.adapt_eval`
 pub fn adapt_eval(
     py: Python<'_>,
@@ -202,6 +208,9 @@ pub fn adapt_eval(
     features: Option<String>,
     zero_method: Option<String>,
     min_speed: f64,
+    max_trials: usize,
+    margin: f64,
+    neighbours: usize,
     workers: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Vec<TableText>> {
@@ -252,6 +261,9 @@ pub fn adapt_eval(
             zero_method,
             min_speed,
             seed: backend.setup.seed,
+            max_trials,
+            robust: pipeline::adaptation::evaluation::robust_options(margin, neighbours)
+                .map_err(usage)?,
         };
         match evaluation::run(&plan, &mut store, evaluator.as_ref(), &mut watch)
             .map_err(errors::pipeline)?

@@ -8,7 +8,17 @@
 //! - **naive**: no identification, Alg. 8 over all of D_s;
 //! - **oracle** (optional): every solution of D_s walks at the unknown
 //!   value, and Alg. 8 chooses on those true rows — no selection from this
-//!   dataset can do better by the requirements.
+//!   dataset can do better by the requirements;
+//!
+//! and three beyond the thesis (its perspectives), each measured the same way:
+//!
+//! - **feedback** (8.5.2): ID, then, while the last final trial fell or
+//!   walked slower than the minimum speed, another choice at the
+//!   neighbouring context b* points to, up to `max_trials` trials in all;
+//! - **between** (8.5.6): θ estimated between the samples on x_id's fitted
+//!   features, then Alg. 8 on D_s's rows interpolated there;
+//! - **robust** (8.4.1): θ_id, then Alg. 8 among the rows whose neighbours
+//!   in parameter space walk there too.
 //!
 //! Optionally all of it again with D_s restricted to some contexts (the
 //! thesis's reduced dataset). Decisions are recomputed from the stored
@@ -19,9 +29,10 @@ use std::collections::HashMap;
 
 use analysis::{
     Approach, ContextKey, DatasetResults, DatasetVariant, Fallback, IdSolution, Identification,
-    IdentificationOptions, IdentifiedContext, Normalization, Row, Run, Selection, SensitivityData,
-    WilcoxonError, ZeroMethod, identify_context, random_context, select_at_context,
-    select_id_solution, select_solution, summarize, wilcoxon,
+    IdentificationOptions, IdentifiedContext, Normalization, RobustOptions, Row, Run, Selection,
+    SensitivityData, Tried, WilcoxonError, ZeroMethod, estimate_context, identify_context, mean,
+    next_choice, random_context, rows_at, satisfied, select_at_context, select_id_solution,
+    select_robust, select_solution, summarize, wilcoxon,
 };
 use store::{Decision, IdentificationRow, Store};
 
@@ -54,6 +65,38 @@ pub struct EvalPlan {
     pub seed: u64,
     /// How the Wilcoxon tests treat equal pairs.
     pub zero_method: ZeroMethod,
+    /// The feedback approach's trial budget at one unknown value, the
+    /// identification trial included (≥ 2; 2 is ID).
+    pub max_trials: usize,
+    /// The robust approach's margin.
+    pub robust: RobustOptions,
+}
+
+/// The fewest trials the feedback approach may be given: x_id's and one final.
+pub const MIN_TRIALS: usize = 2;
+
+/// The feedback approach's trial budget, checked.
+pub fn check_max_trials(max_trials: usize) -> Result<(), String> {
+    if max_trials < MIN_TRIALS {
+        return Err(format!(
+            "--max-trials {max_trials}: at least {MIN_TRIALS} (x_id's trial and one final trial)"
+        ));
+    }
+    Ok(())
+}
+
+/// The robust approach's settings, checked: `margin` in [0, 1], at least
+/// one neighbour.
+pub fn robust_options(margin: f64, neighbours: usize) -> Result<RobustOptions, String> {
+    if !(0.0..=1.0).contains(&margin) {
+        return Err(format!(
+            "--margin {margin}: the fraction of neighbours that must walk, in [0, 1]"
+        ));
+    }
+    if neighbours == 0 {
+        return Err("--neighbours 0: at least 1 neighbour in parameter space".to_owned());
+    }
+    Ok(RobustOptions { neighbours, margin })
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +108,7 @@ pub struct Evaluation {
     pub min_speed: f64,
     pub oracle: bool,
     pub zero_method: ZeroMethod,
+    pub max_trials: usize,
     pub results: Vec<DatasetResults>,
     /// Per dataset (as `results`): every fallback Algs. 5–8 took.
     pub fallbacks: Vec<Vec<FallbackAt>>,
@@ -94,6 +138,18 @@ struct Choice {
     approach: Approach,
     theta: Option<f64>,
     solution: usize,
+    /// Trials the approach ran at the unknown value.
+    trials: usize,
+}
+
+/// The feedback approach at one unknown value, under one requirements.
+struct FeedbackLoop {
+    /// Index in `decided`.
+    decided: usize,
+    requirements: usize,
+    tried: Vec<Tried>,
+    /// The choice of the round in progress (not yet in `tried`).
+    pending: Option<(ContextKey, usize)>,
 }
 
 /// Runs the evaluation, resuming from the stored trials.
@@ -105,6 +161,7 @@ pub fn run(
 ) -> Result<EvalEnd, Error> {
     let dataset = &plan.dataset;
     plan.options.validate().map_err(analysis_error)?;
+    check_max_trials(plan.max_trials).map_err(Error::usage)?;
     let mut variants: Vec<(DatasetVariant, SensitivityData)> =
         vec![(DatasetVariant::Full, dataset.data.clone())];
     if let Some(values) = &plan.reduced {
@@ -146,6 +203,7 @@ pub fn run(
     let mut decided: Vec<(usize, Identification, Vec<Choice>)> = Vec::new();
     let mut decisions = Decisions::default();
     let mut fallbacks: Vec<Vec<FallbackAt>> = vec![Vec::new(); prepared.len()];
+    let oracle_trials = dataset.solutions.len();
     for (v, (_, data, norm, id)) in prepared.iter().enumerate() {
         let found = &mut fallbacks[v];
         found.extend(id.fallbacks(&plan.options).into_iter().map(|fallback| FallbackAt {
@@ -163,44 +221,77 @@ pub fn run(
             .collect::<Result<_, _>>()?;
         for &u in &plan.unknown {
             let trial = cache.get(id.solution, u).expect("stage 1 stored it");
-            let identified =
-                identify_context(data, norm, id, &observation(trial)).map_err(analysis_error)?;
-            found.extend(
-                identified.fallbacks(data, trial.success).into_iter().map(|fallback| FallbackAt {
+            let b_new = observation(trial);
+            let identified = identify_context(data, norm, id, &b_new).map_err(analysis_error)?;
+            let mut at_u = |choice: Option<(usize, Approach)>, fallbacks: Vec<Fallback>| {
+                found.extend(fallbacks.into_iter().map(|fallback| FallbackAt {
                     unknown: Some(u),
-                    choice: None,
+                    choice,
                     fallback,
-                }),
-            );
+                }))
+            };
+            at_u(None, identified.fallbacks(data, trial.success));
+            let estimate = estimate_context(data, norm, id, &b_new).map_err(analysis_error)?;
+            let between = match &estimate {
+                Some(estimate) => {
+                    Some((estimate.value, rows_at(data, estimate.value).map_err(analysis_error)?))
+                }
+                None => {
+                    at_u(None, vec![Fallback::NotFitted]);
+                    None
+                }
+            };
             let drawn = random_context(data, derive_seed(plan.seed, RANDOM, (u + 0.0).to_bits()));
             let mut choices = Vec::new();
             for (r, requirements) in plan.requirements.iter().enumerate() {
-                let at = |context: ContextKey| {
-                    select_at_context(data, context, &requirements.requirements)
-                        .map_err(analysis_error)
+                let requirements = &requirements.requirements;
+                let at = |data: &SensitivityData, context: ContextKey| {
+                    select_at_context(data, context, requirements).map_err(analysis_error)
                 };
+                let theta_id = identified.context;
+                let robust = select_robust(data, &params, theta_id, requirements, plan.robust)
+                    .map_err(analysis_error)?;
                 let mut selections = vec![
-                    (Approach::Id, Some(identified.context.value()), at(identified.context)?),
-                    (Approach::Random, Some(drawn.value()), at(drawn)?),
-                    (Approach::Naive, None, naive[r].clone()),
+                    (Approach::Id, Some(theta_id.value()), at(data, theta_id)?, 2, Vec::new()),
+                    (Approach::Random, Some(drawn.value()), at(data, drawn)?, 1, Vec::new()),
+                    (Approach::Naive, None, naive[r].clone(), 1, Vec::new()),
+                    (
+                        Approach::Robust,
+                        Some(theta_id.value()),
+                        robust.selection.clone(),
+                        2,
+                        robust.fallbacks(plan.robust),
+                    ),
                 ];
+                selections.push(match &between {
+                    Some((theta, rows)) => (
+                        Approach::Between,
+                        Some(*theta),
+                        at(rows, ContextKey::new(*theta))?,
+                        2,
+                        Vec::new(),
+                    ),
+                    None => (
+                        Approach::Between,
+                        Some(theta_id.value()),
+                        at(data, theta_id)?,
+                        2,
+                        Vec::new(),
+                    ),
+                });
                 if let Some(truth) = truth.get(&u.to_bits()) {
-                    let best =
-                        select_at_context(truth, ContextKey::new(u), &requirements.requirements)
-                            .map_err(analysis_error)?;
-                    selections.push((Approach::Oracle, None, best));
+                    let best = at(truth, ContextKey::new(u))?;
+                    selections.push((Approach::Oracle, None, best, oracle_trials, Vec::new()));
                 }
-                for (approach, theta, selection) in selections {
-                    found.extend(selection.fallbacks().into_iter().map(|fallback| FallbackAt {
-                        unknown: Some(u),
-                        choice: Some((r, approach)),
-                        fallback,
-                    }));
+                for (approach, theta, selection, trials, mut extra) in selections {
+                    extra.extend(selection.fallbacks());
+                    at_u(Some((r, approach)), extra);
                     choices.push(Choice {
                         requirements: r,
                         approach,
                         theta,
                         solution: selection.solution,
+                        trials,
                     });
                 }
             }
@@ -211,6 +302,7 @@ pub fn run(
                 theta_id: identified.context.value(),
                 distance: identified.distance,
                 random_theta: drawn.value(),
+                theta_between: estimate.as_ref().map(|e| e.value),
             };
             decisions.identification(
                 &prepared[v].0,
@@ -231,7 +323,64 @@ pub fn run(
         return Ok(EvalEnd::Stopped);
     }
 
-    // Stage 3: results.
+    // Stage 3: feedback, round by round (each round's trials in one batch).
+    let mut loops: Vec<FeedbackLoop> = Vec::new();
+    for (d, (_, i, choices)) in decided.iter().enumerate() {
+        for c in choices.iter().filter(|c| c.approach == Approach::Id) {
+            loops.push(FeedbackLoop {
+                decided: d,
+                requirements: c.requirements,
+                tried: Vec::new(),
+                pending: Some((ContextKey::new(i.theta_id), c.solution)),
+            });
+        }
+    }
+    for _round in MIN_TRIALS..=plan.max_trials {
+        let mut pairs = Vec::new();
+        for feedback in &mut loops {
+            let (v, identification, _) = &decided[feedback.decided];
+            let u = identification.unknown;
+            if let Some((context, solution)) = feedback.pending.take() {
+                let trial = cache.get(solution, u).expect("the previous round stored it");
+                feedback.tried.push(Tried { context, solution, observation: observation(trial) });
+            }
+            let last = cache.get(feedback.tried.last().expect("tried once").solution, u);
+            let last = last.expect("stored");
+            let speed = last.measured.get("v_mean").copied().flatten();
+            if satisfied(last.success, speed, plan.min_speed)
+                || 1 + feedback.tried.len() >= plan.max_trials
+            {
+                continue;
+            }
+            let (_, data, norm, id) = &prepared[*v];
+            let requirements = &plan.requirements[feedback.requirements].requirements;
+            let next = next_choice(data, norm, &id.features, requirements, &feedback.tried)
+                .map_err(analysis_error)?;
+            if let Some((context, selection)) = next {
+                feedback.pending = Some((context, selection.solution));
+                pairs.push((selection.solution, u));
+            }
+        }
+        if pairs.is_empty() {
+            break;
+        }
+        if !cache.run(store, &params, &pairs, evaluator, observer)? {
+            store.end_session(session)?;
+            return Ok(EvalEnd::Stopped);
+        }
+    }
+    for feedback in loops {
+        let last = feedback.tried.last().expect("tried once");
+        decided[feedback.decided].2.push(Choice {
+            requirements: feedback.requirements,
+            approach: Approach::Feedback,
+            theta: Some(last.context.value()),
+            solution: last.solution,
+            trials: 1 + feedback.tried.len(),
+        });
+    }
+
+    // Stage 4: results.
     let mut results: Vec<DatasetResults> = prepared
         .iter()
         .map(|(name, ..)| DatasetResults {
@@ -242,7 +391,7 @@ pub fn run(
         .collect();
     for (v, identification, choices) in decided {
         let u = identification.unknown;
-        for &Choice { requirements: r, approach, theta, solution } in &choices {
+        for &Choice { requirements: r, approach, theta, solution, trials } in &choices {
             let trial = cache.get(solution, u).expect("stage 2 stored it");
             results[v].runs.push(Run {
                 unknown: u,
@@ -254,6 +403,7 @@ pub fn run(
                 v_mean: trial.penalized.get("v_mean").copied().flatten(),
                 v_mean_measured: trial.measured.get("v_mean").copied().flatten(),
                 torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
+                trials: Some(trials),
             });
             decisions.choice(
                 &results[v].dataset,
@@ -275,6 +425,7 @@ pub fn run(
         min_speed: plan.min_speed,
         oracle: plan.oracle,
         zero_method: plan.zero_method,
+        max_trials: plan.max_trials,
         results,
         fallbacks,
     }))
@@ -400,6 +551,7 @@ impl Evaluation {
             self.wilcoxon_table(results, &suffix, &what),
             self.summary_table(results, &suffix, &what),
             identification_table(results, &self.variable, &suffix, &what),
+            identification_error_table(results, &self.variable, &suffix, &what),
             self.fallback_table(fallbacks, &suffix, &what),
         ]
     }
@@ -439,7 +591,7 @@ impl Evaluation {
         );
         for (r, name) in self.requirements.iter().enumerate() {
             for (feature, higher, value) in self.measures() {
-                for other in [Approach::Random, Approach::Naive] {
+                for other in Approach::in_order(false).into_iter().skip(1) {
                     let (x, y) = results.pairs(r, other, value);
                     let mut row = vec![
                         Value::text(name.clone()),
@@ -489,6 +641,7 @@ impl Evaluation {
             "requirements",
             "approach",
             "trials",
+            "trials_used_mean",
             "success_percent",
             "success_min_speed_percent",
             "v_mean_measured_all",
@@ -509,7 +662,9 @@ impl Evaluation {
                 "Final trials at the unknown contexts ({what}): success = no fall, min_speed = no fall and v_mean ≥ {min} m/s \
                  (thesis Table 7.5's two rates); v_mean measured over all trials and over the min_speed ones (Table 7.5's \
                  two averages), penalized over all trials (a fall counts its penalty: what the Wilcoxon tests compare), \
-                 and over the successful ones; {torque} penalized{}",
+                 and over the successful ones; {torque} penalized; trials_used_mean: trials per unknown value, \
+                 identification included (feedback: at most {}){}",
+                self.max_trials,
                 if self.oracle {
                     "; gap = oracle's mean − approach's (v_mean penalized), approach's − oracle's (torque)"
                 } else {
@@ -531,6 +686,10 @@ impl Evaluation {
                     Value::text(name.clone()),
                     Value::text(approach.as_str()),
                     Value::Int(v.trials as i64),
+                    Value::real(
+                        mean(of(approach).filter_map(|run| run.trials.map(|t| t as f64))),
+                        2,
+                    ),
                     Value::real(v.success_rate.map(|s| 100.0 * s), 1),
                     Value::real(measured.success_rate.map(|s| 100.0 * s), 1),
                     Value::real(measured.mean_all, 4),
@@ -607,6 +766,8 @@ fn identification_table(
         format!("{variable}_real"),
         format!("{variable}_identified"),
         "error".to_owned(),
+        format!("{variable}_between"),
+        "error_between".to_owned(),
         "x_id".to_owned(),
         "x_id_walked".to_owned(),
         "distance".to_owned(),
@@ -615,7 +776,7 @@ fn identification_table(
     let mut table = Table::new(
         format!("adapt-eval-identification{suffix}"),
         format!(
-            "Identification ({what}): the real unknown value, the identified θ_id (and its error), x_id and its walk there, the random draw"
+            "Identification ({what}): the real unknown value, the identified θ_id (Alg. 7: a sampled context) and θ estimated between the samples (each with its error), x_id and its walk there, the random draw"
         ),
         header.to_vec(),
     );
@@ -624,10 +785,50 @@ fn identification_table(
             Value::Real(i.unknown, 2),
             Value::Real(i.theta_id, 2),
             Value::Real(i.theta_id - i.unknown, 2),
+            Value::real(i.theta_between, 2),
+            Value::real(i.theta_between.map(|t| t - i.unknown), 2),
             Value::Int(i.id_solution as i64),
             Value::text(if i.id_walked { "yes" } else { "no" }),
             Value::Real(i.distance, 3),
             Value::Real(i.random_theta, 2),
+        ]);
+    }
+    table
+}
+
+/// Mean absolute identification error of each way of naming θ: Alg. 7's
+/// nearest sample, the estimate between the samples, the random draw.
+fn identification_error_table(
+    results: &DatasetResults,
+    variable: &str,
+    suffix: &str,
+    what: &str,
+) -> Table {
+    let mut table = Table::new(
+        format!("adapt-eval-identification-error{suffix}"),
+        format!(
+            "Identification error ({what}): mean and largest |θ − real {variable}| over the unknown values, for Alg. 7's nearest sample (id), the estimate between the samples (between) and the random draw"
+        ),
+        ["method", "unknowns", "mean_abs_error", "max_abs_error"].map(String::from).to_vec(),
+    );
+    type Theta = fn(&Identification) -> Option<f64>;
+    let methods: [(&str, Theta); 3] = [
+        ("id", |i| Some(i.theta_id)),
+        ("between", |i| i.theta_between),
+        ("random", |i| Some(i.random_theta)),
+    ];
+    for (name, theta) in methods {
+        let errors: Vec<f64> = results
+            .identifications
+            .iter()
+            .filter_map(|i| Some((theta(i)? - i.unknown).abs()))
+            .collect();
+        let max = errors.iter().copied().reduce(f64::max);
+        table.rows.push(vec![
+            Value::text(name),
+            Value::Int(errors.len() as i64),
+            Value::real(mean(errors.iter().copied()), 3),
+            Value::real(max, 3),
         ]);
     }
     table

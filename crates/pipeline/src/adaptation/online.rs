@@ -1,13 +1,17 @@
 //! One online adaptation (`gaitlab adapt`): for an unknown context θ_new,
 //! pick x_id (Algs. 5–6), run it at θ_new (b_new), identify θ_id (Alg. 7),
-//! select x* on D_id (Alg. 8), run x* at θ_new (b*). Optionally the naive
-//! choice (Alg. 8 over all of D_s) is run there too, for comparison.
+//! select x* on D_id (Alg. 8), run x* at θ_new (b*). If b* fell or walked
+//! slower than the minimum speed, feedback (thesis 8.5.2, see
+//! `analysis::next_choice`) chooses again at a neighbouring context, up to
+//! the trial budget. Optionally the naive choice (Alg. 8 over all of D_s)
+//! is run there too, for comparison.
 
 use std::time::{Duration, Instant};
 
 use analysis::{
-    Approach, DatasetVariant, IdSolution, IdentificationOptions, IdentifiedContext, Normalization,
-    Selection, identify_context, select_at_context, select_id_solution, select_solution,
+    Approach, ContextKey, DatasetVariant, IdSolution, IdentificationOptions, IdentifiedContext,
+    Normalization, Selection, Tried, identify_context, next_choice, satisfied, select_at_context,
+    select_id_solution, select_solution,
 };
 
 use super::evaluation::Decisions;
@@ -31,11 +35,29 @@ pub struct Online {
     pub selection: Selection,
     /// x*'s trial at θ_new: b*.
     pub final_trial: StoredTrial,
+    /// The feedback's choices after an unsatisfactory b*, each with its
+    /// trial at θ_new, in order (the last one is what the robot walks with).
+    pub feedback: Vec<FeedbackStep>,
     /// The naive choice and its trial at θ_new, when asked for.
     pub naive: Option<(Selection, StoredTrial)>,
     /// Time spent deciding (normalization, x_id, θ_id, x*, and the naive
     /// choice), the trials excluded.
     pub decision: Duration,
+}
+
+/// One choice of the feedback: the context it was made at, and its trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeedbackStep {
+    pub context: ContextKey,
+    pub selection: Selection,
+    pub trial: StoredTrial,
+}
+
+impl Online {
+    /// Trials run at θ_new: x_id's, x*'s and the feedback's (the naive choice's not counted).
+    pub fn trials(&self) -> usize {
+        2 + self.feedback.len()
+    }
 }
 
 /// What to adapt to, and how.
@@ -49,6 +71,10 @@ pub struct AdaptPlan {
     pub requirements: NamedRequirements,
     /// Also walk the naive choice there, for comparison.
     pub naive: bool,
+    /// Trials at θ_new at most, x_id's included (2: the thesis's, no feedback).
+    pub max_trials: usize,
+    /// m/s: a final trial slower than this (or a fall) calls for feedback.
+    pub min_speed: f64,
 }
 
 /// Adapts to the plan's unknown context.
@@ -58,8 +84,17 @@ pub fn run(
     evaluator: &dyn Evaluator,
     observer: &mut dyn TrialsObserver,
 ) -> Result<Online, Error> {
-    let AdaptPlan { ref dataset, unknown, ref options, ref requirements, naive } = *plan;
+    let AdaptPlan {
+        ref dataset,
+        unknown,
+        ref options,
+        ref requirements,
+        naive,
+        max_trials,
+        min_speed,
+    } = *plan;
     options.validate().map_err(analysis_error)?;
+    super::evaluation::check_max_trials(max_trials).map_err(Error::usage)?;
     let data = &dataset.data;
     let mut cache = TrialCache::open(store, &dataset.variable, &[unknown], evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
@@ -103,6 +138,36 @@ pub fn run(
         (s, trial)
     });
 
+    let mut tried = vec![Tried {
+        context: identified.context,
+        solution: selection.solution,
+        observation: observation(&final_trial),
+    }];
+    let mut feedback: Vec<FeedbackStep> = Vec::new();
+    loop {
+        let last = feedback.last().map_or(&final_trial, |step| &step.trial);
+        let speed = last.measured.get("v_mean").copied().flatten();
+        if satisfied(last.success, speed, min_speed) || 1 + tried.len() >= max_trials {
+            break;
+        }
+        let start = Instant::now();
+        let next =
+            next_choice(data, &norm, &id_solution.features, &requirements.requirements, &tried)
+                .map_err(analysis_error)?;
+        decision += start.elapsed();
+        let Some((context, selection)) = next else { break };
+        if !cache.run(store, &params, &[(selection.solution, unknown)], evaluator, observer)? {
+            return Err(stopped());
+        }
+        let trial = cache.get(selection.solution, unknown).expect("stored").clone();
+        tried.push(Tried {
+            context,
+            solution: selection.solution,
+            observation: observation(&trial),
+        });
+        feedback.push(FeedbackStep { context, selection, trial });
+    }
+
     // Kept with adapt-eval's decisions (dataset `full`).
     let mut decisions = Decisions::default();
     let context_id = cache.id(unknown);
@@ -119,6 +184,16 @@ pub fn run(
     if let Some((s, _)) = &naive {
         decisions.choice(&full, context_id, &requirements.name, Approach::Naive, None, s.solution);
     }
+    if let Some(last) = feedback.last() {
+        decisions.choice(
+            &full,
+            context_id,
+            &requirements.name,
+            Approach::Feedback,
+            Some(last.context.value()),
+            last.selection.solution,
+        );
+    }
     decisions.save(store, options)?;
     // These decisions are this command's (adapt-eval may make the same ones).
     store.mark_online(&OnlineRow {
@@ -134,6 +209,7 @@ pub fn run(
         identified,
         selection,
         final_trial,
+        feedback,
         naive,
         decision,
     })
@@ -208,7 +284,15 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
             "among_falls": r.selection.among_falls,
         },
         "b_star": trial(&r.final_trial),
-        "walked": r.final_trial.success,
+        "feedback": r.feedback.iter().map(|step| Ok(json!({
+            "context": { variable.clone(): step.context.value() },
+            "solution": step.selection.solution,
+            "params": params(step.selection.solution)?,
+            "trial": trial(&step.trial),
+            "walked": step.trial.success,
+        }))).collect::<Result<Vec<_>, Error>>()?,
+        "trials": r.trials(),
+        "walked": r.feedback.last().map_or(&r.final_trial, |step| &step.trial).success,
         "decision_seconds": r.decision.as_secs_f64(),
         "fallbacks": fallback_json(&fallbacks),
         "naive": naive,

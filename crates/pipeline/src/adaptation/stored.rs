@@ -254,6 +254,11 @@ impl Reader<'_> {
                     random_theta: random.theta.ok_or_else(|| {
                         self.corrupt("a random decision has no drawn context".into())
                     })?,
+                    // The between approach's θ (the same for every requirements).
+                    theta_between: rows
+                        .iter()
+                        .find(|d| d.approach == Approach::Between && beside(d, random))
+                        .and_then(|d| d.theta),
                 });
                 for d in rows.iter().filter(|d| beside(d, random)) {
                     let approach = d.approach;
@@ -273,6 +278,8 @@ impl Reader<'_> {
                         torque: torque
                             .as_ref()
                             .and_then(|f| trial.penalized.get(f).copied().flatten()),
+                        // Not stored: a decision keeps the final choice only.
+                        trials: None,
                     });
                 }
             }

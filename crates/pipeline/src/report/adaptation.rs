@@ -101,7 +101,7 @@ fn cells(results: &DatasetResults, requirements: usize, preset: &str) -> Vec<Eva
         .collect()
 }
 
-/// ID against random and naive on v_mean and the torque objective, as
+/// ID against each other approach on v_mean and the torque objective, as
 /// adapt-eval's Wilcoxon table.
 fn tests(
     results: &DatasetResults,
@@ -114,7 +114,7 @@ fn tests(
     let measures = std::iter::once(("v_mean", v_mean)).chain(torque.map(|t| (t, torque_of)));
     let mut tests = Vec::new();
     for (measure, value) in measures {
-        for other in [Approach::Random, Approach::Naive] {
+        for other in Approach::in_order(false).into_iter().skip(1) {
             let (x, y) = results.pairs(requirements, other, value);
             tests.push(WilcoxonTest {
                 preset: preset.to_string(),

@@ -1,0 +1,172 @@
+//! Feedback after an unsatisfactory final trial (thesis 8.5.2): the thesis's
+//! adaptation stops after x*'s trial whatever it shows; here, if the robot
+//! fell or walked too slowly, that trial b* is evidence too, and the next
+//! choice uses it.
+//!
+//! One step: move θ to the neighbouring sampled context (below or above
+//! the current one, among those not tried yet) whose row of the solution
+//! just tried is nearest to b* (same outcome first, then the normalized
+//! distance over the identification features, as Alg. 7), and choose again
+//! there (Alg. 8) among the solutions not tried yet. Once both neighbours are
+//! tried, stay and choose again among the untried solutions. The caller
+//! runs each choice and stops at the first satisfactory trial or after its
+//! trial budget (`--max-trials`).
+
+use crate::identify::{observed_features, row_distance};
+use crate::{
+    AnalysisError, ContextKey, Normalization, Observation, Requirements, Selection,
+    SensitivityData, select_solution,
+};
+
+/// A final trial good enough to stop: no fall, and v_mean (measured) at
+/// least `min_speed` (the thesis's second success rate, Table 7.5).
+pub fn satisfied(success: bool, v_mean: Option<f64>, min_speed: f64) -> bool {
+    success && v_mean.is_some_and(|v| v >= min_speed)
+}
+
+/// One final trial tried at the unknown context: where it was chosen, which
+/// solution, and what it observed (b*).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tried {
+    pub context: ContextKey,
+    pub solution: usize,
+    pub observation: Observation,
+}
+
+/// The next choice of the feedback loop after the unsatisfactory trials
+/// `tried` (in order; the last is the latest).
+///
+/// `features` are the identification features (indices in `data`).
+/// `None` when `tried` is empty or every solution has been tried.
+pub fn next_choice(
+    data: &SensitivityData,
+    norm: &Normalization,
+    features: &[usize],
+    requirements: &Requirements,
+    tried: &[Tried],
+) -> Result<Option<(ContextKey, Selection)>, AnalysisError> {
+    let Some(last) = tried.last() else { return Ok(None) };
+    let context = next_context(data, norm, features, last, tried)?;
+    let untried: Vec<usize> = data
+        .rows_at(context)?
+        .iter()
+        .copied()
+        .filter(|&r| tried.iter().all(|t| t.solution != data.rows()[r].solution))
+        .collect();
+    if untried.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some((context, select_solution(data, &untried, requirements)?)))
+}
+
+/// The untried neighbour of the last context that b* points to; the last
+/// context itself when both neighbours are tried (or Θ_s ends there).
+fn next_context(
+    data: &SensitivityData,
+    norm: &Normalization,
+    features: &[usize],
+    last: &Tried,
+    tried: &[Tried],
+) -> Result<ContextKey, AnalysisError> {
+    let contexts = data.contexts();
+    let here = contexts
+        .binary_search(&last.context)
+        .map_err(|_| AnalysisError::UnknownContext(last.context))?;
+    let untried = |c: &ContextKey| tried.iter().all(|t| t.context != *c);
+    let below = contexts[..here].iter().rev().find(|c| untried(c)).copied();
+    let above = contexts[here + 1..].iter().find(|c| untried(c)).copied();
+    let (below, above) = match (below, above) {
+        (None, None) => return Ok(last.context),
+        (Some(only), None) | (None, Some(only)) => return Ok(only),
+        (Some(below), Some(above)) => (below, above),
+    };
+    // b* against the tried solution's rows at the two neighbours.
+    let Ok((observed, _)) = observed_features(data, norm, features, &last.observation) else {
+        // Nothing to compare (b* defines no identification feature): the
+        // lower neighbour, as Alg. 7's ties go to the smaller context.
+        return Ok(below);
+    };
+    let rows = data.rows_of(last.solution)?;
+    let row_at = |c: ContextKey| rows.clone().find(|&r| data.rows()[r].context == c);
+    let score = |c: ContextKey| match row_at(c) {
+        // Same outcome first (false < true), then the distance.
+        Some(r) => (
+            data.rows()[r].success != last.observation.success,
+            row_distance(data, norm, &observed, r),
+        ),
+        None => (true, f64::INFINITY),
+    };
+    let (b, a) = (score(below), score(above));
+    // Ties go to the lower neighbour, as Alg. 7's to the smaller context.
+    let above_nearer = a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).is_lt();
+    Ok(if above_nearer { above } else { below })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::tests::row;
+
+    /// Solutions 0–2 at contexts 0, 1, 2, 3; solution 0 is fast and falls at 3;
+    /// solution 1 is slow everywhere; solution 2 walks everywhere, medium.
+    fn data() -> SensitivityData {
+        let mut rows = Vec::new();
+        for c in 0..4 {
+            let c = c as f64;
+            rows.push(row(0, c, c < 3.0, &[("v_mean", Some(0.3 - 0.05 * c))]));
+            rows.push(row(1, c, true, &[("v_mean", Some(0.05))]));
+            rows.push(row(2, c, true, &[("v_mean", Some(0.2 - 0.04 * c))]));
+        }
+        SensitivityData::new(vec!["v_mean".into()], rows).unwrap()
+    }
+
+    fn tried(context: f64, solution: usize, success: bool, v: f64) -> Tried {
+        let features = [("v_mean".to_string(), Some(v))].into();
+        Tried {
+            context: ContextKey::new(context),
+            solution,
+            observation: Observation { success, features },
+        }
+    }
+
+    #[test]
+    fn the_next_context_is_the_neighbour_b_star_resembles() {
+        let (data, speed) = (data(), Requirements::preset("speed").unwrap());
+        let norm = Normalization::of(&data);
+        // x* = 0 chosen at 1 walked at 0.19 m/s, not D_s's 0.25 there: its
+        // rows at the neighbours walk too, and 0.19 is nearest to its 0.2 at 2.
+        let slow = [tried(1.0, 0, true, 0.19)];
+        let (context, selection) = next_choice(&data, &norm, &[0], &speed, &slow).unwrap().unwrap();
+        assert_eq!(context, ContextKey::new(2.0));
+        assert_eq!(selection.solution, 2, "solution 0 was tried: the next fastest at 2");
+        // A fall points to the neighbour where the solution fell (3), though
+        // its v_mean is nearer to the walk at 1.
+        let fell = [tried(2.0, 0, false, 0.3)];
+        let (context, _) = next_choice(&data, &norm, &[0], &speed, &fell).unwrap().unwrap();
+        assert_eq!(context, ContextKey::new(3.0));
+    }
+
+    #[test]
+    fn once_both_neighbours_are_tried_it_stays_and_excludes_tried_solutions() {
+        let (data, speed) = (data(), Requirements::preset("speed").unwrap());
+        let norm = Normalization::of(&data);
+        let history = [tried(0.0, 0, false, -0.5), tried(1.0, 2, false, -0.5)];
+        // From 1: 0 is tried, 2 is the only untried neighbour.
+        let (context, selection) =
+            next_choice(&data, &norm, &[0], &speed, &history).unwrap().unwrap();
+        assert_eq!((context, selection.solution), (ContextKey::new(2.0), 1));
+        let history =
+            [tried(0.0, 0, false, -0.5), tried(1.0, 2, false, -0.5), tried(2.0, 1, false, -0.5)];
+        // Every solution tried: nothing left.
+        assert_eq!(next_choice(&data, &norm, &[0], &speed, &history).unwrap(), None);
+        assert_eq!(next_choice(&data, &norm, &[0], &speed, &[]).unwrap(), None);
+    }
+
+    #[test]
+    fn satisfied_needs_a_walk_at_the_minimum_speed() {
+        assert!(satisfied(true, Some(0.01), 0.0075));
+        assert!(!satisfied(true, Some(0.005), 0.0075));
+        assert!(!satisfied(false, Some(0.2), 0.0075));
+        assert!(!satisfied(true, None, 0.0075));
+    }
+}
