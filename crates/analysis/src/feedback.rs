@@ -10,11 +10,12 @@
 //! there (Alg. 8) among the solutions not tried yet. Once both neighbours are
 //! tried, stay and choose again among the untried solutions. The caller
 //! runs each choice and stops at the first satisfactory trial or after its
-//! trial budget (`--max-trials`).
+//! trial budget (`--max-trials`); then the robot keeps the best of the
+//! trials it made ([`best_tried`]): they were measured where it walks.
 
 use crate::identify::{observed_features, row_distance};
 use crate::{
-    AnalysisError, ContextKey, Normalization, Observation, Requirements, Selection,
+    AnalysisError, ContextKey, Normalization, Observation, Requirements, Row, Selection,
     SensitivityData, select_solution,
 };
 
@@ -57,6 +58,37 @@ pub fn next_choice(
         return Ok(None);
     }
     Ok(Some((context, select_solution(data, &untried, requirements)?)))
+}
+
+/// The one of `tried` (its index) the robot keeps: Alg. 8 over the trials
+/// themselves, as measured at the unknown context (walks first, then the
+/// requirements); `data` gives the features and their directions.
+pub fn best_tried(
+    data: &SensitivityData,
+    requirements: &Requirements,
+    tried: &[Tried],
+) -> Result<usize, AnalysisError> {
+    let names = data.feature_names();
+    let here = ContextKey::new(0.0);
+    let rows = tried
+        .iter()
+        .map(|t| Row {
+            solution: t.solution,
+            context: here,
+            success: t.observation.success,
+            features: t
+                .observation
+                .features
+                .iter()
+                .filter(|(name, _)| names.contains(name))
+                .map(|(name, value)| (name.clone(), *value))
+                .collect(),
+        })
+        .collect();
+    let features = names.iter().enumerate().map(|(f, n)| (n.clone(), data.direction(f))).collect();
+    let measured = SensitivityData::with_directions(features, rows)?;
+    let chosen = crate::select_at_context(&measured, here, requirements)?.solution;
+    Ok(tried.iter().position(|t| t.solution == chosen).expect("a tried solution"))
 }
 
 /// The untried neighbour of the last context that b* points to; the last
@@ -160,6 +192,16 @@ mod tests {
         // Every solution tried: nothing left.
         assert_eq!(next_choice(&data, &norm, &[0], &speed, &history).unwrap(), None);
         assert_eq!(next_choice(&data, &norm, &[0], &speed, &[]).unwrap(), None);
+    }
+
+    #[test]
+    fn the_robot_keeps_the_best_of_its_trials() {
+        let (data, speed) = (data(), Requirements::preset("speed").unwrap());
+        let history =
+            [tried(1.0, 0, true, 0.005), tried(2.0, 2, false, 0.3), tried(3.0, 1, true, 0.004)];
+        assert_eq!(best_tried(&data, &speed, &history).unwrap(), 0, "the faster of the two walks");
+        let falls = [tried(1.0, 0, false, -0.6), tried(2.0, 2, false, -0.2)];
+        assert_eq!(best_tried(&data, &speed, &falls).unwrap(), 1, "all fell: the least bad");
     }
 
     #[test]

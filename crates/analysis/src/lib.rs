@@ -140,7 +140,7 @@ pub use dispersion::{IdentificationMode, SolutionScore, solution_scores};
 pub use error::AnalysisError;
 pub use evaluation::{Approach, DatasetResults, DatasetVariant, Identification, Run};
 pub use fallback::Fallback;
-pub use feedback::{Tried, next_choice, satisfied};
+pub use feedback::{Tried, best_tried, next_choice, satisfied};
 pub use generation::{FeatureStats, GenerationStats};
 pub use id_solution::{IdSolution, IdentificationOptions, select_id_solution};
 pub use identify::{IdentifiedContext, Observation, identify_context};

@@ -228,6 +228,14 @@ impl Report<'_> {
             out += &fallback_lines(&step.selection.fallbacks());
             out += &format!("   {}\n", describe(self.params(step.selection.solution)?));
         }
+        if !r.feedback.is_empty() {
+            let (solution, trial) = r.kept();
+            out += &format!(
+                "kept: solution {solution}, the best of the {} final trials at {unknown} by the requirements ({})\n",
+                1 + r.feedback.len(),
+                walk(trial, self.duration),
+            );
+        }
         if let Some((naive, trial)) = &r.naive {
             out += &format!(
                 "naive choice (no identification; Alg. 8 over all of D_s): solution {}: {}\n",

@@ -125,6 +125,52 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     );
 }
 
+#[test]
+fn after_a_slow_final_trial_the_online_adaptation_tries_again_and_keeps_the_best() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-feedback");
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    let evaluator = evaluator(2, &experiment, toy_trial);
+    let plan = |unknown: f64, max_trials: usize| AdaptPlan {
+        dataset: data.clone(),
+        unknown,
+        options: options(),
+        requirements: named("balanced-slope", &data.data),
+        naive: false,
+        max_trials,
+        min_speed: MIN_SPEED,
+    };
+    let mut fed_back = 0;
+    for unknown in [0.5, 2.5, 4.5, 6.5] {
+        let thesis = online::run(&plan(unknown, 2), &mut store, &evaluator, &mut Quiet).unwrap();
+        let result = online::run(&plan(unknown, 4), &mut store, &evaluator, &mut Quiet).unwrap();
+        // The thesis's two trials: no feedback, the same x*.
+        assert!(thesis.feedback.is_empty() && thesis.kept.is_none());
+        assert_eq!(thesis.selection.solution, result.selection.solution);
+        let slow = !(result.final_trial.success
+            && result.final_trial.measured["v_mean"].is_some_and(|v| v >= MIN_SPEED));
+        assert_eq!(slow, !result.feedback.is_empty(), "{result:?}");
+        assert!(result.trials() <= 4);
+        if slow {
+            fed_back += 1;
+            // Each step tried a solution not tried before, and the robot
+            // keeps one that walked if any did.
+            let mut solutions: Vec<usize> =
+                result.feedback.iter().map(|s| s.selection.solution).collect();
+            solutions.push(result.selection.solution);
+            solutions.sort();
+            solutions.dedup();
+            assert_eq!(solutions.len(), result.trials() - 1);
+            let any_walked =
+                result.final_trial.success || result.feedback.iter().any(|s| s.trial.success);
+            assert_eq!(result.kept().1.success, any_walked);
+        }
+    }
+    assert!(fed_back > 0, "some final trial is slower than {MIN_SPEED} m/s");
+    let feedback = "SELECT count(*) FROM adaptation_results WHERE approach = 'feedback'";
+    assert_eq!(count(&path, feedback), fed_back);
+}
+
 /// m/s: adapt-eval's minimum speed in these tests.
 const MIN_SPEED: f64 = 0.5;
 
@@ -202,7 +248,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
         }
     }
     // Feedback: ID's choice when that walked fast enough; otherwise more
-    // trials, within the budget of 4.
+    // trials, within the budget of 4, and the best of them.
     let mut fed_back = 0;
     for id in full.runs.iter().filter(|r| r.approach.as_str() == "id") {
         let feedback = full
@@ -219,7 +265,8 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
         } else {
             let trials = feedback.trials.unwrap();
             assert!((3..=4).contains(&trials), "{feedback:?}");
-            assert_ne!(feedback.solution, id.solution);
+            // It keeps the best of its trials, ID's choice among them.
+            assert!(feedback.success || !id.success, "{feedback:?} against {id:?}");
             fed_back += 1;
         }
     }

@@ -15,6 +15,7 @@
 //! - **feedback** (8.5.2): ID, then, while the last final trial fell or
 //!   walked slower than the minimum speed, another choice at the
 //!   neighbouring context b* points to, up to `max_trials` trials in all;
+//!   the robot keeps the best of its trials;
 //! - **between** (8.5.6): θ estimated between the samples on x_id's fitted
 //!   features, then Alg. 8 on D_s's rows interpolated there;
 //! - **robust** (8.4.1): θ_id, then Alg. 8 among the rows whose neighbours
@@ -30,9 +31,9 @@ use std::collections::HashMap;
 use analysis::{
     Approach, ContextKey, DatasetResults, DatasetVariant, Fallback, IdSolution, Identification,
     IdentificationOptions, IdentifiedContext, Normalization, RobustOptions, Row, Run, Selection,
-    SensitivityData, Tried, WilcoxonError, ZeroMethod, estimate_context, identify_context, mean,
-    next_choice, random_context, rows_at, satisfied, select_at_context, select_id_solution,
-    select_robust, select_solution, summarize, wilcoxon,
+    SensitivityData, Tried, WilcoxonError, ZeroMethod, best_tried, estimate_context,
+    identify_context, mean, next_choice, random_context, rows_at, satisfied, select_at_context,
+    select_id_solution, select_robust, select_solution, summarize, wilcoxon,
 };
 use store::{Decision, IdentificationRow, Store};
 
@@ -370,12 +371,16 @@ pub fn run(
         }
     }
     for feedback in loops {
-        let last = feedback.tried.last().expect("tried once");
+        let (v, ..) = decided[feedback.decided];
+        let requirements = &plan.requirements[feedback.requirements].requirements;
+        let best =
+            best_tried(prepared[v].1, requirements, &feedback.tried).map_err(analysis_error)?;
+        let kept = &feedback.tried[best];
         decided[feedback.decided].2.push(Choice {
             requirements: feedback.requirements,
             approach: Approach::Feedback,
-            theta: Some(last.context.value()),
-            solution: last.solution,
+            theta: Some(kept.context.value()),
+            solution: kept.solution,
             trials: 1 + feedback.tried.len(),
         });
     }

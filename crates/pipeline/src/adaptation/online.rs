@@ -36,8 +36,11 @@ pub struct Online {
     /// x*'s trial at θ_new: b*.
     pub final_trial: StoredTrial,
     /// The feedback's choices after an unsatisfactory b*, each with its
-    /// trial at θ_new, in order (the last one is what the robot walks with).
+    /// trial at θ_new, in order.
     pub feedback: Vec<FeedbackStep>,
+    /// The trial the robot keeps: the best of x*'s and the feedback's by the
+    /// requirements (`None`: x*'s; `Some(k)`: `feedback[k]`'s).
+    pub kept: Option<usize>,
     /// The naive choice and its trial at θ_new, when asked for.
     pub naive: Option<(Selection, StoredTrial)>,
     /// Time spent deciding (normalization, x_id, θ_id, x*, and the naive
@@ -57,6 +60,14 @@ impl Online {
     /// Trials run at θ_new: x_id's, x*'s and the feedback's (the naive choice's not counted).
     pub fn trials(&self) -> usize {
         2 + self.feedback.len()
+    }
+
+    /// The kept solution and its trial at θ_new.
+    pub fn kept(&self) -> (usize, &StoredTrial) {
+        match self.kept {
+            None => (self.selection.solution, &self.final_trial),
+            Some(k) => (self.feedback[k].selection.solution, &self.feedback[k].trial),
+        }
     }
 }
 
@@ -184,16 +195,22 @@ pub fn run(
     if let Some((s, _)) = &naive {
         decisions.choice(&full, context_id, &requirements.name, Approach::Naive, None, s.solution);
     }
-    if let Some(last) = feedback.last() {
+    let kept = if feedback.is_empty() {
+        None
+    } else {
+        let best = analysis::best_tried(data, &requirements.requirements, &tried)
+            .map_err(analysis_error)?;
+        let (context, solution) = (tried[best].context, tried[best].solution);
         decisions.choice(
             &full,
             context_id,
             &requirements.name,
             Approach::Feedback,
-            Some(last.context.value()),
-            last.selection.solution,
+            Some(context.value()),
+            solution,
         );
-    }
+        best.checked_sub(1)
+    };
     decisions.save(store, options)?;
     // These decisions are this command's (adapt-eval may make the same ones).
     store.mark_online(&OnlineRow {
@@ -210,6 +227,7 @@ pub fn run(
         selection,
         final_trial,
         feedback,
+        kept,
         naive,
         decision,
     })
@@ -292,7 +310,8 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
             "walked": step.trial.success,
         }))).collect::<Result<Vec<_>, Error>>()?,
         "trials": r.trials(),
-        "walked": r.feedback.last().map_or(&r.final_trial, |step| &step.trial).success,
+        "kept": r.kept().0,
+        "walked": r.kept().1.success,
         "decision_seconds": r.decision.as_secs_f64(),
         "fallbacks": fallback_json(&fallbacks),
         "naive": naive,
