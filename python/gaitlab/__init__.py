@@ -296,12 +296,12 @@ def explore(
 
 
 def _contexts_text(contexts: Union[None, str, Mapping[str, Iterable[float]]]) -> Optional[str]:
+    """``{"slope": [0, 1]}`` → ``slope=0.0,1.0``; several variables: every combination."""
     if contexts is None or isinstance(contexts, str):
         return contexts
-    if len(contexts) != 1:
-        raise UsageError(f"contexts {dict(contexts)!r}: give one context variable, e.g. {{'slope': [0, 1, 2]}}")
-    ((name, values),) = contexts.items()
-    return f"{name}=" + ",".join(repr(float(v)) for v in values)
+    if len(contexts) == 0:
+        raise UsageError("contexts {}: give a context variable, e.g. {'slope': [0, 1, 2]}")
+    return ",".join(f"{name}=" + ",".join(repr(float(v)) for v in values) for name, values in contexts.items())
 
 
 def sensitivity(
@@ -330,11 +330,11 @@ def sensitivity(
     return _tables(native)
 
 
-def _one_context(context: Mapping[str, float]) -> tuple:
-    if len(context) != 1:
-        raise UsageError(f"context {dict(context)!r}: give one variable of D_s, e.g. {{'slope': 3}}")
-    ((name, value),) = context.items()
-    return name, float(value)
+def _one_context(context: Mapping[str, float]) -> str:
+    """``{"height": 1.75, "mass": 76.5}`` → ``height=1.75,mass=76.5``."""
+    if len(context) == 0:
+        raise UsageError("context {}: give D_s's variables, e.g. {'slope': 3}")
+    return ",".join(f"{name}={float(value)!r}" for name, value in context.items())
 
 
 def adapt(
@@ -358,7 +358,8 @@ def adapt(
     report of ``gaitlab adapt --json`` as a dict (``b_star`` is x*'s trial,
     ``feedback`` the choices after it, ``walked`` whether the last one walked).
 
-    context: the unknown context, one variable of D_s, e.g. ``{"slope": 3}``.
+    context: the unknown context, D_s's variables, e.g. ``{"slope": 3}`` or
+        ``{"height": 1.75, "mass": 76.5}``.
     requirements: ``speed``, ``balanced-friction``, ``balanced-slope``, or a
         TOML file with ``hierarchy`` and ``weights``.
     naive: also walk the naive choice (Alg. 8 over all of D_s).
@@ -370,14 +371,13 @@ def adapt(
         a fall or a walk slower than ``min_speed`` (m/s), another choice at a
         neighbouring context (2: the thesis's, no feedback).
     """
-    name, value = _one_context(context)
+    context_text = _one_context(context)
     text = _run(
         "adapt",
         progress,
         lambda callback: _gaitlab.adapt(
             os.fspath(store),
-            name,
-            value,
+            context_text,
             requirements,
             naive,
             c_s,

@@ -31,8 +31,7 @@ def sensitivity(
 ) -> List[_Table]: ...
 def adapt(
     store: str,
-    name: str,
-    unknown: float,
+    context: str,
     requirements: str,
     naive: bool,
     c_s: Optional[int],

@@ -99,7 +99,7 @@ mod tests {
         }
         // Pinned: a change of generator or of rand's sampling would silently
         // change every published random-baseline figure.
-        let first: Vec<f64> = draws[..8].iter().map(|c| c.value()).collect();
+        let first: Vec<f64> = draws[..8].iter().map(|c| c.scalar().unwrap()).collect();
         assert_eq!(first, PINNED);
         let speed = Requirements::preset("speed").unwrap();
         let choice = random_choice(&data, &speed, 5).unwrap();

@@ -13,8 +13,8 @@
 //! fitted to the others, and the kind whose estimates land nearest wins
 //! (ties to the simpler). Fewer than [`MIN_CONTEXTS_TO_CHOOSE`] contexts are
 //! too few to judge by (a parabola left out of one of four contexts is
-//! fitted to three points): the piecewise-linear curves are used then. One
-//! context variable: θ is a number.
+//! fitted to three points): the piecewise-linear curves are used then. For
+//! contexts of one variable (a number θ); points of several are not fitted.
 
 use crate::identify::observed_features;
 use crate::{
@@ -234,8 +234,12 @@ pub fn estimate_context(
 ) -> Result<Option<EstimatedContext>, AnalysisError> {
     let (observed, _) = observed_features(data, norm, &id.features, observation)?;
     let b_id = id.b_id(data);
+    let Some(theta) = b_id.iter().map(|r| r.context.scalar()).collect::<Option<Vec<f64>>>() else {
+        // Points of several variables: no curve of θ to fit.
+        return Ok(None);
+    };
     let samples = Samples {
-        theta: b_id.iter().map(|r| r.context.value()).collect(),
+        theta,
         values: id
             .rows
             .clone()
@@ -268,24 +272,24 @@ pub fn estimate_context(
 /// is defined where both rows define it, and a row walks where both walked.
 /// θ outside Θ_s takes the nearest end's rows.
 pub fn rows_at(data: &SensitivityData, theta: f64) -> Result<SensitivityData, AnalysisError> {
+    if data.contexts().iter().any(|c| c.scalar().is_none()) {
+        return Err(AnalysisError::OneVariableOnly("interpolating D_s between contexts"));
+    }
+    let at = |r: &Row| r.context.scalar().expect("one variable, checked above");
     let context = ContextKey::new(theta);
     let names = data.feature_names();
     let mut rows = Vec::new();
     for (solution, range) in data.solutions() {
         let own = &data.rows()[range.clone()];
-        let i = own.partition_point(|r| r.context.value() < theta);
+        let i = own.partition_point(|r| at(r) < theta);
         let (lo, hi) = match (i.checked_sub(1), own.get(i)) {
-            (_, Some(r)) if r.context.value() == theta => (i, i),
+            (_, Some(r)) if at(r) == theta => (i, i),
             (Some(lo), Some(_)) => (lo, i),
             (Some(lo), None) => (lo, lo),
             (None, _) => (0, 0),
         };
         let (a, b) = (&own[lo], &own[hi]);
-        let weight = if lo == hi {
-            0.0
-        } else {
-            (theta - a.context.value()) / (b.context.value() - a.context.value())
-        };
+        let weight = if lo == hi { 0.0 } else { (theta - at(a)) / (at(b) - at(a)) };
         let features = names
             .iter()
             .enumerate()
@@ -356,7 +360,7 @@ mod tests {
         // Four contexts are too few to choose by: the linear spline.
         let reduced = SensitivityData::new(
             vec!["v_mean".into()],
-            data.rows().iter().filter(|r| r.context.value() != 8.0).cloned().collect(),
+            data.rows().iter().filter(|r| r.context.scalar() != Some(8.0)).cloned().collect(),
         )
         .unwrap();
         let norm = Normalization::of(&reduced);

@@ -73,8 +73,17 @@ impl SensitivityData {
         rows.sort_by(|a, b| a.solution.cmp(&b.solution).then(a.context.cmp(&b.context)));
 
         let mut values = Vec::with_capacity(rows.len() * feature_names.len());
+        let variables = rows.first().map_or(1, |r| r.context.values().len());
         for (i, row) in rows.iter().enumerate() {
             check_row(row, &feature_names)?;
+            if row.context.values().len() != variables {
+                return Err(AnalysisError::MixedVariables {
+                    solution: row.solution,
+                    context: row.context,
+                    found: row.context.values().len(),
+                    expected: variables,
+                });
+            }
             if i > 0 && rows[i - 1].solution == row.solution && rows[i - 1].context == row.context {
                 return Err(AnalysisError::DuplicateRow {
                     solution: row.solution,
@@ -171,10 +180,10 @@ impl SensitivityData {
 }
 
 fn check_row(row: &Row, feature_names: &[String]) -> Result<(), AnalysisError> {
-    if !row.context.value().is_finite() {
+    if row.context.values().iter().any(|v| !v.is_finite()) {
         return Err(AnalysisError::NonFiniteContext {
             solution: row.solution,
-            value: row.context.value(),
+            context: row.context,
         });
     }
     for (name, value) in &row.features {

@@ -29,8 +29,12 @@ pub enum AnalysisError {
         "row (solution {solution}, context {context}) has {feature} = {value}; values must be finite (use None for undefined)"
     )]
     NonFiniteValue { solution: usize, context: ContextKey, feature: String, value: f64 },
-    #[error("row of solution {solution} has context {value}; contexts must be finite")]
-    NonFiniteContext { solution: usize, value: f64 },
+    #[error("row of solution {solution} has context {context}; contexts must be finite")]
+    NonFiniteContext { solution: usize, context: ContextKey },
+    #[error(
+        "row (solution {solution}, context {context}) has {found} context values, the first row {expected}; every context of D_s sets the same variables"
+    )]
+    MixedVariables { solution: usize, context: ContextKey, found: usize, expected: usize },
     #[error(
         "solution {solution} appears twice at context {context}; D_s holds one trial per (solution, context)"
     )]
@@ -67,6 +71,8 @@ pub enum AnalysisError {
         "no solution of D_s walked without falling in any context; there is no identification solution"
     )]
     NoSuccessfulSolution,
+    #[error("{0} works on contexts of one variable; the contexts of D_s are points of several")]
+    OneVariableOnly(&'static str),
     #[error("context {0} is not one of the contexts Θ_s of the sensitivity dataset")]
     UnknownContext(ContextKey),
     #[error("solution {0} is not in the sensitivity dataset")]

@@ -6,6 +6,8 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::ContextKey;
+
 /// Who chooses a solution of D_s at an unknown context.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Approach {
@@ -126,12 +128,12 @@ impl FromStr for DatasetVariant {
 /// One approach's final trial at one unknown value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
-    pub unknown: f64,
+    pub unknown: ContextKey,
     /// Index in the plan's requirements.
     pub requirements: usize,
     pub approach: Approach,
     /// The context the choice was made at (ID: θ_id; random: the draw).
-    pub theta: Option<f64>,
+    pub theta: Option<ContextKey>,
     pub solution: usize,
     /// No fall.
     pub success: bool,
@@ -151,12 +153,12 @@ pub struct Run {
 /// The identification of one unknown value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Identification {
-    pub unknown: f64,
+    pub unknown: ContextKey,
     pub id_solution: usize,
     pub id_walked: bool,
-    pub theta_id: f64,
+    pub theta_id: ContextKey,
     pub distance: f64,
-    pub random_theta: f64,
+    pub random_theta: ContextKey,
     /// θ estimated between the samples (the `between` approach), if x_id's
     /// features could be fitted.
     pub theta_between: Option<f64>,
@@ -190,7 +192,7 @@ impl DatasetResults {
         other: Approach,
         value: fn(&Run) -> Option<f64>,
     ) -> (Vec<f64>, Vec<f64>) {
-        let pick = |unknown: f64, approach: Approach| {
+        let pick = |unknown: ContextKey, approach: Approach| {
             self.runs.iter().find(|run| {
                 run.requirements == requirements
                     && run.approach == approach

@@ -34,6 +34,9 @@ pub enum Fallback {
     /// Between the samples: no identification feature of x_id could be
     /// fitted, so θ_id (Alg. 7's) was used.
     NotFitted,
+    /// Between the samples: the contexts are points of several variables,
+    /// with no curve of θ to fit, so θ_id (Alg. 7's) was used.
+    PointContexts,
     /// Transferability: no row at θ reached the margin, so the rows of the
     /// highest margin were the candidates.
     MarginRelaxed { margin: f64, highest: f64 },
@@ -49,7 +52,7 @@ impl Fallback {
             | Fallback::Unobserved(_)
             | Fallback::Undefined(_) => "Alg. 7",
             Fallback::AmongFalls | Fallback::StageSkipped(_) | Fallback::Mirrored(_) => "Alg. 8",
-            Fallback::NotFitted => "between",
+            Fallback::NotFitted | Fallback::PointContexts => "between",
             Fallback::MarginRelaxed { .. } => "robust",
         }
     }
@@ -94,6 +97,9 @@ impl fmt::Display for Fallback {
             ),
             Fallback::NotFitted => f.write_str(
                 "no identification feature of x_id had enough samples to fit: θ_id of Alg. 7 was used",
+            ),
+            Fallback::PointContexts => f.write_str(
+                "the contexts are points of several variables, with no curve of θ to fit: θ_id of Alg. 7 was used",
             ),
             Fallback::MarginRelaxed { margin, highest } => write!(
                 f,

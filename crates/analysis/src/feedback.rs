@@ -4,11 +4,12 @@
 //! choice uses it.
 //!
 //! One step: move θ to the neighbouring sampled context (below or above
-//! the current one, among those not tried yet) whose row of the solution
-//! just tried is nearest to b* (same outcome first, then the normalized
-//! distance over the identification features, as Alg. 7), and choose again
-//! there (Alg. 8) among the solutions not tried yet. Once both neighbours are
-//! tried, stay and choose again among the untried solutions. The caller
+//! the current one, per context variable, among those not tried yet) whose
+//! row of the solution just tried is nearest to b* (same outcome first, then
+//! the normalized distance over the identification features, as Alg. 7),
+//! and choose again there (Alg. 8) among the solutions not tried yet. Once
+//! every neighbour is tried, stay and choose again among the untried
+//! solutions. The caller
 //! runs each choice and stops at the first satisfactory trial or after its
 //! trial budget (`--max-trials`); then the robot keeps the best of the
 //! trials it made ([`best_tried`]): they were measured where it walks.
@@ -92,7 +93,13 @@ pub fn best_tried(
 }
 
 /// The untried neighbour of the last context that b* points to; the last
-/// context itself when both neighbours are tried (or Θ_s ends there).
+/// context itself when none is left.
+///
+/// The neighbours: per context variable and each way (below, above), the
+/// nearest untried context of Θ_s that way (distance: each variable scaled
+/// by its range over Θ_s). For one variable, the contexts just below and
+/// just above. Among them, the one where the tried solution ended as b* did,
+/// then the nearest to b* (Alg. 7's distance); ties to the first (below).
 fn next_context(
     data: &SensitivityData,
     norm: &Normalization,
@@ -101,22 +108,43 @@ fn next_context(
     tried: &[Tried],
 ) -> Result<ContextKey, AnalysisError> {
     let contexts = data.contexts();
-    let here = contexts
-        .binary_search(&last.context)
-        .map_err(|_| AnalysisError::UnknownContext(last.context))?;
-    let untried = |c: &ContextKey| tried.iter().all(|t| t.context != *c);
-    let below = contexts[..here].iter().rev().find(|c| untried(c)).copied();
-    let above = contexts[here + 1..].iter().find(|c| untried(c)).copied();
-    let (below, above) = match (below, above) {
-        (None, None) => return Ok(last.context),
-        (Some(only), None) | (None, Some(only)) => return Ok(only),
-        (Some(below), Some(above)) => (below, above),
+    if !contexts.contains(&last.context) {
+        return Err(AnalysisError::UnknownContext(last.context));
+    }
+    let here = last.context.values();
+    let ranges: Vec<f64> = (0..here.len())
+        .map(|v| {
+            let values = contexts.iter().map(|c| c.values()[v]);
+            let (lo, hi) = values
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+            hi - lo
+        })
+        .collect();
+    let distance = |c: &ContextKey| {
+        let terms = c.values().iter().zip(here).zip(&ranges);
+        terms.filter(|(_, r)| **r > 0.0).map(|((x, h), r)| ((x - h) / r).powi(2)).sum::<f64>()
     };
-    // b* against the tried solution's rows at the two neighbours.
+    let untried: Vec<&ContextKey> =
+        contexts.iter().filter(|c| tried.iter().all(|t| t.context != **c)).collect();
+    let mut neighbours: Vec<ContextKey> = Vec::new();
+    for (v, &at) in here.iter().enumerate() {
+        for below in [true, false] {
+            let that_way = |c: &&&ContextKey| {
+                if below { c.values()[v] < at } else { c.values()[v] > at }
+            };
+            // Contexts are in order, and `min_by` keeps the first of equal distances.
+            let nearest =
+                untried.iter().filter(that_way).min_by(|a, b| distance(a).total_cmp(&distance(b)));
+            if let Some(&&c) = nearest.filter(|c| !neighbours.contains(c)) {
+                neighbours.push(c);
+            }
+        }
+    }
+    let Some(&first) = neighbours.first() else { return Ok(last.context) };
+    // b* against the tried solution's rows at the neighbours.
     let Ok((observed, _)) = observed_features(data, norm, features, &last.observation) else {
-        // Nothing to compare (b* defines no identification feature): the
-        // lower neighbour, as Alg. 7's ties go to the smaller context.
-        return Ok(below);
+        // Nothing to compare (b* defines no identification feature).
+        return Ok(first);
     };
     let rows = data.rows_of(last.solution)?;
     let row_at = |c: ContextKey| rows.clone().find(|&r| data.rows()[r].context == c);
@@ -128,10 +156,9 @@ fn next_context(
         ),
         None => (true, f64::INFINITY),
     };
-    let (b, a) = (score(below), score(above));
-    // Ties go to the lower neighbour, as Alg. 7's to the smaller context.
-    let above_nearer = a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).is_lt();
-    Ok(if above_nearer { above } else { below })
+    let scored = neighbours.into_iter().map(|c| (score(c), c));
+    let best = scored.min_by(|(a, _), (b, _)| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    Ok(best.map_or(first, |(_, c)| c))
 }
 
 #[cfg(test)]
@@ -192,6 +219,40 @@ mod tests {
         // Every solution tried: nothing left.
         assert_eq!(next_choice(&data, &norm, &[0], &speed, &history).unwrap(), None);
         assert_eq!(next_choice(&data, &norm, &[0], &speed, &[]).unwrap(), None);
+    }
+
+    #[test]
+    fn on_points_of_two_variables_the_neighbours_are_along_each_variable() {
+        // A 3 × 2 grid of heights × masses; solution 0 falls at the heavy
+        // sizes, solution 1 walks everywhere.
+        let mut rows = Vec::new();
+        for (h, m) in
+            [(1.6, 50.0), (1.6, 70.0), (1.75, 50.0), (1.75, 70.0), (1.9, 50.0), (1.9, 70.0)]
+        {
+            let at = ContextKey::point(&[h, m]);
+            let heavy = m > 60.0;
+            let features = [("v_mean".to_string(), Some(if heavy { -0.5 } else { 0.3 }))].into();
+            rows.push(Row { solution: 0, context: at, success: !heavy, features });
+            let features = [("v_mean".to_string(), Some(0.1))].into();
+            rows.push(Row { solution: 1, context: at, success: true, features });
+        }
+        let data = SensitivityData::new(vec!["v_mean".into()], rows).unwrap();
+        let norm = Normalization::of(&data);
+        let speed = Requirements::preset("speed").unwrap();
+        // Solution 0, chosen at (1.75, 50), fell: of its neighbours (1.6, 50),
+        // (1.9, 50) and (1.75, 70), it fell only at the heavier one.
+        let fell = Tried {
+            context: ContextKey::point(&[1.75, 50.0]),
+            solution: 0,
+            observation: Observation {
+                success: false,
+                features: [("v_mean".to_string(), Some(-0.5))].into(),
+            },
+        };
+        let (context, selection) =
+            next_choice(&data, &norm, &[0], &speed, std::slice::from_ref(&fell)).unwrap().unwrap();
+        assert_eq!(context, ContextKey::point(&[1.75, 70.0]));
+        assert_eq!(selection.solution, 1);
     }
 
     #[test]

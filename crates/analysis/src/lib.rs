@@ -134,7 +134,7 @@ mod wilcoxon;
 pub use adapt::{Adaptation, adapt};
 pub use baseline::{id_choice, naive_choice, oracle_choice, random_choice, random_context};
 pub use between::{EstimatedContext, FitKind, MIN_CONTEXTS_TO_CHOOSE, estimate_context, rows_at};
-pub use context::ContextKey;
+pub use context::{ContextKey, MAX_VARIABLES};
 pub use dataset::{Row, SensitivityData};
 pub use dispersion::{IdentificationMode, SolutionScore, solution_scores};
 pub use error::AnalysisError;

@@ -18,13 +18,13 @@ use pipeline::table::{Table, Value, rounded};
 use crate::CliError;
 use crate::common::store_error;
 use crate::common::{IdentificationArgs, min_speed, pipeline_error, workers};
-use crate::params::parse_assignment;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// Run store with a sensitivity dataset D_s (`gaitlab sensitivity`).
     pub(crate) store: PathBuf,
-    /// The unknown context θ_new, e.g. --context slope=3 (the variable of D_s).
+    /// The unknown context θ_new, e.g. --context slope=3 (the variables of D_s:
+    /// --context height=1.75,mass=76.5 for several).
     #[arg(long, value_name = "NAME=VALUE")]
     pub(crate) context: String,
     /// Requirements: speed, balanced-friction, balanced-slope, or a TOML file
@@ -58,13 +58,14 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (name, unknown) = parse_assignment(&args.context, "--context")?;
+    let context = pipeline::context_list::one_context(&args.context, "--context")
+        .map_err(crate::error::usage)?;
     let workers = workers(args.workers)?;
     let min_speed = min_speed(Some(args.min_speed))?.expect("given");
     adaptation::evaluation::check_max_trials(args.max_trials).map_err(crate::error::usage)?;
     let mut store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(pipeline_error)?;
-    dataset.check_variable(&name, &args.context, "--context").map_err(pipeline_error)?;
+    let unknown = dataset.key(&context, &args.context, "--context").map_err(pipeline_error)?;
     let requirements = adaptation::requirements::parse(&args.requirements, &dataset.data)
         .map_err(pipeline_error)?;
     let options = args.identification.options(&store, &dataset)?;
@@ -84,7 +85,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
             std::io::stderr(),
         ))
     } else {
-        let context = features::Context::from([(name.clone(), unknown)]);
         backend.evaluator(&[context], &format!("--context {}", args.context), workers)?
     };
     let mut progress = TrialsProgress::new("adapt", false, std::io::sink());
@@ -139,8 +139,8 @@ pub(crate) fn walk(trial: &StoredTrial, duration: f64) -> String {
 }
 
 impl Report<'_> {
-    fn label(&self, value: f64) -> String {
-        features::context_label(&features::Context::from([(self.dataset.variable.clone(), value)]))
+    fn label(&self, key: pipeline::analysis::ContextKey) -> String {
+        self.dataset.label(key)
     }
 
     fn params(&self, solution: usize) -> Result<Vec<(String, f64)>, CliError> {
@@ -176,7 +176,7 @@ impl Report<'_> {
             "D_s: {} solutions × {} contexts ({} = {}); unknown context θ_new: {unknown}\n{}\n\n",
             self.dataset.solutions.len(),
             contexts.len(),
-            self.dataset.variable,
+            self.dataset.variables.join(", "),
             contexts.join(", "),
             self.identification
         );
@@ -194,7 +194,7 @@ impl Report<'_> {
             &format!("   its trial at {unknown}: {} (b_new)\n", walk(&r.id_trial, self.duration));
         out += &format!(
             "2. identified context θ_id: {} (nearest of x_id's D_s rows to b_new: distance {:.4} in normalized features)\n",
-            self.label(r.identified.context.value()),
+            self.label(r.identified.context),
             r.identified.distance,
         );
         out += &fallback_lines(&r.identified.fallbacks(data, r.id_trial.success));
@@ -220,7 +220,7 @@ impl Report<'_> {
             out += &format!(
                 "{}. feedback (the last walk fell or was slower than the minimum speed): θ = {}, solution {} (front {}): its trial at {unknown}: {}\n",
                 5 + k,
-                self.label(step.context.value()),
+                self.label(step.context),
                 step.selection.solution,
                 self.dataset.solutions[step.selection.solution].front,
                 walk(&step.trial, self.duration),
@@ -250,7 +250,7 @@ impl Report<'_> {
             r.decision.as_secs_f64() * 1e3,
             if r.naive.is_some() { " and the naive choice" } else { "" }
         );
-        let theta = self.label(r.identified.context.value());
+        let theta = self.label(r.identified.context);
         let mut header = vec![
             "feature".to_owned(),
             format!("x_id at {unknown} (b_new)"),

@@ -24,7 +24,8 @@ use crate::error::usage;
 pub struct Args {
     /// Run store with a sensitivity dataset D_s (`gaitlab sensitivity`).
     pub(crate) store: PathBuf,
-    /// The unknown context values θ_new, e.g. slope=0:12:0.5 (start:stop:step) or slope=1,3,5.
+    /// The unknown context values θ_new, e.g. slope=0:12:0.5 (start:stop:step) or slope=1,3,5;
+    /// for several variables every combination, e.g. height=1.6:1.9:0.1,mass=60:100:10.
     #[arg(long, value_name = "NAME=VALUES")]
     pub(crate) unknown: String,
     /// Requirements, one or more: speed, balanced-friction, balanced-slope, or
@@ -94,8 +95,11 @@ fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
     evaluation::check_max_trials(args.max_trials).map_err(usage)?;
     let store = Store::open_existing(&args.store).map_err(store_error)?;
     let dataset = dataset::load(&store).map_err(pipeline_error)?;
-    let name = unknown_contexts[0].keys().next().expect("one variable").clone();
-    dataset.check_variable(&name, &args.unknown, "--unknown").map_err(pipeline_error)?;
+    let unknown = unknown_contexts
+        .iter()
+        .map(|c| dataset.key(c, &args.unknown, "--unknown"))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(pipeline_error)?;
     let requirements = args
         .requirements
         .iter()
@@ -111,7 +115,7 @@ fn plan(args: &Args) -> Result<Prepared<(Store, EvalPlan)>, CliError> {
     let seed = backend.setup.seed;
     let plan = EvalPlan {
         dataset,
-        unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
+        unknown,
         requirements,
         reduced,
         options,

@@ -39,11 +39,11 @@ pub fn min_speed(value: Option<f64>) -> Result<Option<f64>, CliError> {
     }
 }
 
-/// `NAME=VALUES` (see `pipeline::context_list`) → one context per value (the
-/// evaluator checks them).
+/// `NAME=VALUES[,NAME=VALUES…]` (see `pipeline::context_list`) → the
+/// contexts: one per value, or per combination of values (the evaluator
+/// checks them).
 pub fn context_list(text: &str, flag: &str) -> Result<Vec<Context>, CliError> {
-    let (name, values) = pipeline::context_list::parse_named(text, flag).map_err(usage)?;
-    Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
+    pipeline::context_list::parse_grid(text, flag).map_err(usage)
 }
 
 /// Who runs a batch command's trials: worker threads or processes here, or

@@ -1,5 +1,9 @@
 //! Lists of context values on the command line: `slope=0:12:1` (start, stop,
-//! step; stop included), `slope=1,3,5`, or one value `slope=3`.
+//! step; stop included), `slope=1,3,5`, or one value `slope=3`; and grids
+//! of several variables, `height=1.6:1.9:0.1,mass=60,80`: every
+//! combination of their values.
+
+use features::Context;
 
 /// Most values one list may expand to (a typo like `0:12:0.0001` should be
 /// an error, not a week of trials).
@@ -68,6 +72,58 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, String> {
     Ok(values)
 }
 
+/// `NAME=VALUES[,NAME=VALUES…]` → the contexts of the grid: every
+/// combination of the variables' values (the first variable's outermost).
+/// A comma followed by `NAME=` starts the next variable; any other comma
+/// separates values (`height=1.6,1.75,mass=70` is heights 1.6, 1.75 × mass 70).
+pub fn parse_grid(text: &str, flag: &str) -> Result<Vec<Context>, String> {
+    // Each variable's text: `NAME=VALUES`, its values possibly holding commas.
+    let mut variables: Vec<String> = Vec::new();
+    for part in text.split(',') {
+        match variables.last_mut() {
+            Some(last) if !part.contains('=') => {
+                last.push(',');
+                last.push_str(part);
+            }
+            _ => variables.push(part.to_owned()),
+        }
+    }
+    let mut grid: Vec<Context> = vec![Context::new()];
+    for variable in &variables {
+        let (name, values) = parse_named(variable, flag)?;
+        if grid[0].contains_key(&name) {
+            return Err(format!("{flag} {text}: `{name}` is given twice"));
+        }
+        if grid.len() * values.len() > MAX_VALUES {
+            return Err(format!(
+                "{flag} {text}: {} contexts; at most {MAX_VALUES}",
+                grid.len() * values.len()
+            ));
+        }
+        let mut next = Vec::with_capacity(grid.len() * values.len());
+        for context in &grid {
+            for &v in &values {
+                let mut point = context.clone();
+                point.insert(name.clone(), v);
+                next.push(point);
+            }
+        }
+        grid = next;
+    }
+    Ok(grid)
+}
+
+/// `NAME=VALUE[,NAME=VALUE…]` → one context (a grid of one point).
+pub fn one_context(text: &str, flag: &str) -> Result<Context, String> {
+    let mut grid = parse_grid(text, flag)?;
+    match grid.len() {
+        1 => Ok(grid.remove(0)),
+        n => Err(format!(
+            "{flag} {text}: {n} contexts; give one value per variable, e.g. {flag} slope=4 or {flag} height=1.75,mass=76.5"
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,6 +142,26 @@ mod tests {
         assert_eq!(parse_values("5,1,3,1", "x").unwrap(), vec![5.0, 1.0, 3.0]);
         assert_eq!(parse_values("-0", "x").unwrap()[0].to_bits(), 0.0f64.to_bits());
         assert_eq!(parse_values("3", "x").unwrap(), vec![3.0]);
+    }
+
+    #[test]
+    fn grids_combine_every_value_of_every_variable() {
+        let grid = parse_grid("height=1.6:1.9:0.15,mass=60,80", "--unknown").unwrap();
+        let points: Vec<(f64, f64)> = grid.iter().map(|c| (c["height"], c["mass"])).collect();
+        assert_eq!(
+            points,
+            [(1.6, 60.0), (1.6, 80.0), (1.75, 60.0), (1.75, 80.0), (1.9, 60.0), (1.9, 80.0)]
+        );
+        let one = parse_grid("slope=1,3,5", "--unknown").unwrap();
+        assert_eq!(one.iter().map(|c| c["slope"]).collect::<Vec<_>>(), [1.0, 3.0, 5.0]);
+        assert_eq!(one[0].len(), 1);
+        let err = |text: &str| parse_grid(text, "--unknown").unwrap_err();
+        assert!(err("mass=60,mass=70").contains("`mass` is given twice"));
+        assert!(err("height=1,mass=x").contains("`x` is not a number"));
+        assert!(err("a=0:99:1,b=0:200:1").contains("at most 10000"));
+        let point = one_context("height=1.75,mass=76.5", "--context").unwrap();
+        assert_eq!((point["height"], point["mass"]), (1.75, 76.5));
+        assert!(one_context("slope=1,2", "--context").unwrap_err().contains("2 contexts"));
     }
 
     #[test]

@@ -321,7 +321,10 @@ fn adaptation(store: &Store, layout: &Layout, out: &mut dyn Write) -> Result<(),
         cells.extend([
             Cell::Text(decision.requirements),
             Cell::Text(decision.approach.as_str().to_owned()),
-            Cell::real(decision.theta),
+            match decision.theta {
+                Some(theta) if theta.scalar().is_none() => Cell::Text(theta.to_string()),
+                theta => Cell::real(theta.and_then(|t| t.scalar())),
+            },
             Cell::Int(solution),
         ]);
         cells

@@ -8,8 +8,8 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use analysis::{
-    DatasetResults, Fallback, Identification, IdentificationOptions, Requirements, RobustOptions,
-    Run, ZeroMethod, select_at_context, wilcoxon,
+    ContextKey, DatasetResults, Fallback, Identification, IdentificationOptions, Requirements,
+    RobustOptions, Run, ZeroMethod, select_at_context, wilcoxon,
 };
 use common::*;
 use features::Context;
@@ -54,13 +54,13 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     let (_dir, experiment, path) = with_sensitivity("adapt-online");
     let mut store = Store::open_existing(&path).unwrap();
     let data = dataset::load(&store).unwrap();
-    assert_eq!((data.variable.as_str(), data.data.contexts().len()), ("slope", 9));
+    assert_eq!((data.variables.clone(), data.data.contexts().len()), (vec!["slope".into()], 9));
     let speed = named("speed", &data.data);
     let evaluator = evaluator(2, &experiment, toy_trial);
     let result = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 5.0,
+            unknown: ContextKey::new(5.0),
             options: options(),
             requirements: speed.clone(),
             naive: true,
@@ -93,7 +93,7 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     );
     assert!(result.naive.is_some());
     // The toy's features change with the slope, so x_id's walk at 5 looks like D_s's slope 5.
-    assert_eq!(result.identified.context.value(), 5.0);
+    assert_eq!(result.identified.context.scalar().unwrap(), 5.0);
     assert!(result.decision.as_secs_f64() < 0.5);
     let trials = count(&path, "SELECT count(*) FROM adaptation_trials");
     assert!((2..=3).contains(&trials), "{trials}");
@@ -102,7 +102,7 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     let again = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 5.0,
+            unknown: ContextKey::new(5.0),
             options: options(),
             requirements: speed.clone(),
             naive: true,
@@ -133,7 +133,7 @@ fn after_a_slow_final_trial_the_online_adaptation_tries_again_and_keeps_the_best
     let evaluator = evaluator(2, &experiment, toy_trial);
     let plan = |unknown: f64, max_trials: usize| AdaptPlan {
         dataset: data.clone(),
-        unknown,
+        unknown: ContextKey::new(unknown),
         options: options(),
         requirements: named("balanced-slope", &data.data),
         naive: false,
@@ -177,7 +177,7 @@ const MIN_SPEED: f64 = 0.5;
 fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
     EvalPlan {
         dataset: data.clone(),
-        unknown: (0..8).map(|i| 0.5 + i as f64).chain([3.0]).collect(),
+        unknown: (0..8).map(|i| 0.5 + i as f64).chain([3.0]).map(ContextKey::new).collect(),
         requirements: vec![named("speed", &data.data), named("balanced-slope", &data.data)],
         reduced: Some(vec![0.0, 4.0, 8.0]),
         options: options(),
@@ -236,8 +236,8 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
     let solutions = count(&path, "SELECT count(*) FROM sensitivity_solutions");
     assert_eq!(count(&path, "SELECT count(*) FROM adaptation_trials"), solutions * 9);
     // An unknown value that is in Θ_s is identified exactly (the toy is deterministic).
-    let at3 = full.identifications.iter().find(|i| i.unknown == 3.0).unwrap();
-    assert_eq!(at3.theta_id, 3.0);
+    let at3 = full.identifications.iter().find(|i| i.unknown == ContextKey::new(3.0)).unwrap();
+    assert_eq!(at3.theta_id, ContextKey::new(3.0));
     // Under `speed`, no approach walks faster among the successes than the oracle.
     for u in full.identifications.iter().map(|i| i.unknown) {
         let runs: Vec<&Run> =
@@ -320,7 +320,7 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
 /// A final trial; a fall (v < 0) measured −v/10 m/s before it.
 fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) -> Run {
     Run {
-        unknown,
+        unknown: ContextKey::new(unknown),
         requirements: 0,
         approach: approach.parse().unwrap(),
         theta: None,
@@ -334,7 +334,7 @@ fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) ->
 }
 
 fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
-    let mut unknown: Vec<f64> = runs.iter().map(|r| r.unknown).collect();
+    let mut unknown: Vec<ContextKey> = runs.iter().map(|r| r.unknown).collect();
     unknown.dedup();
     let identifications = unknown
         .iter()
@@ -342,14 +342,14 @@ fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
             unknown: u,
             id_solution: 1,
             id_walked: true,
-            theta_id: u + 0.5,
+            theta_id: ContextKey::new(u.scalar().unwrap() + 0.5),
             distance: 0.1,
-            random_theta: 0.0,
-            theta_between: Some(u + 0.25),
+            random_theta: ContextKey::new(0.0),
+            theta_between: Some(u.scalar().unwrap() + 0.25),
         })
         .collect();
     Evaluation {
-        variable: "slope".into(),
+        variables: vec!["slope".into()],
         requirements: vec!["speed".into()],
         torque: Some("tau_mean".into()),
         min_speed: 0.1,
@@ -483,7 +483,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     let adapted = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 5.0,
+            unknown: ContextKey::new(5.0),
             options: options(),
             requirements: speed.clone(),
             naive: true,
@@ -499,7 +499,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     let at3 = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 3.0,
+            unknown: ContextKey::new(3.0),
             options: options(),
             requirements: speed.clone(),
             naive: false,
@@ -513,7 +513,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     .unwrap();
 
     let stored = pipeline::adaptation::stored::read(&store).unwrap().expect("adaptation results");
-    assert_eq!(stored.variable, "slope");
+    assert_eq!(stored.variables, ["slope"]);
     let evaluation = stored.evaluation.expect("adapt-eval's results");
     assert_eq!(evaluation.settings, pipeline::adaptation::settings_key(&options()));
     assert!(evaluation.other_settings.is_empty());
@@ -525,7 +525,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     // plan asks for slope 3 twice; the store holds it once).
     let ordered = |results: &DatasetResults| {
         let mut results = results.clone();
-        results.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
+        results.identifications.sort_by_key(|i| i.unknown);
         results.identifications.dedup();
         results.runs.sort_by(|a, b| {
             (a.unknown, a.requirements, a.approach)
@@ -539,18 +539,22 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     };
     let read: Vec<DatasetResults> = evaluation.datasets.iter().map(|(_, r)| ordered(r)).collect();
     assert_eq!(read, result.results.iter().map(ordered).collect::<Vec<_>>());
-    let sampled: Vec<&Vec<f64>> = evaluation.datasets.iter().map(|(s, _)| s).collect();
-    assert_eq!(sampled, [&(0..=8).map(f64::from).collect::<Vec<_>>(), &vec![0.0, 4.0, 8.0]]);
+    let sampled: Vec<Vec<f64>> = evaluation
+        .datasets
+        .iter()
+        .map(|(s, _)| s.iter().map(|k| k.scalar().unwrap()).collect())
+        .collect();
+    assert_eq!(sampled, [(0..=8).map(f64::from).collect::<Vec<_>>(), vec![0.0, 4.0, 8.0]]);
 
     let [first, online] = &stored.online[..] else {
         panic!("two online adaptations: {:?}", stored.online)
     };
     assert_eq!(
         (first.unknown, first.chosen.solution_id, &first.naive),
-        (3.0, at3.selection.solution as i64, &None)
+        (ContextKey::new(3.0), at3.selection.solution as i64, &None)
     );
-    assert_eq!((online.unknown, online.requirements.as_str()), (5.0, "speed"));
-    assert_eq!(online.identified, adapted.identified.context.value());
+    assert_eq!((online.unknown, online.requirements.as_str()), (ContextKey::new(5.0), "speed"));
+    assert_eq!(online.identified, adapted.identified.context);
     assert_eq!(
         (online.chosen.solution_id, &online.chosen.trial),
         (adapted.selection.solution as i64, &adapted.final_trial)

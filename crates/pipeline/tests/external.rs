@@ -131,7 +131,7 @@ fn sensitivity_runs_on_the_stored_external_backend_and_matches_in_process() {
 mod later_phases {
     use std::path::{Path, PathBuf};
 
-    use analysis::IdentificationOptions;
+    use analysis::{ContextKey, IdentificationOptions};
     use evaluate::Evaluator;
     use evaluate::external::ManualTrial;
     use features::{Context, TrialOutcome};
@@ -188,7 +188,7 @@ mod later_phases {
             let data = dataset::load(&store).unwrap();
             let plan = EvalPlan {
                 dataset: data.clone(),
-                unknown: vec![0.5, 3.0, 6.5],
+                unknown: [0.5, 3.0, 6.5].map(ContextKey::new).to_vec(),
                 requirements: vec![requirements::parse("speed", &data.data).unwrap()],
                 reduced: Some(vec![0.0, 4.0, 8.0]),
                 options: options(),
@@ -249,7 +249,7 @@ mod later_phases {
         let automatic = online::run(
             &AdaptPlan {
                 dataset: data.clone(),
-                unknown: 5.0,
+                unknown: ContextKey::new(5.0),
                 options: options(),
                 requirements: speed.clone(),
                 naive: false,
@@ -282,7 +282,7 @@ mod later_phases {
         let manual = online::run(
             &AdaptPlan {
                 dataset: data.clone(),
-                unknown: 5.0,
+                unknown: ContextKey::new(5.0),
                 options: options(),
                 requirements: speed.clone(),
                 naive: false,

@@ -32,10 +32,9 @@ fn workers(asked: Option<usize>) -> PyResult<usize> {
     evaluate::workers(asked).map_err(|e| errors::setup(e, usage))
 }
 
-/// `NAME=VALUES` (as on the command line) → one context per value.
+/// `NAME=VALUES[,NAME=VALUES…]` (as on the command line) → the contexts.
 fn context_list(text: &str, what: &str) -> PyResult<Vec<Context>> {
-    let (name, values) = pipeline::context_list::parse_named(text, what).map_err(usage)?;
-    Ok(values.into_iter().map(|v| Context::from([(name.clone(), v)])).collect())
+    pipeline::context_list::parse_grid(text, what).map_err(usage)
 }
 
 fn stopped(stage: &str) -> PyErr {
@@ -144,13 +143,12 @@ fn options(
 /// One online adaptation to the unknown context `name = unknown`; returns
 /// `gaitlab adapt --json`'s report (JSON text).
 #[pyfunction]
-#[pyo3(signature = (store, name, unknown, requirements, naive, c_s, c_d, mode, features, max_trials, min_speed, workers=None, progress=None))]
+#[pyo3(signature = (store, context, requirements, naive, c_s, c_d, mode, features, max_trials, min_speed, workers=None, progress=None))]
 #[allow(clippy::too_many_arguments)] // the keywords of `gaitlab.adapt`
 pub fn adapt(
     py: Python<'_>,
     store: PathBuf,
-    name: String,
-    unknown: f64,
+    context: String,
     requirements: String,
     naive: bool,
     c_s: Option<usize>,
@@ -167,16 +165,16 @@ pub fn adapt(
     }
     let mut watch = Watch::new("adapt", progress);
     let result = py.detach(|| {
-        let given = format!("{name}={unknown}");
         let workers = self::workers(workers)?;
+        let context = pipeline::context_list::one_context(&context, "context").map_err(usage)?;
         let mut store = Store::open_existing(&store).map_err(errors::store)?;
         let dataset = dataset::load(&store).map_err(errors::pipeline)?;
-        dataset.check_variable(&name, &given, "context").map_err(errors::pipeline)?;
+        let given = features::context_label(&context);
+        let unknown = dataset.key(&context, &given, "context").map_err(errors::pipeline)?;
         let requirements = pipeline::adaptation::requirements::parse(&requirements, &dataset.data)
             .map_err(errors::pipeline)?;
         let options = options(&store, &dataset, c_s, c_d, mode.as_deref(), features.as_deref())?;
         let backend = pipeline::setup::stored_backend(&store).map_err(errors::pipeline)?;
-        let context = Context::from([(name.clone(), unknown)]);
         let evaluator = backend
             .evaluator(&[context], &format!("context {given}"), workers)
             .map_err(|e| errors::setup(e, usage))?;
@@ -232,8 +230,11 @@ pub fn adapt_eval(
         };
         let mut store = Store::open_existing(&store).map_err(errors::store)?;
         let dataset = dataset::load(&store).map_err(errors::pipeline)?;
-        let name = unknown_contexts[0].keys().next().expect("one variable").clone();
-        dataset.check_variable(&name, &unknown, "unknown").map_err(errors::pipeline)?;
+        let keys = unknown_contexts
+            .iter()
+            .map(|c| dataset.key(c, &unknown, "unknown"))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(errors::pipeline)?;
         let requirements = requirements
             .iter()
             .map(|r| pipeline::adaptation::requirements::parse(r, &dataset.data))
@@ -253,7 +254,7 @@ pub fn adapt_eval(
         };
         let plan = EvalPlan {
             dataset,
-            unknown: unknown_contexts.iter().map(|c| c[&name]).collect(),
+            unknown: keys,
             requirements,
             reduced,
             options,

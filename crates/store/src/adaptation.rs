@@ -3,9 +3,10 @@
 //! `gaitlab adapt-eval` and `gaitlab adapt` made with them, and which
 //! decisions were an online adaptation's.
 
-use analysis::{Approach, DatasetVariant};
+use analysis::{Approach, ContextKey, DatasetVariant};
 use features::Context;
 use rusqlite::params;
+use rusqlite::types::{FromSql, FromSqlError, FromSqlResult, ToSql, ToSqlOutput, ValueRef};
 
 use crate::trial_sets::{TrialSet, ensure_contexts};
 use crate::{Store, StoreError, schema};
@@ -22,7 +23,7 @@ pub struct Decision {
     pub requirements: String,
     pub approach: Approach,
     /// The context chosen at: θ_id (ID), the draw (random); None otherwise.
-    pub theta: Option<f64>,
+    pub theta: Option<ContextKey>,
     pub solution_id: i64,
 }
 
@@ -35,13 +36,50 @@ pub struct IdentificationRow {
     /// x_id.
     pub id_solution: i64,
     /// θ_id.
-    pub theta_id: f64,
+    pub theta_id: ContextKey,
     /// Of b_new to the nearest B_id row (normalized features).
     pub distance: f64,
     /// Compared with B_id rows of the same outcome.
     pub outcome_matched: bool,
     /// The random baseline's draw (None: `gaitlab adapt`).
-    pub random_theta: Option<f64>,
+    pub random_theta: Option<ContextKey>,
+}
+
+/// A context θ in a `REAL` column: a number for one variable (as every
+/// store before contexts of several variables), the values as text
+/// `1.75,76.5625` (the variables in the store's order: by name) for several.
+struct Theta(ContextKey);
+
+impl ToSql for Theta {
+    fn to_sql(&self) -> rusqlite::Result<ToSqlOutput<'_>> {
+        Ok(match self.0.scalar() {
+            Some(value) => ToSqlOutput::from(value),
+            None => {
+                let values: Vec<String> = self.0.values().iter().map(f64::to_string).collect();
+                ToSqlOutput::from(values.join(","))
+            }
+        })
+    }
+}
+
+impl FromSql for Theta {
+    fn column_result(value: ValueRef<'_>) -> FromSqlResult<Self> {
+        match value {
+            ValueRef::Real(v) => Ok(Theta(ContextKey::new(v))),
+            ValueRef::Integer(v) => Ok(Theta(ContextKey::new(v as f64))),
+            ValueRef::Text(text) => {
+                let text = std::str::from_utf8(text).map_err(|e| FromSqlError::Other(e.into()))?;
+                let values: Option<Vec<f64>> = text.split(',').map(|v| v.parse().ok()).collect();
+                match values {
+                    Some(values) if (1..=analysis::MAX_VARIABLES).contains(&values.len()) => {
+                        Ok(Theta(ContextKey::point(&values)))
+                    }
+                    _ => Err(FromSqlError::Other(format!("unreadable context {text:?}").into())),
+                }
+            }
+            _ => Err(FromSqlError::InvalidType),
+        }
+    }
 }
 
 /// One `adaptation_online` row: an online adaptation (`gaitlab adapt`).
@@ -111,7 +149,7 @@ impl Store {
                     d.test_context_id,
                     d.requirements,
                     d.approach.as_str(),
-                    d.theta,
+                    d.theta.map(Theta),
                     d.solution_id
                 ])?;
             }
@@ -126,10 +164,10 @@ impl Store {
                     i.dataset.to_string(),
                     i.test_context_id,
                     i.id_solution,
-                    i.theta_id,
+                    Theta(i.theta_id),
                     i.distance,
                     i.outcome_matched,
-                    i.random_theta
+                    i.random_theta.map(Theta)
                 ])?;
             }
             Ok(())
@@ -151,7 +189,7 @@ impl Store {
     /// Every decision, in the order written (adapt-eval writes the
     /// requirements in the order it was given them).
     pub fn decisions(&self) -> Result<Vec<Decision>, StoreError> {
-        type Raw = (String, String, i64, String, String, Option<f64>, i64);
+        type Raw = (String, String, i64, String, String, Option<Theta>, i64);
         let raw: Vec<Raw> = self
             .conn
             .prepare(
@@ -182,7 +220,7 @@ impl Store {
                         test_context_id,
                         requirements,
                         approach: approach.parse().map_err(|e: String| self.corrupt(e))?,
-                        theta,
+                        theta: theta.map(|t| t.0),
                         solution_id,
                     })
                 },
@@ -192,7 +230,7 @@ impl Store {
 
     /// Every identification, by settings, dataset and context.
     pub fn identifications(&self) -> Result<Vec<IdentificationRow>, StoreError> {
-        type Raw = (String, String, i64, i64, f64, f64, bool, Option<f64>);
+        type Raw = (String, String, i64, i64, Theta, f64, bool, Option<Theta>);
         let raw: Vec<Raw> = self
             .conn
             .prepare(
@@ -232,10 +270,10 @@ impl Store {
                         dataset: dataset.parse().map_err(|e: String| self.corrupt(e))?,
                         test_context_id,
                         id_solution,
-                        theta_id,
+                        theta_id: theta_id.0,
                         distance,
                         outcome_matched: matched,
-                        random_theta: random,
+                        random_theta: random.map(|t| t.0),
                     })
                 },
             )

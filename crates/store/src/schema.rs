@@ -225,8 +225,8 @@ pub fn adaptation() -> String {
             dataset         TEXT NOT NULL,     -- full | reduced:0,2,4 (the contexts D_s was restricted to)
             test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),  -- θ_new
             requirements    TEXT NOT NULL,     -- preset name or file, as given
-            approach        TEXT NOT NULL,     -- id | random | naive | oracle
-            theta           REAL,              -- the context chosen at: θ_id (id), the draw (random); NULL otherwise
+            approach        TEXT NOT NULL,     -- id | random | naive | oracle | feedback | between | robust
+            theta           REAL,              -- the context chosen at: θ_id (id), the draw (random); NULL otherwise; several variables: text `1.75,76.5625` (by name)
             solution_id     INTEGER NOT NULL,  -- the chosen solution; its trial: adaptation_trials
             PRIMARY KEY (settings, dataset, test_context_id, requirements, approach)
         );
@@ -236,7 +236,7 @@ pub fn adaptation() -> String {
             dataset         TEXT NOT NULL,
             test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),
             id_solution     INTEGER NOT NULL,  -- x_id
-            theta_id        REAL NOT NULL,     -- the identified context θ_id
+            theta_id        REAL NOT NULL,     -- the identified context θ_id (several variables: as theta)
             distance        REAL NOT NULL,     -- of b_new to the nearest B_id row (normalized features)
             outcome_matched INTEGER NOT NULL,  -- 0/1: compared with B_id rows of the same outcome
             random_theta    REAL,              -- the random baseline's draw (NULL: gaitlab adapt)

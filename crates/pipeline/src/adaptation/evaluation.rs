@@ -53,10 +53,11 @@ pub const RANDOM: &str = "adapt-eval.random";
 pub struct EvalPlan {
     /// D_s, read from the store.
     pub dataset: Dataset,
-    /// θ_new values of D_s's context variable.
-    pub unknown: Vec<f64>,
+    /// The unknown contexts θ_new (keys of D_s's context variables).
+    pub unknown: Vec<ContextKey>,
     pub requirements: Vec<NamedRequirements>,
-    /// Contexts of the reduced D_s, if the evaluation is to be repeated on it.
+    /// Contexts of the reduced D_s (one context variable), if the
+    /// evaluation is to be repeated on it.
     pub reduced: Option<Vec<f64>>,
     pub options: IdentificationOptions,
     pub oracle: bool,
@@ -102,7 +103,8 @@ pub fn robust_options(margin: f64, neighbours: usize) -> Result<RobustOptions, S
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
-    pub variable: String,
+    /// D_s's context variables.
+    pub variables: Vec<String>,
     pub requirements: Vec<String>,
     /// The torque objective's feature, if the exploration had one.
     pub torque: Option<String>,
@@ -118,8 +120,8 @@ pub struct Evaluation {
 /// A fallback of Algs. 5–8 in the evaluation, and where it was taken.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FallbackAt {
-    /// The unknown value; `None` for x_id's choice (once per dataset).
-    pub unknown: Option<f64>,
+    /// The unknown context; `None` for x_id's choice (once per dataset).
+    pub unknown: Option<ContextKey>,
     /// For Alg. 8: the requirements (index in the plan's) and the approach.
     pub choice: Option<(usize, Approach)>,
     pub fallback: Fallback,
@@ -137,7 +139,7 @@ pub enum EvalEnd {
 struct Choice {
     requirements: usize,
     approach: Approach,
-    theta: Option<f64>,
+    theta: Option<ContextKey>,
     solution: usize,
     /// Trials the approach ran at the unknown value.
     trials: usize,
@@ -170,7 +172,7 @@ pub fn run(
     }
     let torque = crate::sensitivity::torque_objective(store)?;
     let session = store.begin_session("adapt-eval", evaluator.workers())?;
-    let mut cache = TrialCache::open(store, &dataset.variable, &plan.unknown, evaluator)?;
+    let mut cache = TrialCache::open(store, &dataset.variables, &plan.unknown, evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
 
     // Stage 1: the identification trials (and, for the oracle, every solution).
@@ -193,10 +195,10 @@ pub fn run(
     }
 
     // Stage 2: every decision, then the final trials they need.
-    let truth: HashMap<u64, SensitivityData> = if plan.oracle {
+    let truth: HashMap<ContextKey, SensitivityData> = if plan.oracle {
         plan.unknown
             .iter()
-            .map(|&u| Ok((u.to_bits(), truth_at(&cache, dataset, u)?)))
+            .map(|&u| Ok((u, truth_at(&cache, dataset, u)?)))
             .collect::<Result<_, Error>>()?
     } else {
         HashMap::new()
@@ -238,11 +240,15 @@ pub fn run(
                     Some((estimate.value, rows_at(data, estimate.value).map_err(analysis_error)?))
                 }
                 None => {
-                    at_u(None, vec![Fallback::NotFitted]);
+                    let several = dataset.variables.len() > 1;
+                    at_u(
+                        None,
+                        vec![if several { Fallback::PointContexts } else { Fallback::NotFitted }],
+                    );
                     None
                 }
             };
-            let drawn = random_context(data, derive_seed(plan.seed, RANDOM, (u + 0.0).to_bits()));
+            let drawn = random_context(data, derive_seed(plan.seed, RANDOM, u.stream()));
             let mut choices = Vec::new();
             for (r, requirements) in plan.requirements.iter().enumerate() {
                 let requirements = &requirements.requirements;
@@ -253,12 +259,12 @@ pub fn run(
                 let robust = select_robust(data, &params, theta_id, requirements, plan.robust)
                     .map_err(analysis_error)?;
                 let mut selections = vec![
-                    (Approach::Id, Some(theta_id.value()), at(data, theta_id)?, 2, Vec::new()),
-                    (Approach::Random, Some(drawn.value()), at(data, drawn)?, 1, Vec::new()),
+                    (Approach::Id, Some(theta_id), at(data, theta_id)?, 2, Vec::new()),
+                    (Approach::Random, Some(drawn), at(data, drawn)?, 1, Vec::new()),
                     (Approach::Naive, None, naive[r].clone(), 1, Vec::new()),
                     (
                         Approach::Robust,
-                        Some(theta_id.value()),
+                        Some(theta_id),
                         robust.selection.clone(),
                         2,
                         robust.fallbacks(plan.robust),
@@ -267,21 +273,15 @@ pub fn run(
                 selections.push(match &between {
                     Some((theta, rows)) => (
                         Approach::Between,
-                        Some(*theta),
+                        Some(ContextKey::new(*theta)),
                         at(rows, ContextKey::new(*theta))?,
                         2,
                         Vec::new(),
                     ),
-                    None => (
-                        Approach::Between,
-                        Some(theta_id.value()),
-                        at(data, theta_id)?,
-                        2,
-                        Vec::new(),
-                    ),
+                    None => (Approach::Between, Some(theta_id), at(data, theta_id)?, 2, Vec::new()),
                 });
-                if let Some(truth) = truth.get(&u.to_bits()) {
-                    let best = at(truth, ContextKey::new(u))?;
+                if let Some(truth) = truth.get(&u) {
+                    let best = at(truth, u)?;
                     selections.push((Approach::Oracle, None, best, oracle_trials, Vec::new()));
                 }
                 for (approach, theta, selection, trials, mut extra) in selections {
@@ -300,22 +300,16 @@ pub fn run(
                 unknown: u,
                 id_solution: id.solution,
                 id_walked: trial.success,
-                theta_id: identified.context.value(),
+                theta_id: identified.context,
                 distance: identified.distance,
-                random_theta: drawn.value(),
+                random_theta: drawn,
                 theta_between: estimate.as_ref().map(|e| e.value),
             };
-            decisions.identification(
-                &prepared[v].0,
-                cache.id(u),
-                id,
-                &identified,
-                Some(drawn.value()),
-            );
+            decisions.identification(&prepared[v].0, cache.id(u), id, &identified, Some(drawn));
             decided.push((v, identification, choices));
         }
     }
-    let finals: Vec<(usize, f64)> = decided
+    let finals: Vec<(usize, ContextKey)> = decided
         .iter()
         .flat_map(|(_, i, choices)| choices.iter().map(|c| (c.solution, i.unknown)))
         .collect();
@@ -332,7 +326,7 @@ pub fn run(
                 decided: d,
                 requirements: c.requirements,
                 tried: Vec::new(),
-                pending: Some((ContextKey::new(i.theta_id), c.solution)),
+                pending: Some((i.theta_id, c.solution)),
             });
         }
     }
@@ -379,7 +373,7 @@ pub fn run(
         decided[feedback.decided].2.push(Choice {
             requirements: feedback.requirements,
             approach: Approach::Feedback,
-            theta: Some(kept.context.value()),
+            theta: Some(kept.context),
             solution: kept.solution,
             trials: 1 + feedback.tried.len(),
         });
@@ -424,7 +418,7 @@ pub fn run(
     decisions.save(store, &plan.options)?;
     store.end_session(session)?;
     Ok(EvalEnd::Complete(Evaluation {
-        variable: dataset.variable.clone(),
+        variables: dataset.variables.clone(),
         requirements: plan.requirements.iter().map(|r| r.name.clone()).collect(),
         torque,
         min_speed: plan.min_speed,
@@ -437,7 +431,11 @@ pub fn run(
 }
 
 /// The true rows at `u`: every solution of D_s, as it walked there.
-fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<SensitivityData, Error> {
+fn truth_at(
+    cache: &TrialCache,
+    dataset: &Dataset,
+    u: ContextKey,
+) -> Result<SensitivityData, Error> {
     let names = dataset.data.feature_names();
     let rows = dataset
         .solutions
@@ -446,7 +444,7 @@ fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<Sensitivity
             let trial = cache.get(s.solution_id, u).expect("the oracle's trials are stored");
             Row {
                 solution: s.solution_id,
-                context: ContextKey::new(u),
+                context: u,
                 success: trial.success,
                 features: trial
                     .penalized
@@ -474,7 +472,7 @@ impl Decisions {
         test_context_id: i64,
         requirements: &str,
         approach: Approach,
-        theta: Option<f64>,
+        theta: Option<ContextKey>,
         solution: usize,
     ) {
         self.choices.push(Decision {
@@ -494,14 +492,14 @@ impl Decisions {
         test_context_id: i64,
         id: &IdSolution,
         identified: &IdentifiedContext,
-        random_theta: Option<f64>,
+        random_theta: Option<ContextKey>,
     ) {
         self.identifications.push(IdentificationRow {
             settings: String::new(),
             dataset: dataset.clone(),
             test_context_id,
             id_solution: id.solution as i64,
-            theta_id: identified.context.value(),
+            theta_id: identified.context,
             distance: identified.distance,
             outcome_matched: identified.outcome_matched,
             random_theta,
@@ -555,8 +553,8 @@ impl Evaluation {
         vec![
             self.wilcoxon_table(results, &suffix, &what),
             self.summary_table(results, &suffix, &what),
-            identification_table(results, &self.variable, &suffix, &what),
-            identification_error_table(results, &self.variable, &suffix, &what),
+            identification_table(results, &self.variables, &suffix, &what),
+            identification_error_table(results, &self.variables, &suffix, &what),
             self.fallback_table(fallbacks, &suffix, &what),
         ]
     }
@@ -722,11 +720,11 @@ impl Evaluation {
             "requirements".to_owned(),
             "approach".to_owned(),
             "count".to_owned(),
-            format!("{}_at", self.variable),
+            format!("{}_at", self.variables.join("_")),
             "what".to_owned(),
         ];
         // The first of each (fallback, choice), with every unknown value it was taken at.
-        let mut groups: Vec<(&FallbackAt, Vec<Option<f64>>)> = Vec::new();
+        let mut groups: Vec<(&FallbackAt, Vec<Option<ContextKey>>)> = Vec::new();
         for at in fallbacks {
             let same =
                 |first: &&FallbackAt| first.fallback == at.fallback && first.choice == at.choice;
@@ -761,80 +759,126 @@ impl Evaluation {
     }
 }
 
+/// Column names of a quantity per context variable: `{name}` alone for
+/// one variable (`error`), `{variable}_{name}` for several (`height_error`).
+fn per_variable(variables: &[String], name: &str) -> Vec<String> {
+    match variables {
+        [_] => vec![name.to_owned()],
+        several => several.iter().map(|v| format!("{v}_{name}")).collect(),
+    }
+}
+
+/// Per variable: `{variable}_{name}`, for every number of variables.
+fn named(variables: &[String], name: &str) -> Vec<String> {
+    variables.iter().map(|v| format!("{v}_{name}")).collect()
+}
+
+/// One cell per variable: its value in `key` (empty for `None`), `decimals` places.
+fn cells(key: Option<ContextKey>, variables: usize, decimals: usize) -> Vec<Value> {
+    (0..variables).map(|v| Value::real(key.map(|k| k.values()[v]), decimals)).collect()
+}
+
+/// Per variable, `a − b`.
+fn difference(a: ContextKey, b: ContextKey) -> ContextKey {
+    let values: Vec<f64> = a.values().iter().zip(b.values()).map(|(x, y)| x - y).collect();
+    ContextKey::point(&values)
+}
+
 fn identification_table(
     results: &DatasetResults,
-    variable: &str,
+    variables: &[String],
     suffix: &str,
     what: &str,
 ) -> Table {
-    let header = [
-        format!("{variable}_real"),
-        format!("{variable}_identified"),
-        "error".to_owned(),
-        format!("{variable}_between"),
-        "error_between".to_owned(),
-        "x_id".to_owned(),
-        "x_id_walked".to_owned(),
-        "distance".to_owned(),
-        format!("{variable}_random"),
-    ];
+    let n = variables.len();
+    // The estimate between the samples: contexts of one variable only.
+    let between = n == 1;
+    let mut header = named(variables, "real");
+    header.extend(named(variables, "identified"));
+    header.extend(per_variable(variables, "error"));
+    if between {
+        header.extend(named(variables, "between"));
+        header.push("error_between".to_owned());
+    }
+    header.extend(["x_id", "x_id_walked", "distance"].map(String::from));
+    header.extend(named(variables, "random"));
     let mut table = Table::new(
         format!("adapt-eval-identification{suffix}"),
         format!(
-            "Identification ({what}): the real unknown value, the identified θ_id (Alg. 7: a sampled context) and θ estimated between the samples (each with its error), x_id and its walk there, the random draw"
+            "Identification ({what}): the real unknown context, the identified θ_id (a sampled context, Alg. 7){}, x_id and its walk there, the random draw",
+            if between {
+                " and θ estimated between the samples, each with its error"
+            } else {
+                ", with its error"
+            }
         ),
-        header.to_vec(),
+        header,
     );
     for i in &results.identifications {
-        table.rows.push(vec![
-            Value::Real(i.unknown, 2),
-            Value::Real(i.theta_id, 2),
-            Value::Real(i.theta_id - i.unknown, 2),
-            Value::real(i.theta_between, 2),
-            Value::real(i.theta_between.map(|t| t - i.unknown), 2),
+        let mut row = cells(Some(i.unknown), n, 2);
+        row.extend(cells(Some(i.theta_id), n, 2));
+        row.extend(cells(Some(difference(i.theta_id, i.unknown)), n, 2));
+        if between {
+            let real = i.unknown.scalar().expect("one variable");
+            row.push(Value::real(i.theta_between, 2));
+            row.push(Value::real(i.theta_between.map(|t| t - real), 2));
+        }
+        row.extend([
             Value::Int(i.id_solution as i64),
             Value::text(if i.id_walked { "yes" } else { "no" }),
             Value::Real(i.distance, 3),
-            Value::Real(i.random_theta, 2),
         ]);
+        row.extend(cells(Some(i.random_theta), n, 2));
+        table.rows.push(row);
     }
     table
 }
 
-/// Mean absolute identification error of each way of naming θ: Alg. 7's
-/// nearest sample, the estimate between the samples, the random draw.
+/// Mean and largest absolute identification error, per context variable,
+/// of each way of naming θ: Alg. 7's nearest sample, the estimate between
+/// the samples (one variable), the random draw.
 fn identification_error_table(
     results: &DatasetResults,
-    variable: &str,
+    variables: &[String],
     suffix: &str,
     what: &str,
 ) -> Table {
+    let n = variables.len();
+    let mut header = vec!["method".to_owned(), "unknowns".to_owned()];
+    // `mean_abs_error` for one variable, `height_mean_abs_error` for several.
+    let column =
+        |v: &String, stat: &str| if n == 1 { stat.to_owned() } else { format!("{v}_{stat}") };
+    for v in variables {
+        header.extend([column(v, "mean_abs_error"), column(v, "max_abs_error")]);
+    }
     let mut table = Table::new(
         format!("adapt-eval-identification-error{suffix}"),
         format!(
-            "Identification error ({what}): mean and largest |θ − real {variable}| over the unknown values, for Alg. 7's nearest sample (id), the estimate between the samples (between) and the random draw"
+            "Identification error ({what}): mean and largest |θ − real| over the unknown contexts ({}), for Alg. 7's nearest sample (id){} and the random draw",
+            variables.join(", "),
+            if n == 1 { ", the estimate between the samples (between)" } else { "" }
         ),
-        ["method", "unknowns", "mean_abs_error", "max_abs_error"].map(String::from).to_vec(),
+        header,
     );
-    type Theta = fn(&Identification) -> Option<f64>;
-    let methods: [(&str, Theta); 3] = [
-        ("id", |i| Some(i.theta_id)),
-        ("between", |i| i.theta_between),
-        ("random", |i| Some(i.random_theta)),
-    ];
+    type Theta = fn(&Identification) -> Option<ContextKey>;
+    let mut methods: Vec<(&str, Theta)> = vec![("id", |i| Some(i.theta_id))];
+    if n == 1 {
+        methods.push(("between", |i| i.theta_between.map(ContextKey::new)));
+    }
+    methods.push(("random", |i| Some(i.random_theta)));
     for (name, theta) in methods {
-        let errors: Vec<f64> = results
+        let errors: Vec<ContextKey> = results
             .identifications
             .iter()
-            .filter_map(|i| Some((theta(i)? - i.unknown).abs()))
+            .filter_map(|i| Some(difference(theta(i)?, i.unknown)))
             .collect();
-        let max = errors.iter().copied().reduce(f64::max);
-        table.rows.push(vec![
-            Value::text(name),
-            Value::Int(errors.len() as i64),
-            Value::real(mean(errors.iter().copied()), 3),
-            Value::real(max, 3),
-        ]);
+        let mut row = vec![Value::text(name), Value::Int(errors.len() as i64)];
+        for v in 0..n {
+            let abs = || errors.iter().map(|e| e.values()[v].abs());
+            row.push(Value::real(mean(abs()), 3));
+            row.push(Value::real(abs().reduce(f64::max), 3));
+        }
+        table.rows.push(row);
     }
     table
 }

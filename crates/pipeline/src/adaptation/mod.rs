@@ -26,7 +26,7 @@ pub mod stored;
 
 use std::collections::HashMap;
 
-use analysis::{AnalysisError, IdentificationOptions, Observation};
+use analysis::{AnalysisError, ContextKey, IdentificationOptions, Observation};
 use features::Context;
 
 use store::{Store, TrialSet};
@@ -47,8 +47,8 @@ const TRIALS: TrialSet = TrialSet::Adaptation;
 /// friction and anything else) and the exploration's objectives as the
 /// identification features (7.3.1).
 pub fn default_options(store: &Store, dataset: &Dataset) -> Result<IdentificationOptions, Error> {
-    let mut options = match dataset.variable.as_str() {
-        "slope" | "ramp" => IdentificationOptions::slope(),
+    let mut options = match dataset.variables.as_slice() {
+        [one] if one == "slope" || one == "ramp" => IdentificationOptions::slope(),
         _ => IdentificationOptions::friction(),
     };
     options.features = IdFeatures::Objectives.resolve(store, &dataset.data)?;
@@ -70,11 +70,12 @@ pub use evaluate::OPERATOR;
 /// The adaptation trials of the store: which are stored, and running the
 /// missing ones.
 pub struct TrialCache {
-    variable: String,
+    /// D_s's context variables: an unknown context's key holds their values.
+    variables: Vec<String>,
     /// The context's other variables: `operator = 1` for an operator's trials.
     extra: Context,
-    /// Unknown value (bits) → its test_context_id.
-    ids: HashMap<u64, i64>,
+    /// Unknown context → its test_context_id.
+    ids: HashMap<ContextKey, i64>,
     trials: HashMap<(i64, i64), StoredTrial>,
 }
 
@@ -84,8 +85,8 @@ impl TrialCache {
     /// operator's are not the backend's.
     pub fn open(
         store: &mut Store,
-        variable: &str,
-        unknown: &[f64],
+        variables: &[String],
+        unknown: &[ContextKey],
         evaluator: &dyn Evaluator,
     ) -> Result<TrialCache, Error> {
         let extra = if evaluator.by_operator() {
@@ -94,22 +95,22 @@ impl TrialCache {
             Context::new()
         };
         let mut cache = TrialCache {
-            variable: variable.to_owned(),
+            variables: variables.to_vec(),
             extra,
             ids: HashMap::new(),
             trials: HashMap::new(),
         };
         let contexts: Vec<Context> = unknown.iter().map(|&v| cache.context(v)).collect();
         let ids = store.open_adaptation(&contexts)?;
-        cache.ids = unknown.iter().map(|v| v.to_bits()).zip(ids).collect();
+        cache.ids = unknown.iter().copied().zip(ids).collect();
         cache.reload(store)?;
         Ok(cache)
     }
 
     /// The context of the trials at `unknown`.
-    fn context(&self, unknown: f64) -> Context {
+    fn context(&self, unknown: ContextKey) -> Context {
         let mut context = self.extra.clone();
-        context.insert(self.variable.clone(), unknown);
+        context.extend(self.variables.iter().cloned().zip(unknown.values().iter().copied()));
         context
     }
 
@@ -119,13 +120,13 @@ impl TrialCache {
         Ok(())
     }
 
-    /// The test_context_id of an unknown value given to [`Self::open`].
-    pub fn id(&self, unknown: f64) -> i64 {
-        self.ids[&(unknown + 0.0).to_bits()]
+    /// The test_context_id of an unknown context given to [`Self::open`].
+    pub fn id(&self, unknown: ContextKey) -> i64 {
+        self.ids[&unknown]
     }
 
     /// The stored trial of `solution` at `unknown`, if any.
-    pub fn get(&self, solution: usize, unknown: f64) -> Option<&StoredTrial> {
+    pub fn get(&self, solution: usize, unknown: ContextKey) -> Option<&StoredTrial> {
         self.trials.get(&(solution as i64, self.id(unknown)))
     }
 
@@ -135,7 +136,7 @@ impl TrialCache {
         &mut self,
         store: &mut Store,
         params: &dyn Fn(usize) -> Vec<f64>,
-        pairs: &[(usize, f64)],
+        pairs: &[(usize, ContextKey)],
         evaluator: &dyn Evaluator,
         observer: &mut dyn TrialsObserver,
     ) -> Result<bool, Error> {

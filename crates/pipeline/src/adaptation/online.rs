@@ -26,7 +26,7 @@ use store::{OnlineRow, Store};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Online {
     /// θ_new.
-    pub unknown: f64,
+    pub unknown: ContextKey,
     pub id_solution: IdSolution,
     /// x_id's trial at θ_new: b_new.
     pub id_trial: StoredTrial,
@@ -76,8 +76,8 @@ impl Online {
 pub struct AdaptPlan {
     /// D_s, read from the store.
     pub dataset: Dataset,
-    /// θ_new: a value of D_s's context variable.
-    pub unknown: f64,
+    /// θ_new: a context of D_s's variables.
+    pub unknown: ContextKey,
     pub options: IdentificationOptions,
     pub requirements: NamedRequirements,
     /// Also walk the naive choice there, for comparison.
@@ -107,7 +107,7 @@ pub fn run(
     options.validate().map_err(analysis_error)?;
     super::evaluation::check_max_trials(max_trials).map_err(Error::usage)?;
     let data = &dataset.data;
-    let mut cache = TrialCache::open(store, &dataset.variable, &[unknown], evaluator)?;
+    let mut cache = TrialCache::open(store, &dataset.variables, &[unknown], evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
     let stopped = || Error::Failed("the adaptation was stopped before its trials ran".to_owned());
 
@@ -189,7 +189,7 @@ pub fn run(
         context_id,
         &requirements.name,
         Approach::Id,
-        Some(identified.context.value()),
+        Some(identified.context),
         selection.solution,
     );
     if let Some((s, _)) = &naive {
@@ -206,7 +206,7 @@ pub fn run(
             context_id,
             &requirements.name,
             Approach::Feedback,
-            Some(context.value()),
+            Some(context),
             solution,
         );
         best.checked_sub(1)
@@ -240,7 +240,15 @@ pub fn run(
 pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json::Value, Error> {
     use serde_json::json;
     let AdaptPlan { ref dataset, ref options, ref requirements, .. } = *plan;
-    let variable = &dataset.variable;
+    let context = |key: ContextKey| {
+        serde_json::Value::from(
+            dataset
+                .context(key)
+                .into_iter()
+                .map(|(k, v)| (k, json!(v)))
+                .collect::<serde_json::Map<_, _>>(),
+        )
+    };
     let trial = |t: &StoredTrial| json!({ "success": t.success, "failure": t.failure, "fall_time": t.fall_time, "features": t.measured, "penalized": t.penalized });
     let params = |s: usize| -> Result<serde_json::Value, Error> {
         let tuned = crate::setup::tuned_params(store, &dataset.solutions[s].params)?;
@@ -270,7 +278,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
     };
     Ok(json!({
         "store": store.path().display().to_string(),
-        "context": { variable.clone(): r.unknown },
+        "context": context(r.unknown),
         "requirements": {
             "name": requirements.name,
             "hierarchy": requirements.requirements.stages().iter().map(|s| &s.feature).collect::<Vec<_>>(),
@@ -279,7 +287,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
         "options": options,
         "dataset": {
             "solutions": dataset.solutions.len(),
-            "contexts": dataset.data.contexts().iter().map(|c| c.value()).collect::<Vec<_>>(),
+            "contexts": dataset.data.contexts().iter().map(|&c| c.scalar().map_or_else(|| context(c), |v| json!(v))).collect::<Vec<_>>(),
         },
         "id_solution": {
             "solution": r.id_solution.solution,
@@ -291,7 +299,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
         },
         "b_new": trial(&r.id_trial),
         "identified": {
-            "context": { variable.clone(): r.identified.context.value() },
+            "context": context(r.identified.context),
             "distance": r.identified.distance,
             "outcome_matched": r.identified.outcome_matched,
         },
@@ -303,7 +311,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
         },
         "b_star": trial(&r.final_trial),
         "feedback": r.feedback.iter().map(|step| Ok(json!({
-            "context": { variable.clone(): step.context.value() },
+            "context": context(step.context),
             "solution": step.selection.solution,
             "params": params(step.selection.solution)?,
             "trial": trial(&step.trial),

@@ -10,7 +10,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use analysis::{Approach, DatasetVariant};
+use analysis::{Approach, ContextKey, DatasetVariant};
 use features::Context;
 use store::{Decision, IdentificationRow, OnlineRow, Store, TrialSet};
 
@@ -23,8 +23,8 @@ use analysis::{DatasetResults, Identification, Run};
 /// Everything adaptation stored.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredAdaptation {
-    /// The context variable of the unknown contexts (that of D_s).
-    pub variable: String,
+    /// The context variables of the unknown contexts (those of D_s), by name.
+    pub variables: Vec<String>,
     pub evaluation: Option<StoredEvaluation>,
     /// By unknown context, then requirements.
     pub online: Vec<OnlineAdaptation>,
@@ -48,17 +48,29 @@ pub struct StoredEvaluation {
     pub torque: Option<String>,
     /// Per dataset (`full` first): the contexts identification chooses
     /// among (ascending), and the results.
-    pub datasets: Vec<(Vec<f64>, DatasetResults)>,
+    pub datasets: Vec<(Vec<ContextKey>, DatasetResults)>,
+}
+
+impl StoredAdaptation {
+    /// The context of a key: D_s's variables with its values.
+    pub fn context(&self, key: ContextKey) -> features::Context {
+        self.variables.iter().cloned().zip(key.values().iter().copied()).collect()
+    }
+
+    /// `slope=3`, `height=1.75,mass=76.5`.
+    pub fn label(&self, key: ContextKey) -> String {
+        features::context_label(&self.context(key))
+    }
 }
 
 /// One `gaitlab adapt`: what it chose at an unknown context.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OnlineAdaptation {
     /// θ_new.
-    pub unknown: f64,
+    pub unknown: ContextKey,
     pub requirements: String,
     /// θ_id, the context x* was chosen at.
-    pub identified: f64,
+    pub identified: ContextKey,
     /// x* and its trial at θ_new.
     pub chosen: Choice,
     /// The naive choice, when it was asked for.
@@ -85,9 +97,14 @@ pub fn read(store: &Store) -> Result<Option<StoredAdaptation>, Error> {
         return Ok(None);
     }
     let unknown: HashMap<i64, Context> = store.test_contexts(TRIALS)?.into_iter().collect();
-    // D_s's variable (an operator's contexts also set `operator`).
-    let variable = unknown.values().find_map(|c| c.keys().find(|k| *k != super::OPERATOR).cloned());
-    let Some(variable) = variable else { return Ok(None) };
+    // D_s's variables (an operator's contexts also set `operator`).
+    let Some(variables) = unknown
+        .values()
+        .next()
+        .map(|c| c.keys().filter(|k| *k != super::OPERATOR).cloned().collect::<Vec<String>>())
+    else {
+        return Ok(None);
+    };
     let reader = Reader {
         store,
         trials: store
@@ -97,18 +114,18 @@ pub fn read(store: &Store) -> Result<Option<StoredAdaptation>, Error> {
             .collect(),
         decisions: store.decisions()?,
         unknown,
-        variable,
+        variables,
     };
     Ok(Some(StoredAdaptation {
         evaluation: reader.evaluation(&store.identifications()?)?,
         online: reader.online(&store.online_adaptations()?)?,
-        variable: reader.variable,
+        variables: reader.variables,
     }))
 }
 
 struct Reader<'a> {
     store: &'a Store,
-    variable: String,
+    variables: Vec<String>,
     unknown: HashMap<i64, Context>,
     trials: HashMap<(i64, i64), StoredTrial>,
     decisions: Vec<Decision>,
@@ -119,12 +136,19 @@ impl Reader<'_> {
         Error::Failed(format!("{}: {what}", self.store.path().display()))
     }
 
-    fn value(&self, test_context_id: i64) -> Result<f64, Error> {
-        let value = self.unknown.get(&test_context_id).and_then(|c| c.get(&self.variable).copied());
-        value.ok_or_else(|| {
+    /// The key of a context's values of D_s's variables, if it sets them all.
+    fn key_of(&self, context: &features::Context) -> Option<ContextKey> {
+        let values: Option<Vec<f64>> =
+            self.variables.iter().map(|v| context.get(v).copied()).collect();
+        values.map(|v| ContextKey::point(&v))
+    }
+
+    fn value(&self, test_context_id: i64) -> Result<ContextKey, Error> {
+        let key = self.unknown.get(&test_context_id).and_then(|c| self.key_of(c));
+        key.ok_or_else(|| {
             self.corrupt(format!(
-                "adaptation context {test_context_id} has no {} value",
-                self.variable
+                "adaptation context {test_context_id} has no value of {}",
+                self.variables.join(", ")
             ))
         })
     }
@@ -188,7 +212,7 @@ impl Reader<'_> {
             });
         }
         online.sort_by(|a, b| {
-            a.unknown.total_cmp(&b.unknown).then_with(|| a.requirements.cmp(&b.requirements))
+            a.unknown.cmp(&b.unknown).then_with(|| a.requirements.cmp(&b.requirements))
         });
         Ok(online)
     }
@@ -258,7 +282,7 @@ impl Reader<'_> {
                     theta_between: rows
                         .iter()
                         .find(|d| d.approach == Approach::Between && beside(d, random))
-                        .and_then(|d| d.theta),
+                        .and_then(|d| d.theta?.scalar()),
                 });
                 for d in rows.iter().filter(|d| beside(d, random)) {
                     let approach = d.approach;
@@ -283,16 +307,18 @@ impl Reader<'_> {
                     });
                 }
             }
-            result.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
+            result.identifications.sort_by_key(|i| i.unknown);
             let rank = |a: Approach| order.iter().position(|o| *o == a);
             result.runs.sort_by(|a, b| {
                 a.unknown
-                    .total_cmp(&b.unknown)
+                    .cmp(&b.unknown)
                     .then(a.requirements.cmp(&b.requirements))
                     .then(rank(a.approach).cmp(&rank(b.approach)))
             });
             let sampled = match &result.dataset {
-                DatasetVariant::Reduced(values) => values.clone(),
+                DatasetVariant::Reduced(values) => {
+                    values.iter().map(|&v| ContextKey::new(v)).collect()
+                }
                 DatasetVariant::Full => self.sampled()?,
             };
             results.push((sampled, result));
@@ -310,11 +336,11 @@ impl Reader<'_> {
     }
 
     /// Θ_s: the contexts of D_s, ascending.
-    fn sampled(&self) -> Result<Vec<f64>, Error> {
+    fn sampled(&self) -> Result<Vec<ContextKey>, Error> {
         let contexts = self.store.test_contexts(TrialSet::Sensitivity)?;
-        let mut values: Vec<f64> =
-            contexts.into_iter().filter_map(|(_, c)| c.get(&self.variable).copied()).collect();
-        values.sort_by(f64::total_cmp);
-        Ok(values)
+        let mut keys: Vec<ContextKey> =
+            contexts.iter().filter_map(|(_, c)| self.key_of(c)).collect();
+        keys.sort();
+        Ok(keys)
     }
 }

@@ -18,8 +18,18 @@ pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> 
             evaluation.other_settings.join("; ")
         ));
     }
-    let variable = &stored.variable;
-    let unit = sim::context_variables().iter().find(|v| v.name == variable).map_or("", |v| v.unit);
+    // The identification figure plots the value of one context variable.
+    let variable = match stored.variables.as_slice() {
+        [one] => Some(one),
+        several => {
+            notes.push(format!(
+                "adaptation: no identification figure: the contexts are points of {} variables ({})",
+                several.len(),
+                several.join(", ")
+            ));
+            None
+        }
+    };
     let several = evaluation.datasets.len() > 1;
     let mut adaptation = Adaptation {
         basis: basis(stored, evaluation),
@@ -27,19 +37,28 @@ pub(crate) fn adaptation(stored: &StoredAdaptation, notes: &mut Vec<String>) -> 
         ..Adaptation::default()
     };
     for (sampled, results) in &evaluation.datasets {
-        adaptation.identification.push(IdentifiedVariable {
-            name: variable.clone(),
-            unit: unit.to_string(),
-            dataset: match &results.dataset {
-                DatasetVariant::Reduced(values) => format!(
-                    "D_s reduced to {}",
-                    values.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")
-                ),
-                DatasetVariant::Full => "D_s".into(),
-            },
-            sampled: sampled.clone(),
-            points: results.identifications.iter().map(|i| (i.unknown, i.theta_id)).collect(),
-        });
+        if let Some(variable) = variable {
+            let unit =
+                sim::context_variables().iter().find(|v| v.name == variable).map_or("", |v| v.unit);
+            let value = |key: analysis::ContextKey| key.scalar().expect("one variable");
+            adaptation.identification.push(IdentifiedVariable {
+                name: variable.clone(),
+                unit: unit.to_string(),
+                dataset: match &results.dataset {
+                    DatasetVariant::Reduced(values) => format!(
+                        "D_s reduced to {}",
+                        values.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")
+                    ),
+                    DatasetVariant::Full => "D_s".into(),
+                },
+                sampled: sampled.iter().map(|&k| value(k)).collect(),
+                points: results
+                    .identifications
+                    .iter()
+                    .map(|i| (value(i.unknown), value(i.theta_id)))
+                    .collect(),
+            });
+        }
         for (r, requirements) in evaluation.requirements.iter().enumerate() {
             let preset = if several && !results.dataset.is_full() {
                 format!("{requirements}, {}", results.dataset)
@@ -61,19 +80,19 @@ fn approach_name(approach: Approach) -> &'static str {
 /// `… at 11 unknown slope values (0 to 5); identification
 /// c_s=3,c_d=0.7,mode=thesis,features=v_mean+tau_mean; Wilcoxon …`
 fn basis(stored: &StoredAdaptation, evaluation: &StoredEvaluation) -> String {
-    let unknown: Vec<f64> = evaluation
+    let unknown: Vec<analysis::ContextKey> = evaluation
         .datasets
         .first()
         .map_or(Vec::new(), |(_, r)| r.identifications.iter().map(|i| i.unknown).collect());
     let range = match unknown.as_slice() {
         [] => String::new(),
         [first, .., last] if unknown.len() > 4 => format!(" ({first} to {last})"),
-        few => format!(" ({})", few.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")),
+        few => format!(" ({})", few.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", ")),
     };
     format!(
         "gaitlab adapt-eval at {} unknown {} values{range}; identification {}; Wilcoxon tests with zero_method={}.",
         unknown.len(),
-        stored.variable,
+        stored.variables.join(" × "),
         crate::adaptation::identification::describe_key(&evaluation.settings),
         ZeroMethod::default()
     )

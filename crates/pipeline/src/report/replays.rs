@@ -6,7 +6,7 @@
 
 use std::collections::HashMap;
 
-use analysis::Approach;
+use analysis::{Approach, ContextKey};
 use features::{Context, TrialOutcome};
 use report::{Replay, Report};
 use sim::ReplayRecording;
@@ -146,9 +146,9 @@ fn fronts_best(store: &Store, data: &Report, notes: &mut Vec<String>) -> Result<
 /// ID and naive choices at its middle unknown value under its first
 /// requirements, as an example of what the evaluation compared.
 fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Vec<Walk>, Error> {
-    let label = |value: f64| format!("{}={value}", adaptation.variable);
-    // (title, unknown value, solution, what was stored)
-    let mut chosen: Vec<(String, f64, i64, Stored)> = Vec::new();
+    let label = |key: ContextKey| adaptation.label(key);
+    // (title, unknown context, solution, what was stored)
+    let mut chosen: Vec<(String, ContextKey, i64, Stored)> = Vec::new();
     let simulated =
         |choice: &Choice| Stored::Speed(choice.trial.penalized.get("v_mean").copied().flatten());
     for online in &adaptation.online {
@@ -204,7 +204,7 @@ fn adaptation_choices(store: &Store, adaptation: &StoredAdaptation) -> Result<Ve
         store.sensitivity_solutions()?.into_iter().map(|s| (s.solution_id, s.trial_id)).collect();
     let mut walks: Vec<(i64, Walk)> = Vec::new();
     for (title, unknown, solution, stored) in chosen {
-        let context = Context::from([(adaptation.variable.clone(), unknown)]);
+        let context = adaptation.context(unknown);
         // One walk chosen twice (ID and naive alike) is shown once.
         if let Some((_, same)) =
             walks.iter_mut().find(|(s, w)| *s == solution && w.context == context)

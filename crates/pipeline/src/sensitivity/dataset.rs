@@ -6,7 +6,8 @@
 //! time-scaled v_mean says how early it fell, which helps identification,
 //! and the identification trial's b_new is penalized the same way.
 
-use analysis::{ContextKey, Row, SensitivityData};
+use analysis::{ContextKey, MAX_VARIABLES, Row, SensitivityData};
+use features::Context;
 
 use store::{Store, TrialSet};
 
@@ -26,35 +27,63 @@ pub struct SolutionInfo {
 #[derive(Debug, Clone)]
 pub struct Dataset {
     pub data: SensitivityData,
-    /// The one context variable of Θ_s (e.g. `slope`).
-    pub variable: String,
+    /// The context variables of Θ_s, by name (e.g. `slope`; `height`,
+    /// `mass`): a context key's values are theirs, in this order.
+    pub variables: Vec<String>,
     /// By solution id.
     pub solutions: Vec<SolutionInfo>,
 }
 
 impl Dataset {
-    /// A context variable given (by `flag`, as `given`) must be the one D_s varies.
-    pub fn check_variable(&self, name: &str, given: &str, flag: &str) -> Result<(), Error> {
-        if name != self.variable {
+    /// The key of a context given (by `flag`, as `given`): it must set the
+    /// variables D_s varies, and no other.
+    pub fn key(&self, context: &Context, given: &str, flag: &str) -> Result<ContextKey, Error> {
+        let names: Vec<&String> = context.keys().collect();
+        if names != self.variables.iter().collect::<Vec<_>>() {
+            let example: Vec<String> =
+                self.variables.iter().map(|v| format!("{v}=VALUE")).collect();
             return Err(Error::usage(format!(
-                "{flag} {given}: the sensitivity dataset D_s varies `{}`; give {flag} {}=VALUE",
-                self.variable, self.variable
+                "{flag} {given}: the sensitivity dataset D_s varies {}; give {flag} {}",
+                self.variables.iter().map(|v| format!("`{v}`")).collect::<Vec<_>>().join(" and "),
+                example.join(",")
             )));
         }
-        Ok(())
+        let values: Vec<f64> = self.variables.iter().map(|v| context[v]).collect();
+        Ok(ContextKey::point(&values))
+    }
+
+    /// The context of a key: its variables with their values.
+    pub fn context(&self, key: ContextKey) -> Context {
+        self.variables.iter().cloned().zip(key.values().iter().copied()).collect()
+    }
+
+    /// `slope=3`, `height=1.75,mass=76.5`: how people read a context.
+    pub fn label(&self, key: ContextKey) -> String {
+        features::context_label(&self.context(key))
+    }
+
+    /// The one variable of D_s; an error naming `what` for points of several.
+    pub fn one_variable(&self, what: &str) -> Result<&str, Error> {
+        match self.variables.as_slice() {
+            [one] => Ok(one),
+            several => Err(Error::usage(format!(
+                "{what} works on one context variable; D_s varies {}",
+                several.join(" and ")
+            ))),
+        }
     }
 
     /// D_s restricted to the rows at `values` (the thesis's reduced
-    /// dataset); each value must be a context of Θ_s.
+    /// dataset, one context variable); each value must be a context of Θ_s.
     pub fn restricted(&self, values: &[f64]) -> Result<SensitivityData, Error> {
+        let variable = self.one_variable("--reduced")?;
         let keys: Vec<ContextKey> = values.iter().map(|&v| ContextKey::new(v)).collect();
         for key in &keys {
             if !self.data.contexts().contains(key) {
                 let allowed: Vec<String> =
                     self.data.contexts().iter().map(|c| c.to_string()).collect();
                 return Err(Error::usage(format!(
-                    "--reduced: {}={key} is not a context of D_s; allowed: {}",
-                    self.variable,
+                    "--reduced: {variable}={key} is not a context of D_s; allowed: {}",
                     allowed.join(", ")
                 )));
             }
@@ -66,7 +95,8 @@ impl Dataset {
     }
 }
 
-/// D_s of the store; it must be complete and over one context variable.
+/// D_s of the store; it must be complete, its contexts setting the same
+/// variables (at most [`MAX_VARIABLES`]).
 pub fn load(store: &Store) -> Result<Dataset, Error> {
     let path = store.path().display();
     if store.sensitivity_min_speed()?.is_none() {
@@ -82,18 +112,28 @@ pub fn load(store: &Store) -> Result<Dataset, Error> {
             contexts.len() * solutions.len()
         )));
     }
-    let variable = match contexts.first().map(|(_, c)| c.keys().cloned().collect::<Vec<_>>()) {
-        Some(names) if names.len() == 1 => names[0].clone(),
-        Some(names) => {
-            return Err(Error::usage(format!(
-                "{path}: its contexts set {} variables ({}); adaptation identifies one context variable",
-                names.len(),
-                names.join(", ")
-            )));
-        }
+    let variables: Vec<String> = match contexts.first() {
+        Some((_, c)) => c.keys().cloned().collect(),
         None => return Err(super::no_sensitivity(store)),
     };
-    let value_of = |id: i64| contexts.iter().find(|(c, _)| *c == id).map(|(_, c)| c[&variable]);
+    if variables.len() > MAX_VARIABLES {
+        return Err(Error::usage(format!(
+            "{path}: its contexts set {} variables ({}); adaptation identifies at most {MAX_VARIABLES}",
+            variables.len(),
+            variables.join(", ")
+        )));
+    }
+    if let Some((_, other)) = contexts.iter().find(|(_, c)| !c.keys().eq(variables.iter())) {
+        return Err(Error::Failed(format!(
+            "{path}: D_s's contexts set different variables ({} and {})",
+            variables.join(", "),
+            other.keys().cloned().collect::<Vec<_>>().join(", ")
+        )));
+    }
+    let value_of = |id: i64| {
+        let (_, c) = contexts.iter().find(|(c, _)| *c == id)?;
+        Some(ContextKey::point(&variables.iter().map(|v| c[v]).collect::<Vec<_>>()))
+    };
     // The backend's features (an external one declares its own), in its order.
     let catalog = crate::setup::stored_catalog(store)?;
     let features: Vec<(String, features::Direction)> = catalog
@@ -105,9 +145,7 @@ pub fn load(store: &Store) -> Result<Dataset, Error> {
         .into_iter()
         .map(|t| Row {
             solution: t.solution_id as usize,
-            context: ContextKey::new(
-                value_of(t.test_context_id).expect("every trial's context is stored"),
-            ),
+            context: value_of(t.test_context_id).expect("every trial's context is stored"),
             success: t.success,
             features: t
                 .penalized
@@ -131,5 +169,5 @@ pub fn load(store: &Store) -> Result<Dataset, Error> {
             })
         })
         .collect::<Result<_, Error>>()?;
-    Ok(Dataset { data, variable, solutions })
+    Ok(Dataset { data, variables, solutions })
 }
