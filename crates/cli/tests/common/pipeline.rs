@@ -125,7 +125,7 @@ pub fn pipeline_over_two_frictions(
         "θ_id outside D_s's contexts: {identification}"
     );
     let decisions = "SELECT count(*) FROM adaptation_results WHERE dataset = 'full'";
-    assert_eq!(count(&store, decisions), 2 * 2 * 4, "unknowns × requirements × approaches");
+    assert_eq!(count(&store, decisions), 2 * 2 * 7, "unknowns × requirements × approaches");
     assert_eq!(
         count(&store, "SELECT count(*) FROM adaptation_trials"),
         2 * solutions,
