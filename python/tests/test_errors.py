@@ -120,7 +120,11 @@ def test_bad_stage_input_raises_usage_error(cli, with_sensitivity, tmp_path):
             "D_s varies `slope`",
         ),
         (lambda: gaitlab.adapt(store, {"slope": 3}, "speed", c_d=2.0, progress=False), None, "c_d"),
-        (lambda: gaitlab.adapt(store, {"slope": 3, "friction": 1}, "speed"), None, "give one variable"),
+        (
+            lambda: gaitlab.adapt(store, {"slope": 3, "friction": 1}, "speed"),
+            None,
+            "D_s varies `slope`; give context slope=VALUE",
+        ),
         (
             lambda: gaitlab.adapt_eval(store, "slope=1:x:1", "speed", progress=False),
             ["adapt-eval", store, "--unknown", "slope=1:x:1", "--requirements", "speed"],
