@@ -31,14 +31,15 @@ def sensitivity(
 ) -> List[_Table]: ...
 def adapt(
     store: str,
-    name: str,
-    unknown: float,
+    context: str,
     requirements: str,
     naive: bool,
     c_s: Optional[int],
     c_d: Optional[float],
     mode: Optional[str],
     features: Optional[str],
+    max_trials: int,
+    min_speed: float,
     workers: Optional[int] = None,
     progress: _Callback = None,
 ) -> str: ...
@@ -54,6 +55,9 @@ def adapt_eval(
     features: Optional[str],
     zero_method: Optional[str],
     min_speed: float,
+    max_trials: int,
+    margin: float,
+    neighbours: int,
     workers: Optional[int] = None,
     progress: _Callback = None,
 ) -> List[_Table]: ...

@@ -8,8 +8,8 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use analysis::{
-    DatasetResults, Fallback, Identification, IdentificationOptions, Requirements, Run, ZeroMethod,
-    select_at_context, wilcoxon,
+    ContextKey, DatasetResults, Fallback, Identification, IdentificationOptions, Requirements,
+    RobustOptions, Run, ZeroMethod, select_at_context, wilcoxon,
 };
 use common::*;
 use features::Context;
@@ -54,16 +54,18 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     let (_dir, experiment, path) = with_sensitivity("adapt-online");
     let mut store = Store::open_existing(&path).unwrap();
     let data = dataset::load(&store).unwrap();
-    assert_eq!((data.variable.as_str(), data.data.contexts().len()), ("slope", 9));
+    assert_eq!((data.variables.clone(), data.data.contexts().len()), (vec!["slope".into()], 9));
     let speed = named("speed", &data.data);
     let evaluator = evaluator(2, &experiment, toy_trial);
     let result = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 5.0,
+            unknown: ContextKey::new(5.0),
             options: options(),
             requirements: speed.clone(),
             naive: true,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -91,7 +93,7 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     );
     assert!(result.naive.is_some());
     // The toy's features change with the slope, so x_id's walk at 5 looks like D_s's slope 5.
-    assert_eq!(result.identified.context.value(), 5.0);
+    assert_eq!(result.identified.context.scalar().unwrap(), 5.0);
     assert!(result.decision.as_secs_f64() < 0.5);
     let trials = count(&path, "SELECT count(*) FROM adaptation_trials");
     assert!((2..=3).contains(&trials), "{trials}");
@@ -100,10 +102,12 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     let again = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 5.0,
+            unknown: ContextKey::new(5.0),
             options: options(),
             requirements: speed.clone(),
             naive: true,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -121,17 +125,69 @@ fn one_adaptation_identifies_chooses_on_d_id_and_walks_there() {
     );
 }
 
+#[test]
+fn after_a_slow_final_trial_the_online_adaptation_tries_again_and_keeps_the_best() {
+    let (_dir, experiment, path) = with_sensitivity("adapt-feedback");
+    let mut store = Store::open_existing(&path).unwrap();
+    let data = dataset::load(&store).unwrap();
+    let evaluator = evaluator(2, &experiment, toy_trial);
+    let plan = |unknown: f64, max_trials: usize| AdaptPlan {
+        dataset: data.clone(),
+        unknown: ContextKey::new(unknown),
+        options: options(),
+        requirements: named("balanced-slope", &data.data),
+        naive: false,
+        max_trials,
+        min_speed: MIN_SPEED,
+    };
+    let mut fed_back = 0;
+    for unknown in [0.5, 2.5, 4.5, 6.5] {
+        let thesis = online::run(&plan(unknown, 2), &mut store, &evaluator, &mut Quiet).unwrap();
+        let result = online::run(&plan(unknown, 4), &mut store, &evaluator, &mut Quiet).unwrap();
+        // The thesis's two trials: no feedback, the same x*.
+        assert!(thesis.feedback.is_empty() && thesis.kept.is_none());
+        assert_eq!(thesis.selection.solution, result.selection.solution);
+        let slow = !(result.final_trial.success
+            && result.final_trial.measured["v_mean"].is_some_and(|v| v >= MIN_SPEED));
+        assert_eq!(slow, !result.feedback.is_empty(), "{result:?}");
+        assert!(result.trials() <= 4);
+        if slow {
+            fed_back += 1;
+            // Each step tried a solution not tried before, and the robot
+            // keeps one that walked if any did.
+            let mut solutions: Vec<usize> =
+                result.feedback.iter().map(|s| s.selection.solution).collect();
+            solutions.push(result.selection.solution);
+            solutions.sort();
+            solutions.dedup();
+            assert_eq!(solutions.len(), result.trials() - 1);
+            let any_walked =
+                result.final_trial.success || result.feedback.iter().any(|s| s.trial.success);
+            assert_eq!(result.kept().1.success, any_walked);
+        }
+    }
+    assert!(fed_back > 0, "some final trial is slower than {MIN_SPEED} m/s");
+    let feedback = "SELECT count(*) FROM adaptation_results WHERE approach = 'feedback'";
+    assert_eq!(count(&path, feedback), fed_back);
+}
+
+/// m/s: adapt-eval's minimum speed in these tests.
+const MIN_SPEED: f64 = 0.5;
+
 fn plan(data: &dataset::Dataset, oracle: bool) -> EvalPlan {
     EvalPlan {
         dataset: data.clone(),
-        unknown: (0..8).map(|i| 0.5 + i as f64).chain([3.0]).collect(),
+        unknown: (0..8).map(|i| 0.5 + i as f64).chain([3.0]).map(ContextKey::new).collect(),
         requirements: vec![named("speed", &data.data), named("balanced-slope", &data.data)],
         reduced: Some(vec![0.0, 4.0, 8.0]),
         options: options(),
         oracle,
-        min_speed: 0.0075,
+        // Fast enough that some final trials call for feedback.
+        min_speed: MIN_SPEED,
         seed: 7,
         zero_method: ZeroMethod::Pratt,
+        max_trials: 4,
+        robust: RobustOptions::default(),
     }
 }
 
@@ -175,13 +231,13 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
     assert_eq!(result.results[1].dataset.to_string(), "reduced:0,4,8");
     let full = &result.results[0];
     assert_eq!(full.identifications.len(), 9);
-    assert_eq!(full.runs.len(), 9 * 2 * 4, "unknowns × requirements × approaches");
+    assert_eq!(full.runs.len(), 9 * 2 * 7, "unknowns × requirements × approaches");
     // The oracle ran every solution at every unknown value.
     let solutions = count(&path, "SELECT count(*) FROM sensitivity_solutions");
     assert_eq!(count(&path, "SELECT count(*) FROM adaptation_trials"), solutions * 9);
     // An unknown value that is in Θ_s is identified exactly (the toy is deterministic).
-    let at3 = full.identifications.iter().find(|i| i.unknown == 3.0).unwrap();
-    assert_eq!(at3.theta_id, 3.0);
+    let at3 = full.identifications.iter().find(|i| i.unknown == ContextKey::new(3.0)).unwrap();
+    assert_eq!(at3.theta_id, ContextKey::new(3.0));
     // Under `speed`, no approach walks faster among the successes than the oracle.
     for u in full.identifications.iter().map(|i| i.unknown) {
         let runs: Vec<&Run> =
@@ -191,6 +247,32 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
             assert!(oracle.success && run.v_mean <= oracle.v_mean, "{run:?} beats {oracle:?}");
         }
     }
+    // Feedback: ID's choice when that walked fast enough; otherwise more
+    // trials, within the budget of 4, and the best of them.
+    let mut fed_back = 0;
+    for id in full.runs.iter().filter(|r| r.approach.as_str() == "id") {
+        let feedback = full
+            .runs
+            .iter()
+            .find(|r| {
+                r.approach.as_str() == "feedback"
+                    && (r.unknown, r.requirements) == (id.unknown, id.requirements)
+            })
+            .unwrap();
+        let fast = id.success && id.v_mean_measured.is_some_and(|v| v >= MIN_SPEED);
+        if fast {
+            assert_eq!((feedback.solution, feedback.trials), (id.solution, Some(2)), "{id:?}");
+        } else {
+            let trials = feedback.trials.unwrap();
+            assert!((3..=4).contains(&trials), "{feedback:?}");
+            // It keeps the best of its trials, ID's choice among them.
+            assert!(feedback.success || !id.success, "{feedback:?} against {id:?}");
+            fed_back += 1;
+        }
+    }
+    assert!(fed_back > 0, "the toy's ID choice is unsatisfactory somewhere");
+    let between = full.identifications.iter().filter(|i| i.theta_between.is_some()).count();
+    assert_eq!(between, 9, "x_id's features are fitted at every unknown");
     let tables = result.tables();
     let names: Vec<&str> = tables.iter().map(|t| t.name.as_str()).collect();
     assert_eq!(
@@ -199,15 +281,17 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
             "adapt-eval-wilcoxon",
             "adapt-eval-summary",
             "adapt-eval-identification",
+            "adapt-eval-identification-error",
             "adapt-eval-fallbacks",
             "adapt-eval-wilcoxon-reduced",
             "adapt-eval-summary-reduced",
             "adapt-eval-identification-reduced",
+            "adapt-eval-identification-error-reduced",
             "adapt-eval-fallbacks-reduced"
         ]
     );
-    assert_eq!(tables[1].rows.len(), 2 * 4);
-    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_results"), 2 * 9 * 2 * 4);
+    assert_eq!(tables[1].rows.len(), 2 * 7);
+    assert_eq!(count(&path, "SELECT count(*) FROM adaptation_results"), 2 * 9 * 2 * 7);
 
     // One worker gives the same store; so does a run stopped after its first batch, resumed.
     evaluate(&other, &experiment, 1, true, &mut Quiet);
@@ -230,13 +314,13 @@ fn the_evaluation_runs_every_approach_is_deterministic_and_resumes() {
         panic!()
     };
     assert!(count(&lean, "SELECT count(*) FROM adaptation_trials") < solutions * 9);
-    assert_eq!(lean_result.results[0].runs.len(), 9 * 2 * 3);
+    assert_eq!(lean_result.results[0].runs.len(), 9 * 2 * 6);
 }
 
 /// A final trial; a fall (v < 0) measured −v/10 m/s before it.
 fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) -> Run {
     Run {
-        unknown,
+        unknown: ContextKey::new(unknown),
         requirements: 0,
         approach: approach.parse().unwrap(),
         theta: None,
@@ -245,11 +329,12 @@ fn run(unknown: f64, approach: &'static str, success: bool, v: f64, tau: f64) ->
         v_mean: Some(v),
         v_mean_measured: Some(if success { v } else { -v / 10.0 }),
         torque: Some(tau),
+        trials: Some(if approach == "id" { 2 } else { 1 }),
     }
 }
 
 fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
-    let mut unknown: Vec<f64> = runs.iter().map(|r| r.unknown).collect();
+    let mut unknown: Vec<ContextKey> = runs.iter().map(|r| r.unknown).collect();
     unknown.dedup();
     let identifications = unknown
         .iter()
@@ -257,18 +342,20 @@ fn hand_made(runs: Vec<Run>, zero_method: ZeroMethod) -> Evaluation {
             unknown: u,
             id_solution: 1,
             id_walked: true,
-            theta_id: u + 0.5,
+            theta_id: ContextKey::new(u.scalar().unwrap() + 0.5),
             distance: 0.1,
-            random_theta: 0.0,
+            random_theta: ContextKey::new(0.0),
+            theta_between: Some(u.scalar().unwrap() + 0.25),
         })
         .collect();
     Evaluation {
-        variable: "slope".into(),
+        variables: vec!["slope".into()],
         requirements: vec!["speed".into()],
         torque: Some("tau_mean".into()),
         min_speed: 0.1,
         oracle: false,
         zero_method,
+        max_trials: 4,
         results: vec![DatasetResults { dataset: "full".parse().unwrap(), identifications, runs }],
         fallbacks: Vec::new(),
     }
@@ -287,8 +374,8 @@ fn the_tables_of_hand_made_runs() {
         runs.push(run(u, "naive", true, 0.07, 2.0));
     }
     let tables = hand_made(runs, ZeroMethod::Pratt).tables();
-    let [wilcoxon_table, summary, identification, fallbacks] = &tables[..] else {
-        panic!("four tables")
+    let [wilcoxon_table, summary, identification, errors, fallbacks] = &tables[..] else {
+        panic!("five tables")
     };
     // ID vs random on v_mean, as analysis::wilcoxon computes it; ID better in 3 of 4.
     let test = wilcoxon(&id_v, &random_v, ZeroMethod::Pratt).unwrap();
@@ -322,8 +409,11 @@ fn the_tables_of_hand_made_runs() {
     let cells = |approach: &str| {
         summary.rows.iter().find(|r| r[1] == Value::text(approach)).unwrap().clone()
     };
+    assert_eq!(summary.header[3], "trials_used_mean");
+    assert_eq!(cells("id")[3], Value::Real(2.0, 2));
+    assert_eq!(cells("random")[3], Value::Real(1.0, 2));
     assert_eq!(
-        summary.header[3..9],
+        summary.header[4..10],
         [
             "success_percent",
             "success_min_speed_percent",
@@ -334,7 +424,7 @@ fn the_tables_of_hand_made_runs() {
         ]
     );
     assert_eq!(
-        cells("id")[3..9],
+        cells("id")[4..10],
         [
             Value::Real(100.0, 1),
             Value::Real(75.0, 1),
@@ -345,25 +435,38 @@ fn the_tables_of_hand_made_runs() {
         ]
     );
     let random = cells("random");
-    assert_eq!(random[3..5], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
+    assert_eq!(random[4..6], [Value::Real(75.0, 1), Value::Real(25.0, 1)]);
     // The fall at 2.5: measured 0.06 m/s before it, penalized −0.6.
     let real = |value: &Value| match value {
         Value::Real(v, _) => *v,
         other => panic!("{other:?}"),
     };
-    assert!((real(&random[5]) - (0.05 + 0.13 + 0.06 + 0.02) / 4.0).abs() < 1e-12);
-    assert_eq!(random[6], Value::Real(0.13, 4), "the one success at least 0.1 m/s");
-    assert!((real(&random[7]) - (-0.4 / 4.0)).abs() < 1e-12);
-    assert_eq!(random[8], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
+    assert!((real(&random[6]) - (0.05 + 0.13 + 0.06 + 0.02) / 4.0).abs() < 1e-12);
+    assert_eq!(random[7], Value::Real(0.13, 4), "the one success at least 0.1 m/s");
+    assert!((real(&random[8]) - (-0.4 / 4.0)).abs() < 1e-12);
+    assert_eq!(random[9], Value::Real((0.05 + 0.13 + 0.02) / 3.0, 4));
     assert_eq!(
-        (cells("naive")[4].clone(), cells("naive")[6].clone()),
+        (cells("naive")[5].clone(), cells("naive")[7].clone()),
         (Value::Real(0.0, 1), Value::Empty)
     );
     assert!(summary.title.contains("thesis Table 7.5's two rates"), "{}", summary.title);
     assert!(fallbacks.rows.is_empty() && fallbacks.title.ends_with("; none"), "{fallbacks:?}");
     assert_eq!(
-        identification.rows[0][..3],
-        [Value::Real(0.5, 2), Value::Real(1.0, 2), Value::Real(0.5, 2)]
+        identification.rows[0][..5],
+        [
+            Value::Real(0.5, 2),
+            Value::Real(1.0, 2),
+            Value::Real(0.5, 2),
+            Value::Real(0.75, 2),
+            Value::Real(0.25, 2)
+        ]
+    );
+    // Mean |error|: 0.5 for the nearest sample, 0.25 between, 0.5 + 1.5 + 2.5 + 3.5 over 4 random.
+    let error_of =
+        |method: &str| errors.rows.iter().find(|r| r[0] == Value::text(method)).unwrap()[2].clone();
+    assert_eq!(
+        [error_of("id"), error_of("between"), error_of("random")],
+        [Value::Real(0.5, 3), Value::Real(0.25, 3), Value::Real(2.0, 3)]
     );
 }
 
@@ -380,10 +483,12 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     let adapted = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 5.0,
+            unknown: ContextKey::new(5.0),
             options: options(),
             requirements: speed.clone(),
             naive: true,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -394,10 +499,12 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     let at3 = online::run(
         &AdaptPlan {
             dataset: data.clone(),
-            unknown: 3.0,
+            unknown: ContextKey::new(3.0),
             options: options(),
             requirements: speed.clone(),
             naive: false,
+            max_trials: 2,
+            min_speed: 0.0075,
         },
         &mut store,
         &evaluator,
@@ -406,7 +513,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     .unwrap();
 
     let stored = pipeline::adaptation::stored::read(&store).unwrap().expect("adaptation results");
-    assert_eq!(stored.variable, "slope");
+    assert_eq!(stored.variables, ["slope"]);
     let evaluation = stored.evaluation.expect("adapt-eval's results");
     assert_eq!(evaluation.settings, pipeline::adaptation::settings_key(&options()));
     assert!(evaluation.other_settings.is_empty());
@@ -418,7 +525,7 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
     // plan asks for slope 3 twice; the store holds it once).
     let ordered = |results: &DatasetResults| {
         let mut results = results.clone();
-        results.identifications.sort_by(|a, b| a.unknown.total_cmp(&b.unknown));
+        results.identifications.sort_by_key(|i| i.unknown);
         results.identifications.dedup();
         results.runs.sort_by(|a, b| {
             (a.unknown, a.requirements, a.approach)
@@ -426,22 +533,28 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
                 .unwrap()
         });
         results.runs.dedup();
+        // The trials an approach used are not stored (a decision keeps its final choice).
+        results.runs.iter_mut().for_each(|r| r.trials = None);
         results
     };
     let read: Vec<DatasetResults> = evaluation.datasets.iter().map(|(_, r)| ordered(r)).collect();
     assert_eq!(read, result.results.iter().map(ordered).collect::<Vec<_>>());
-    let sampled: Vec<&Vec<f64>> = evaluation.datasets.iter().map(|(s, _)| s).collect();
-    assert_eq!(sampled, [&(0..=8).map(f64::from).collect::<Vec<_>>(), &vec![0.0, 4.0, 8.0]]);
+    let sampled: Vec<Vec<f64>> = evaluation
+        .datasets
+        .iter()
+        .map(|(s, _)| s.iter().map(|k| k.scalar().unwrap()).collect())
+        .collect();
+    assert_eq!(sampled, [(0..=8).map(f64::from).collect::<Vec<_>>(), vec![0.0, 4.0, 8.0]]);
 
     let [first, online] = &stored.online[..] else {
         panic!("two online adaptations: {:?}", stored.online)
     };
     assert_eq!(
         (first.unknown, first.chosen.solution_id, &first.naive),
-        (3.0, at3.selection.solution as i64, &None)
+        (ContextKey::new(3.0), at3.selection.solution as i64, &None)
     );
-    assert_eq!((online.unknown, online.requirements.as_str()), (5.0, "speed"));
-    assert_eq!(online.identified, adapted.identified.context.value());
+    assert_eq!((online.unknown, online.requirements.as_str()), (ContextKey::new(5.0), "speed"));
+    assert_eq!(online.identified, adapted.identified.context);
     assert_eq!(
         (online.chosen.solution_id, &online.chosen.trial),
         (adapted.selection.solution as i64, &adapted.final_trial)

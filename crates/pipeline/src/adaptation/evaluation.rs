@@ -8,7 +8,18 @@
 //! - **naive**: no identification, Alg. 8 over all of D_s;
 //! - **oracle** (optional): every solution of D_s walks at the unknown
 //!   value, and Alg. 8 chooses on those true rows — no selection from this
-//!   dataset can do better by the requirements.
+//!   dataset can do better by the requirements;
+//!
+//! and three beyond the thesis (its perspectives), each measured the same way:
+//!
+//! - **feedback** (8.5.2): ID, then, while the last final trial fell or
+//!   walked slower than the minimum speed, another choice at the
+//!   neighbouring context b* points to, up to `max_trials` trials in all;
+//!   the robot keeps the best of its trials;
+//! - **between** (8.5.6): θ estimated between the samples on x_id's fitted
+//!   features, then Alg. 8 on D_s's rows interpolated there;
+//! - **robust** (8.4.1): θ_id, then Alg. 8 among the rows whose neighbours
+//!   in parameter space walk there too.
 //!
 //! Optionally all of it again with D_s restricted to some contexts (the
 //! thesis's reduced dataset). Decisions are recomputed from the stored
@@ -19,9 +30,10 @@ use std::collections::HashMap;
 
 use analysis::{
     Approach, ContextKey, DatasetResults, DatasetVariant, Fallback, IdSolution, Identification,
-    IdentificationOptions, IdentifiedContext, Normalization, Row, Run, Selection, SensitivityData,
-    WilcoxonError, ZeroMethod, identify_context, random_context, select_at_context,
-    select_id_solution, select_solution, summarize, wilcoxon,
+    IdentificationOptions, IdentifiedContext, Normalization, RobustOptions, Row, Run, Selection,
+    SensitivityData, Tried, WilcoxonError, ZeroMethod, best_tried, estimate_context,
+    identify_context, mean, next_choice, random_context, rows_at, satisfied, select_at_context,
+    select_id_solution, select_robust, select_solution, summarize, wilcoxon,
 };
 use store::{Decision, IdentificationRow, Store};
 
@@ -41,10 +53,11 @@ pub const RANDOM: &str = "adapt-eval.random";
 pub struct EvalPlan {
     /// D_s, read from the store.
     pub dataset: Dataset,
-    /// θ_new values of D_s's context variable.
-    pub unknown: Vec<f64>,
+    /// The unknown contexts θ_new (keys of D_s's context variables).
+    pub unknown: Vec<ContextKey>,
     pub requirements: Vec<NamedRequirements>,
-    /// Contexts of the reduced D_s, if the evaluation is to be repeated on it.
+    /// Contexts of the reduced D_s (one context variable), if the
+    /// evaluation is to be repeated on it.
     pub reduced: Option<Vec<f64>>,
     pub options: IdentificationOptions,
     pub oracle: bool,
@@ -54,17 +67,51 @@ pub struct EvalPlan {
     pub seed: u64,
     /// How the Wilcoxon tests treat equal pairs.
     pub zero_method: ZeroMethod,
+    /// The feedback approach's trial budget at one unknown value, the
+    /// identification trial included (≥ 2; 2 is ID).
+    pub max_trials: usize,
+    /// The robust approach's margin.
+    pub robust: RobustOptions,
+}
+
+/// The fewest trials the feedback approach may be given: x_id's and one final.
+pub const MIN_TRIALS: usize = 2;
+
+/// The feedback approach's trial budget, checked.
+pub fn check_max_trials(max_trials: usize) -> Result<(), String> {
+    if max_trials < MIN_TRIALS {
+        return Err(format!(
+            "--max-trials {max_trials}: at least {MIN_TRIALS} (x_id's trial and one final trial)"
+        ));
+    }
+    Ok(())
+}
+
+/// The robust approach's settings, checked: `margin` in [0, 1], at least
+/// one neighbour.
+pub fn robust_options(margin: f64, neighbours: usize) -> Result<RobustOptions, String> {
+    if !(0.0..=1.0).contains(&margin) {
+        return Err(format!(
+            "--margin {margin}: the fraction of neighbours that must walk, in [0, 1]"
+        ));
+    }
+    if neighbours == 0 {
+        return Err("--neighbours 0: at least 1 neighbour in parameter space".to_owned());
+    }
+    Ok(RobustOptions { neighbours, margin })
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
-    pub variable: String,
+    /// D_s's context variables.
+    pub variables: Vec<String>,
     pub requirements: Vec<String>,
     /// The torque objective's feature, if the exploration had one.
     pub torque: Option<String>,
     pub min_speed: f64,
     pub oracle: bool,
     pub zero_method: ZeroMethod,
+    pub max_trials: usize,
     pub results: Vec<DatasetResults>,
     /// Per dataset (as `results`): every fallback Algs. 5–8 took.
     pub fallbacks: Vec<Vec<FallbackAt>>,
@@ -73,8 +120,8 @@ pub struct Evaluation {
 /// A fallback of Algs. 5–8 in the evaluation, and where it was taken.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FallbackAt {
-    /// The unknown value; `None` for x_id's choice (once per dataset).
-    pub unknown: Option<f64>,
+    /// The unknown context; `None` for x_id's choice (once per dataset).
+    pub unknown: Option<ContextKey>,
     /// For Alg. 8: the requirements (index in the plan's) and the approach.
     pub choice: Option<(usize, Approach)>,
     pub fallback: Fallback,
@@ -92,8 +139,20 @@ pub enum EvalEnd {
 struct Choice {
     requirements: usize,
     approach: Approach,
-    theta: Option<f64>,
+    theta: Option<ContextKey>,
     solution: usize,
+    /// Trials the approach ran at the unknown value.
+    trials: usize,
+}
+
+/// The feedback approach at one unknown value, under one requirements.
+struct FeedbackLoop {
+    /// Index in `decided`.
+    decided: usize,
+    requirements: usize,
+    tried: Vec<Tried>,
+    /// The choice of the round in progress (not yet in `tried`).
+    pending: Option<(ContextKey, usize)>,
 }
 
 /// Runs the evaluation, resuming from the stored trials.
@@ -105,6 +164,7 @@ pub fn run(
 ) -> Result<EvalEnd, Error> {
     let dataset = &plan.dataset;
     plan.options.validate().map_err(analysis_error)?;
+    check_max_trials(plan.max_trials).map_err(Error::usage)?;
     let mut variants: Vec<(DatasetVariant, SensitivityData)> =
         vec![(DatasetVariant::Full, dataset.data.clone())];
     if let Some(values) = &plan.reduced {
@@ -112,7 +172,7 @@ pub fn run(
     }
     let torque = crate::sensitivity::torque_objective(store)?;
     let session = store.begin_session("adapt-eval", evaluator.workers())?;
-    let mut cache = TrialCache::open(store, &dataset.variable, &plan.unknown, evaluator)?;
+    let mut cache = TrialCache::open(store, &dataset.variables, &plan.unknown, evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
 
     // Stage 1: the identification trials (and, for the oracle, every solution).
@@ -135,10 +195,10 @@ pub fn run(
     }
 
     // Stage 2: every decision, then the final trials they need.
-    let truth: HashMap<u64, SensitivityData> = if plan.oracle {
+    let truth: HashMap<ContextKey, SensitivityData> = if plan.oracle {
         plan.unknown
             .iter()
-            .map(|&u| Ok((u.to_bits(), truth_at(&cache, dataset, u)?)))
+            .map(|&u| Ok((u, truth_at(&cache, dataset, u)?)))
             .collect::<Result<_, Error>>()?
     } else {
         HashMap::new()
@@ -146,6 +206,7 @@ pub fn run(
     let mut decided: Vec<(usize, Identification, Vec<Choice>)> = Vec::new();
     let mut decisions = Decisions::default();
     let mut fallbacks: Vec<Vec<FallbackAt>> = vec![Vec::new(); prepared.len()];
+    let oracle_trials = dataset.solutions.len();
     for (v, (_, data, norm, id)) in prepared.iter().enumerate() {
         let found = &mut fallbacks[v];
         found.extend(id.fallbacks(&plan.options).into_iter().map(|fallback| FallbackAt {
@@ -163,44 +224,75 @@ pub fn run(
             .collect::<Result<_, _>>()?;
         for &u in &plan.unknown {
             let trial = cache.get(id.solution, u).expect("stage 1 stored it");
-            let identified =
-                identify_context(data, norm, id, &observation(trial)).map_err(analysis_error)?;
-            found.extend(
-                identified.fallbacks(data, trial.success).into_iter().map(|fallback| FallbackAt {
+            let b_new = observation(trial);
+            let identified = identify_context(data, norm, id, &b_new).map_err(analysis_error)?;
+            let mut at_u = |choice: Option<(usize, Approach)>, fallbacks: Vec<Fallback>| {
+                found.extend(fallbacks.into_iter().map(|fallback| FallbackAt {
                     unknown: Some(u),
-                    choice: None,
+                    choice,
                     fallback,
-                }),
-            );
-            let drawn = random_context(data, derive_seed(plan.seed, RANDOM, (u + 0.0).to_bits()));
+                }))
+            };
+            at_u(None, identified.fallbacks(data, trial.success));
+            let estimate = estimate_context(data, norm, id, &b_new).map_err(analysis_error)?;
+            let between = match &estimate {
+                Some(estimate) => {
+                    Some((estimate.value, rows_at(data, estimate.value).map_err(analysis_error)?))
+                }
+                None => {
+                    let several = dataset.variables.len() > 1;
+                    at_u(
+                        None,
+                        vec![if several { Fallback::PointContexts } else { Fallback::NotFitted }],
+                    );
+                    None
+                }
+            };
+            let drawn = random_context(data, derive_seed(plan.seed, RANDOM, u.stream()));
             let mut choices = Vec::new();
             for (r, requirements) in plan.requirements.iter().enumerate() {
-                let at = |context: ContextKey| {
-                    select_at_context(data, context, &requirements.requirements)
-                        .map_err(analysis_error)
+                let requirements = &requirements.requirements;
+                let at = |data: &SensitivityData, context: ContextKey| {
+                    select_at_context(data, context, requirements).map_err(analysis_error)
                 };
+                let theta_id = identified.context;
+                let robust = select_robust(data, &params, theta_id, requirements, plan.robust)
+                    .map_err(analysis_error)?;
                 let mut selections = vec![
-                    (Approach::Id, Some(identified.context.value()), at(identified.context)?),
-                    (Approach::Random, Some(drawn.value()), at(drawn)?),
-                    (Approach::Naive, None, naive[r].clone()),
+                    (Approach::Id, Some(theta_id), at(data, theta_id)?, 2, Vec::new()),
+                    (Approach::Random, Some(drawn), at(data, drawn)?, 1, Vec::new()),
+                    (Approach::Naive, None, naive[r].clone(), 1, Vec::new()),
+                    (
+                        Approach::Robust,
+                        Some(theta_id),
+                        robust.selection.clone(),
+                        2,
+                        robust.fallbacks(plan.robust),
+                    ),
                 ];
-                if let Some(truth) = truth.get(&u.to_bits()) {
-                    let best =
-                        select_at_context(truth, ContextKey::new(u), &requirements.requirements)
-                            .map_err(analysis_error)?;
-                    selections.push((Approach::Oracle, None, best));
+                selections.push(match &between {
+                    Some((theta, rows)) => (
+                        Approach::Between,
+                        Some(ContextKey::new(*theta)),
+                        at(rows, ContextKey::new(*theta))?,
+                        2,
+                        Vec::new(),
+                    ),
+                    None => (Approach::Between, Some(theta_id), at(data, theta_id)?, 2, Vec::new()),
+                });
+                if let Some(truth) = truth.get(&u) {
+                    let best = at(truth, u)?;
+                    selections.push((Approach::Oracle, None, best, oracle_trials, Vec::new()));
                 }
-                for (approach, theta, selection) in selections {
-                    found.extend(selection.fallbacks().into_iter().map(|fallback| FallbackAt {
-                        unknown: Some(u),
-                        choice: Some((r, approach)),
-                        fallback,
-                    }));
+                for (approach, theta, selection, trials, mut extra) in selections {
+                    extra.extend(selection.fallbacks());
+                    at_u(Some((r, approach)), extra);
                     choices.push(Choice {
                         requirements: r,
                         approach,
                         theta,
                         solution: selection.solution,
+                        trials,
                     });
                 }
             }
@@ -208,21 +300,16 @@ pub fn run(
                 unknown: u,
                 id_solution: id.solution,
                 id_walked: trial.success,
-                theta_id: identified.context.value(),
+                theta_id: identified.context,
                 distance: identified.distance,
-                random_theta: drawn.value(),
+                random_theta: drawn,
+                theta_between: estimate.as_ref().map(|e| e.value),
             };
-            decisions.identification(
-                &prepared[v].0,
-                cache.id(u),
-                id,
-                &identified,
-                Some(drawn.value()),
-            );
+            decisions.identification(&prepared[v].0, cache.id(u), id, &identified, Some(drawn));
             decided.push((v, identification, choices));
         }
     }
-    let finals: Vec<(usize, f64)> = decided
+    let finals: Vec<(usize, ContextKey)> = decided
         .iter()
         .flat_map(|(_, i, choices)| choices.iter().map(|c| (c.solution, i.unknown)))
         .collect();
@@ -231,7 +318,68 @@ pub fn run(
         return Ok(EvalEnd::Stopped);
     }
 
-    // Stage 3: results.
+    // Stage 3: feedback, round by round (each round's trials in one batch).
+    let mut loops: Vec<FeedbackLoop> = Vec::new();
+    for (d, (_, i, choices)) in decided.iter().enumerate() {
+        for c in choices.iter().filter(|c| c.approach == Approach::Id) {
+            loops.push(FeedbackLoop {
+                decided: d,
+                requirements: c.requirements,
+                tried: Vec::new(),
+                pending: Some((i.theta_id, c.solution)),
+            });
+        }
+    }
+    for _round in MIN_TRIALS..=plan.max_trials {
+        let mut pairs = Vec::new();
+        for feedback in &mut loops {
+            let (v, identification, _) = &decided[feedback.decided];
+            let u = identification.unknown;
+            if let Some((context, solution)) = feedback.pending.take() {
+                let trial = cache.get(solution, u).expect("the previous round stored it");
+                feedback.tried.push(Tried { context, solution, observation: observation(trial) });
+            }
+            let last = cache.get(feedback.tried.last().expect("tried once").solution, u);
+            let last = last.expect("stored");
+            let speed = last.measured.get("v_mean").copied().flatten();
+            if satisfied(last.success, speed, plan.min_speed)
+                || 1 + feedback.tried.len() >= plan.max_trials
+            {
+                continue;
+            }
+            let (_, data, norm, id) = &prepared[*v];
+            let requirements = &plan.requirements[feedback.requirements].requirements;
+            let next = next_choice(data, norm, &id.features, requirements, &feedback.tried)
+                .map_err(analysis_error)?;
+            if let Some((context, selection)) = next {
+                feedback.pending = Some((context, selection.solution));
+                pairs.push((selection.solution, u));
+            }
+        }
+        if pairs.is_empty() {
+            break;
+        }
+        if !cache.run(store, &params, &pairs, evaluator, observer)? {
+            store.end_session(session)?;
+            return Ok(EvalEnd::Stopped);
+        }
+    }
+    for feedback in loops {
+        let (v, ..) = decided[feedback.decided];
+        let requirements = &plan.requirements[feedback.requirements].requirements;
+        let best =
+            best_tried(prepared[v].1, requirements, &feedback.tried).map_err(analysis_error)?;
+        let kept = &feedback.tried[best];
+        decided[feedback.decided].2.push(Choice {
+            requirements: feedback.requirements,
+            approach: Approach::Feedback,
+            theta: Some(kept.context),
+            solution: kept.solution,
+            trials: 1 + feedback.tried.len(),
+        });
+    }
+
+    // Stage 4: results.
     let mut results: Vec<DatasetResults> = prepared
         .iter()
         .map(|(name, ..)| DatasetResults {
@@ -242,7 +390,7 @@ pub fn run(
         .collect();
     for (v, identification, choices) in decided {
         let u = identification.unknown;
-        for &Choice { requirements: r, approach, theta, solution } in &choices {
+        for &Choice { requirements: r, approach, theta, solution, trials } in &choices {
             let trial = cache.get(solution, u).expect("stage 2 stored it");
             results[v].runs.push(Run {
                 unknown: u,
@@ -254,6 +402,7 @@ pub fn run(
                 v_mean: trial.penalized.get("v_mean").copied().flatten(),
                 v_mean_measured: trial.measured.get("v_mean").copied().flatten(),
                 torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
+                trials: Some(trials),
             });
             decisions.choice(
                 &results[v].dataset,
@@ -269,19 +418,24 @@ pub fn run(
     decisions.save(store, &plan.options)?;
     store.end_session(session)?;
     Ok(EvalEnd::Complete(Evaluation {
-        variable: dataset.variable.clone(),
+        variables: dataset.variables.clone(),
         requirements: plan.requirements.iter().map(|r| r.name.clone()).collect(),
         torque,
         min_speed: plan.min_speed,
         oracle: plan.oracle,
         zero_method: plan.zero_method,
+        max_trials: plan.max_trials,
         results,
         fallbacks,
     }))
 }
 
 /// The true rows at `u`: every solution of D_s, as it walked there.
-fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<SensitivityData, Error> {
+fn truth_at(
+    cache: &TrialCache,
+    dataset: &Dataset,
+    u: ContextKey,
+) -> Result<SensitivityData, Error> {
     let names = dataset.data.feature_names();
     let rows = dataset
         .solutions
@@ -290,7 +444,7 @@ fn truth_at(cache: &TrialCache, dataset: &Dataset, u: f64) -> Result<Sensitivity
             let trial = cache.get(s.solution_id, u).expect("the oracle's trials are stored");
             Row {
                 solution: s.solution_id,
-                context: ContextKey::new(u),
+                context: u,
                 success: trial.success,
                 features: trial
                     .penalized
@@ -318,7 +472,7 @@ impl Decisions {
         test_context_id: i64,
         requirements: &str,
         approach: Approach,
-        theta: Option<f64>,
+        theta: Option<ContextKey>,
         solution: usize,
     ) {
         self.choices.push(Decision {
@@ -338,14 +492,14 @@ impl Decisions {
         test_context_id: i64,
         id: &IdSolution,
         identified: &IdentifiedContext,
-        random_theta: Option<f64>,
+        random_theta: Option<ContextKey>,
     ) {
         self.identifications.push(IdentificationRow {
             settings: String::new(),
             dataset: dataset.clone(),
             test_context_id,
             id_solution: id.solution as i64,
-            theta_id: identified.context.value(),
+            theta_id: identified.context,
             distance: identified.distance,
             outcome_matched: identified.outcome_matched,
             random_theta,
@@ -399,7 +553,8 @@ impl Evaluation {
         vec![
             self.wilcoxon_table(results, &suffix, &what),
             self.summary_table(results, &suffix, &what),
-            identification_table(results, &self.variable, &suffix, &what),
+            identification_table(results, &self.variables, &suffix, &what),
+            identification_error_table(results, &self.variables, &suffix, &what),
             self.fallback_table(fallbacks, &suffix, &what),
         ]
     }
@@ -439,7 +594,7 @@ impl Evaluation {
         );
         for (r, name) in self.requirements.iter().enumerate() {
             for (feature, higher, value) in self.measures() {
-                for other in [Approach::Random, Approach::Naive] {
+                for other in Approach::in_order(false).into_iter().skip(1) {
                     let (x, y) = results.pairs(r, other, value);
                     let mut row = vec![
                         Value::text(name.clone()),
@@ -489,6 +644,7 @@ impl Evaluation {
             "requirements",
             "approach",
             "trials",
+            "trials_used_mean",
             "success_percent",
             "success_min_speed_percent",
             "v_mean_measured_all",
@@ -509,7 +665,9 @@ impl Evaluation {
                 "Final trials at the unknown contexts ({what}): success = no fall, min_speed = no fall and v_mean ≥ {min} m/s \
                  (thesis Table 7.5's two rates); v_mean measured over all trials and over the min_speed ones (Table 7.5's \
                  two averages), penalized over all trials (a fall counts its penalty: what the Wilcoxon tests compare), \
-                 and over the successful ones; {torque} penalized{}",
+                 and over the successful ones; {torque} penalized; trials_used_mean: trials per unknown value, \
+                 identification included (feedback: at most {}){}",
+                self.max_trials,
                 if self.oracle {
                     "; gap = oracle's mean − approach's (v_mean penalized), approach's − oracle's (torque)"
                 } else {
@@ -531,6 +689,10 @@ impl Evaluation {
                     Value::text(name.clone()),
                     Value::text(approach.as_str()),
                     Value::Int(v.trials as i64),
+                    Value::real(
+                        mean(of(approach).filter_map(|run| run.trials.map(|t| t as f64))),
+                        2,
+                    ),
                     Value::real(v.success_rate.map(|s| 100.0 * s), 1),
                     Value::real(measured.success_rate.map(|s| 100.0 * s), 1),
                     Value::real(measured.mean_all, 4),
@@ -558,11 +720,11 @@ impl Evaluation {
             "requirements".to_owned(),
             "approach".to_owned(),
             "count".to_owned(),
-            format!("{}_at", self.variable),
+            format!("{}_at", self.variables.join("_")),
             "what".to_owned(),
         ];
         // The first of each (fallback, choice), with every unknown value it was taken at.
-        let mut groups: Vec<(&FallbackAt, Vec<Option<f64>>)> = Vec::new();
+        let mut groups: Vec<(&FallbackAt, Vec<Option<ContextKey>>)> = Vec::new();
         for at in fallbacks {
             let same =
                 |first: &&FallbackAt| first.fallback == at.fallback && first.choice == at.choice;
@@ -597,38 +759,126 @@ impl Evaluation {
     }
 }
 
+/// Column names of a quantity per context variable: `{name}` alone for
+/// one variable (`error`), `{variable}_{name}` for several (`height_error`).
+fn per_variable(variables: &[String], name: &str) -> Vec<String> {
+    match variables {
+        [_] => vec![name.to_owned()],
+        several => several.iter().map(|v| format!("{v}_{name}")).collect(),
+    }
+}
+
+/// Per variable: `{variable}_{name}`, for every number of variables.
+fn named(variables: &[String], name: &str) -> Vec<String> {
+    variables.iter().map(|v| format!("{v}_{name}")).collect()
+}
+
+/// One cell per variable: its value in `key` (empty for `None`), `decimals` places.
+fn cells(key: Option<ContextKey>, variables: usize, decimals: usize) -> Vec<Value> {
+    (0..variables).map(|v| Value::real(key.map(|k| k.values()[v]), decimals)).collect()
+}
+
+/// Per variable, `a − b`.
+fn difference(a: ContextKey, b: ContextKey) -> ContextKey {
+    let values: Vec<f64> = a.values().iter().zip(b.values()).map(|(x, y)| x - y).collect();
+    ContextKey::point(&values)
+}
+
 fn identification_table(
     results: &DatasetResults,
-    variable: &str,
+    variables: &[String],
     suffix: &str,
     what: &str,
 ) -> Table {
-    let header = [
-        format!("{variable}_real"),
-        format!("{variable}_identified"),
-        "error".to_owned(),
-        "x_id".to_owned(),
-        "x_id_walked".to_owned(),
-        "distance".to_owned(),
-        format!("{variable}_random"),
-    ];
+    let n = variables.len();
+    // The estimate between the samples: contexts of one variable only.
+    let between = n == 1;
+    let mut header = named(variables, "real");
+    header.extend(named(variables, "identified"));
+    header.extend(per_variable(variables, "error"));
+    if between {
+        header.extend(named(variables, "between"));
+        header.push("error_between".to_owned());
+    }
+    header.extend(["x_id", "x_id_walked", "distance"].map(String::from));
+    header.extend(named(variables, "random"));
     let mut table = Table::new(
         format!("adapt-eval-identification{suffix}"),
         format!(
-            "Identification ({what}): the real unknown value, the identified θ_id (and its error), x_id and its walk there, the random draw"
+            "Identification ({what}): the real unknown context, the identified θ_id (a sampled context, Alg. 7){}, x_id and its walk there, the random draw",
+            if between {
+                " and θ estimated between the samples, each with its error"
+            } else {
+                ", with its error"
+            }
         ),
-        header.to_vec(),
+        header,
     );
     for i in &results.identifications {
-        table.rows.push(vec![
-            Value::Real(i.unknown, 2),
-            Value::Real(i.theta_id, 2),
-            Value::Real(i.theta_id - i.unknown, 2),
+        let mut row = cells(Some(i.unknown), n, 2);
+        row.extend(cells(Some(i.theta_id), n, 2));
+        row.extend(cells(Some(difference(i.theta_id, i.unknown)), n, 2));
+        if between {
+            let real = i.unknown.scalar().expect("one variable");
+            row.push(Value::real(i.theta_between, 2));
+            row.push(Value::real(i.theta_between.map(|t| t - real), 2));
+        }
+        row.extend([
             Value::Int(i.id_solution as i64),
             Value::text(if i.id_walked { "yes" } else { "no" }),
             Value::Real(i.distance, 3),
-            Value::Real(i.random_theta, 2),
         ]);
+        row.extend(cells(Some(i.random_theta), n, 2));
+        table.rows.push(row);
+    }
+    table
+}
+
+/// Mean and largest absolute identification error, per context variable,
+/// of each way of naming θ: Alg. 7's nearest sample, the estimate between
+/// the samples (one variable), the random draw.
+fn identification_error_table(
+    results: &DatasetResults,
+    variables: &[String],
+    suffix: &str,
+    what: &str,
+) -> Table {
+    let n = variables.len();
+    let mut header = vec!["method".to_owned(), "unknowns".to_owned()];
+    // `mean_abs_error` for one variable, `height_mean_abs_error` for several.
+    let column =
+        |v: &String, stat: &str| if n == 1 { stat.to_owned() } else { format!("{v}_{stat}") };
+    for v in variables {
+        header.extend([column(v, "mean_abs_error"), column(v, "max_abs_error")]);
+    }
+    let mut table = Table::new(
+        format!("adapt-eval-identification-error{suffix}"),
+        format!(
+            "Identification error ({what}): mean and largest |θ − real| over the unknown contexts ({}), for Alg. 7's nearest sample (id){} and the random draw",
+            variables.join(", "),
+            if n == 1 { ", the estimate between the samples (between)" } else { "" }
+        ),
+        header,
+    );
+    type Theta = fn(&Identification) -> Option<ContextKey>;
+    let mut methods: Vec<(&str, Theta)> = vec![("id", |i| Some(i.theta_id))];
+    if n == 1 {
+        methods.push(("between", |i| i.theta_between.map(ContextKey::new)));
+    }
+    methods.push(("random", |i| Some(i.random_theta)));
+    for (name, theta) in methods {
+        let errors: Vec<ContextKey> = results
+            .identifications
+            .iter()
+            .filter_map(|i| Some(difference(theta(i)?, i.unknown)))
+            .collect();
+        let mut row = vec![Value::text(name), Value::Int(errors.len() as i64)];
+        for v in 0..n {
+            let abs = || errors.iter().map(|e| e.values()[v].abs());
+            row.push(Value::real(mean(abs()), 3));
+            row.push(Value::real(abs().reduce(f64::max), 3));
+        }
+        table.rows.push(row);
     }
     table
 }

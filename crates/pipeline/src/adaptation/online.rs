@@ -1,13 +1,17 @@
 //! One online adaptation (`gaitlab adapt`): for an unknown context θ_new,
 //! pick x_id (Algs. 5–6), run it at θ_new (b_new), identify θ_id (Alg. 7),
-//! select x* on D_id (Alg. 8), run x* at θ_new (b*). Optionally the naive
-//! choice (Alg. 8 over all of D_s) is run there too, for comparison.
+//! select x* on D_id (Alg. 8), run x* at θ_new (b*). If b* fell or walked
+//! slower than the minimum speed, feedback (thesis 8.5.2, see
+//! `analysis::next_choice`) chooses again at a neighbouring context, up to
+//! the trial budget. Optionally the naive choice (Alg. 8 over all of D_s)
+//! is run there too, for comparison.
 
 use std::time::{Duration, Instant};
 
 use analysis::{
-    Approach, DatasetVariant, IdSolution, IdentificationOptions, IdentifiedContext, Normalization,
-    Selection, identify_context, select_at_context, select_id_solution, select_solution,
+    Approach, ContextKey, DatasetVariant, IdSolution, IdentificationOptions, IdentifiedContext,
+    Normalization, Selection, Tried, identify_context, next_choice, satisfied, select_at_context,
+    select_id_solution, select_solution,
 };
 
 use super::evaluation::Decisions;
@@ -22,7 +26,7 @@ use store::{OnlineRow, Store};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Online {
     /// θ_new.
-    pub unknown: f64,
+    pub unknown: ContextKey,
     pub id_solution: IdSolution,
     /// x_id's trial at θ_new: b_new.
     pub id_trial: StoredTrial,
@@ -31,6 +35,12 @@ pub struct Online {
     pub selection: Selection,
     /// x*'s trial at θ_new: b*.
     pub final_trial: StoredTrial,
+    /// The feedback's choices after an unsatisfactory b*, each with its
+    /// trial at θ_new, in order.
+    pub feedback: Vec<FeedbackStep>,
+    /// The trial the robot keeps: the best of x*'s and the feedback's by the
+    /// requirements (`None`: x*'s; `Some(k)`: `feedback[k]`'s).
+    pub kept: Option<usize>,
     /// The naive choice and its trial at θ_new, when asked for.
     pub naive: Option<(Selection, StoredTrial)>,
     /// Time spent deciding (normalization, x_id, θ_id, x*, and the naive
@@ -38,17 +48,44 @@ pub struct Online {
     pub decision: Duration,
 }
 
+/// One choice of the feedback: the context it was made at, and its trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeedbackStep {
+    pub context: ContextKey,
+    pub selection: Selection,
+    pub trial: StoredTrial,
+}
+
+impl Online {
+    /// Trials run at θ_new: x_id's, x*'s and the feedback's (the naive choice's not counted).
+    pub fn trials(&self) -> usize {
+        2 + self.feedback.len()
+    }
+
+    /// The kept solution and its trial at θ_new.
+    pub fn kept(&self) -> (usize, &StoredTrial) {
+        match self.kept {
+            None => (self.selection.solution, &self.final_trial),
+            Some(k) => (self.feedback[k].selection.solution, &self.feedback[k].trial),
+        }
+    }
+}
+
 /// What to adapt to, and how.
 #[derive(Debug, Clone)]
 pub struct AdaptPlan {
     /// D_s, read from the store.
     pub dataset: Dataset,
-    /// θ_new: a value of D_s's context variable.
-    pub unknown: f64,
+    /// θ_new: a context of D_s's variables.
+    pub unknown: ContextKey,
     pub options: IdentificationOptions,
     pub requirements: NamedRequirements,
     /// Also walk the naive choice there, for comparison.
     pub naive: bool,
+    /// Trials at θ_new at most, x_id's included (2: the thesis's, no feedback).
+    pub max_trials: usize,
+    /// m/s: a final trial slower than this (or a fall) calls for feedback.
+    pub min_speed: f64,
 }
 
 /// Adapts to the plan's unknown context.
@@ -58,10 +95,19 @@ pub fn run(
     evaluator: &dyn Evaluator,
     observer: &mut dyn TrialsObserver,
 ) -> Result<Online, Error> {
-    let AdaptPlan { ref dataset, unknown, ref options, ref requirements, naive } = *plan;
+    let AdaptPlan {
+        ref dataset,
+        unknown,
+        ref options,
+        ref requirements,
+        naive,
+        max_trials,
+        min_speed,
+    } = *plan;
     options.validate().map_err(analysis_error)?;
+    super::evaluation::check_max_trials(max_trials).map_err(Error::usage)?;
     let data = &dataset.data;
-    let mut cache = TrialCache::open(store, &dataset.variable, &[unknown], evaluator)?;
+    let mut cache = TrialCache::open(store, &dataset.variables, &[unknown], evaluator)?;
     let params = |solution: usize| dataset.solutions[solution].params.clone();
     let stopped = || Error::Failed("the adaptation was stopped before its trials ran".to_owned());
 
@@ -103,6 +149,36 @@ pub fn run(
         (s, trial)
     });
 
+    let mut tried = vec![Tried {
+        context: identified.context,
+        solution: selection.solution,
+        observation: observation(&final_trial),
+    }];
+    let mut feedback: Vec<FeedbackStep> = Vec::new();
+    loop {
+        let last = feedback.last().map_or(&final_trial, |step| &step.trial);
+        let speed = last.measured.get("v_mean").copied().flatten();
+        if satisfied(last.success, speed, min_speed) || 1 + tried.len() >= max_trials {
+            break;
+        }
+        let start = Instant::now();
+        let next =
+            next_choice(data, &norm, &id_solution.features, &requirements.requirements, &tried)
+                .map_err(analysis_error)?;
+        decision += start.elapsed();
+        let Some((context, selection)) = next else { break };
+        if !cache.run(store, &params, &[(selection.solution, unknown)], evaluator, observer)? {
+            return Err(stopped());
+        }
+        let trial = cache.get(selection.solution, unknown).expect("stored").clone();
+        tried.push(Tried {
+            context,
+            solution: selection.solution,
+            observation: observation(&trial),
+        });
+        feedback.push(FeedbackStep { context, selection, trial });
+    }
+
     // Kept with adapt-eval's decisions (dataset `full`).
     let mut decisions = Decisions::default();
     let context_id = cache.id(unknown);
@@ -113,12 +189,28 @@ pub fn run(
         context_id,
         &requirements.name,
         Approach::Id,
-        Some(identified.context.value()),
+        Some(identified.context),
         selection.solution,
     );
     if let Some((s, _)) = &naive {
         decisions.choice(&full, context_id, &requirements.name, Approach::Naive, None, s.solution);
     }
+    let kept = if feedback.is_empty() {
+        None
+    } else {
+        let best = analysis::best_tried(data, &requirements.requirements, &tried)
+            .map_err(analysis_error)?;
+        let (context, solution) = (tried[best].context, tried[best].solution);
+        decisions.choice(
+            &full,
+            context_id,
+            &requirements.name,
+            Approach::Feedback,
+            Some(context),
+            solution,
+        );
+        best.checked_sub(1)
+    };
     decisions.save(store, options)?;
     // These decisions are this command's (adapt-eval may make the same ones).
     store.mark_online(&OnlineRow {
@@ -134,6 +226,8 @@ pub fn run(
         identified,
         selection,
         final_trial,
+        feedback,
+        kept,
         naive,
         decision,
     })
@@ -146,7 +240,15 @@ pub fn run(
 pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json::Value, Error> {
     use serde_json::json;
     let AdaptPlan { ref dataset, ref options, ref requirements, .. } = *plan;
-    let variable = &dataset.variable;
+    let context = |key: ContextKey| {
+        serde_json::Value::from(
+            dataset
+                .context(key)
+                .into_iter()
+                .map(|(k, v)| (k, json!(v)))
+                .collect::<serde_json::Map<_, _>>(),
+        )
+    };
     let trial = |t: &StoredTrial| json!({ "success": t.success, "failure": t.failure, "fall_time": t.fall_time, "features": t.measured, "penalized": t.penalized });
     let params = |s: usize| -> Result<serde_json::Value, Error> {
         let tuned = crate::setup::tuned_params(store, &dataset.solutions[s].params)?;
@@ -176,7 +278,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
     };
     Ok(json!({
         "store": store.path().display().to_string(),
-        "context": { variable.clone(): r.unknown },
+        "context": context(r.unknown),
         "requirements": {
             "name": requirements.name,
             "hierarchy": requirements.requirements.stages().iter().map(|s| &s.feature).collect::<Vec<_>>(),
@@ -185,7 +287,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
         "options": options,
         "dataset": {
             "solutions": dataset.solutions.len(),
-            "contexts": dataset.data.contexts().iter().map(|c| c.value()).collect::<Vec<_>>(),
+            "contexts": dataset.data.contexts().iter().map(|&c| c.scalar().map_or_else(|| context(c), |v| json!(v))).collect::<Vec<_>>(),
         },
         "id_solution": {
             "solution": r.id_solution.solution,
@@ -197,7 +299,7 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
         },
         "b_new": trial(&r.id_trial),
         "identified": {
-            "context": { variable.clone(): r.identified.context.value() },
+            "context": context(r.identified.context),
             "distance": r.identified.distance,
             "outcome_matched": r.identified.outcome_matched,
         },
@@ -208,7 +310,16 @@ pub fn report(store: &Store, plan: &AdaptPlan, r: &Online) -> Result<serde_json:
             "among_falls": r.selection.among_falls,
         },
         "b_star": trial(&r.final_trial),
-        "walked": r.final_trial.success,
+        "feedback": r.feedback.iter().map(|step| Ok(json!({
+            "context": context(step.context),
+            "solution": step.selection.solution,
+            "params": params(step.selection.solution)?,
+            "trial": trial(&step.trial),
+            "walked": step.trial.success,
+        }))).collect::<Result<Vec<_>, Error>>()?,
+        "trials": r.trials(),
+        "kept": r.kept().0,
+        "walked": r.kept().1.success,
         "decision_seconds": r.decision.as_secs_f64(),
         "fallbacks": fallback_json(&fallbacks),
         "naive": naive,
