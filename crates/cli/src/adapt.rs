@@ -39,7 +39,7 @@ pub struct Args {
     /// Trials at the unknown context at most, x_id's included: after a fall
     /// or a walk slower than --min-speed, another choice at a neighbouring
     /// context (2: the thesis's, no feedback).
-    #[arg(long, value_name = "K", default_value_t = 4)]
+    #[arg(long, value_name = "K", default_value_t = adaptation::evaluation::DEFAULT_MAX_TRIALS)]
     pub(crate) max_trials: usize,
     /// m/s: a final walk slower than this calls for feedback.
     #[arg(long, value_name = "V", default_value_t = 0.0075, allow_negative_numbers = true)]

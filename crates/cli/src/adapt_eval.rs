@@ -52,7 +52,7 @@ pub struct Args {
     /// The feedback approach's trials at one unknown value, the
     /// identification trial included (≥ 2): after a fall or a walk slower
     /// than --min-speed, another choice at a neighbouring context.
-    #[arg(long, value_name = "K", default_value_t = 4)]
+    #[arg(long, value_name = "K", default_value_t = evaluation::DEFAULT_MAX_TRIALS)]
     pub(crate) max_trials: usize,
     /// The robust approach's margin: the fraction of a solution's nearest
     /// neighbours in parameter space (--neighbours) that must walk where it

@@ -533,8 +533,6 @@ fn the_store_reads_back_as_the_evaluation_computed_it_and_apart_from_online_adap
                 .unwrap()
         });
         results.runs.dedup();
-        // The trials an approach used are not stored (a decision keeps its final choice).
-        results.runs.iter_mut().for_each(|r| r.trials = None);
         results
     };
     let read: Vec<DatasetResults> = evaluation.datasets.iter().map(|(_, r)| ordered(r)).collect();

@@ -25,6 +25,9 @@ pub struct Decision {
     /// The context chosen at: θ_id (ID), the draw (random); None otherwise.
     pub theta: Option<ContextKey>,
     pub solution_id: i64,
+    /// Trials the approach ran at the unknown context, the identification's
+    /// included; `None` in a store written before they were recorded.
+    pub trials: Option<i64>,
 }
 
 /// One `adaptation_identifications` row: the identification at an unknown context.
@@ -97,6 +100,7 @@ impl Store {
     /// contexts, in one transaction; their ids, in order.
     pub fn open_adaptation(&mut self, contexts: &[Context]) -> Result<Vec<i64>, StoreError> {
         if self.has_table("adaptation_online")?
+            && self.has_table("adaptation_trials_used")?
             && self.has_contexts(TrialSet::Adaptation, contexts)?
         {
             // Nothing new: read the ids (a read-only store serves this too).
@@ -142,6 +146,11 @@ impl Store {
                    (settings, dataset, test_context_id, requirements, approach, theta, solution_id)
                  VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
             )?;
+            let mut used = tx.prepare(
+                "INSERT OR REPLACE INTO adaptation_trials_used
+                   (settings, dataset, test_context_id, requirements, approach, trials)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+            )?;
             for d in decisions {
                 choice.execute(params![
                     d.settings,
@@ -152,6 +161,16 @@ impl Store {
                     d.theta.map(Theta),
                     d.solution_id
                 ])?;
+                if let Some(trials) = d.trials {
+                    used.execute(params![
+                        d.settings,
+                        d.dataset.to_string(),
+                        d.test_context_id,
+                        d.requirements,
+                        d.approach.as_str(),
+                        trials
+                    ])?;
+                }
             }
             let mut identification = tx.prepare(
                 "INSERT OR REPLACE INTO adaptation_identifications
@@ -189,16 +208,33 @@ impl Store {
     /// Every decision, in the order written (adapt-eval writes the
     /// requirements in the order it was given them).
     pub fn decisions(&self) -> Result<Vec<Decision>, StoreError> {
-        type Raw = (String, String, i64, String, String, Option<Theta>, i64);
+        type Raw = (String, String, i64, String, String, Option<Theta>, i64, Option<i64>);
+        // A store written before the trials were recorded lacks their table.
+        let trials = if self.has_table("adaptation_trials_used")? {
+            "(SELECT u.trials FROM adaptation_trials_used u
+               WHERE (u.settings, u.dataset, u.test_context_id, u.requirements, u.approach)
+                   = (r.settings, r.dataset, r.test_context_id, r.requirements, r.approach))"
+        } else {
+            "NULL"
+        };
         let raw: Vec<Raw> = self
             .conn
-            .prepare(
-                "SELECT settings, dataset, test_context_id, requirements, approach, theta, solution_id
-                   FROM adaptation_results ORDER BY rowid",
-            )
+            .prepare(&format!(
+                "SELECT settings, dataset, test_context_id, requirements, approach, theta, solution_id, {trials}
+                   FROM adaptation_results r ORDER BY rowid",
+            ))
             .and_then(|mut s| {
                 s.query_map([], |r| {
-                    Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?, r.get(4)?, r.get(5)?, r.get(6)?))
+                    Ok((
+                        r.get(0)?,
+                        r.get(1)?,
+                        r.get(2)?,
+                        r.get(3)?,
+                        r.get(4)?,
+                        r.get(5)?,
+                        r.get(6)?,
+                        r.get(7)?,
+                    ))
                 })?
                 .collect()
             })
@@ -213,6 +249,7 @@ impl Store {
                     approach,
                     theta,
                     solution_id,
+                    trials,
                 )| {
                     Ok(Decision {
                         settings,
@@ -222,6 +259,7 @@ impl Store {
                         approach: approach.parse().map_err(|e: String| self.corrupt(e))?,
                         theta: theta.map(|t| t.0),
                         solution_id,
+                        trials,
                     })
                 },
             )

@@ -19,7 +19,7 @@ pub(crate) const RECOVERY: &str = "To recover, explore again into a new store fr
 
 /// Tables a phase gained after its first version: a store older than them
 /// lacks them, and the phase's next command creates them.
-const ADDED_LATER: [&str; 1] = ["adaptation_online"];
+const ADDED_LATER: [&str; 2] = ["adaptation_online", "adaptation_trials_used"];
 
 /// Problems quoted in a message; the rest are counted.
 const SHOWN: usize = 3;

@@ -250,6 +250,17 @@ pub fn adaptation() -> String {
             requirements    TEXT NOT NULL,
             naive           INTEGER NOT NULL,  -- 0/1: the naive choice walked there too
             PRIMARY KEY (settings, test_context_id, requirements)
+        );
+        -- The trials each decision's approach ran at its unknown context,
+        -- the identification's included (feedback's vary with its trials).
+        CREATE TABLE IF NOT EXISTS adaptation_trials_used (
+            settings        TEXT NOT NULL,
+            dataset         TEXT NOT NULL,
+            test_context_id INTEGER NOT NULL REFERENCES adaptation_contexts (test_context_id),
+            requirements    TEXT NOT NULL,
+            approach        TEXT NOT NULL,
+            trials          INTEGER NOT NULL,
+            PRIMARY KEY (settings, dataset, test_context_id, requirements, approach)
         );",
         trial_set(TrialSet::Adaptation)
     )

@@ -141,7 +141,7 @@ pub fn pipeline_over_two_frictions(
         .filter(|l| l.starts_with("speed,"))
         .map(|l| l.split(',').nth(gap).unwrap().parse().unwrap())
         .collect();
-    assert_eq!(speed.len(), 4, "{summary}");
+    assert_eq!(speed.len(), 7, "{summary}");
     assert!(speed.iter().all(|&g| g >= 0.0), "faster than the oracle: {summary}");
 
     // One adaptation to a floor neither the exploration nor the evaluation walked.

@@ -77,6 +77,9 @@ pub struct EvalPlan {
 /// The fewest trials the feedback approach may be given: x_id's and one final.
 pub const MIN_TRIALS: usize = 2;
 
+/// The feedback approach's trial budget unless told otherwise.
+pub const DEFAULT_MAX_TRIALS: usize = 4;
+
 /// The feedback approach's trial budget, checked.
 pub fn check_max_trials(max_trials: usize) -> Result<(), String> {
     if max_trials < MIN_TRIALS {
@@ -411,6 +414,7 @@ pub fn run(
                 approach,
                 theta,
                 solution,
+                trials,
             );
         }
         results[v].identifications.push(identification);
@@ -474,6 +478,7 @@ impl Decisions {
         approach: Approach,
         theta: Option<ContextKey>,
         solution: usize,
+        trials: usize,
     ) {
         self.choices.push(Decision {
             settings: String::new(),
@@ -483,6 +488,7 @@ impl Decisions {
             approach,
             theta,
             solution_id: solution as i64,
+            trials: Some(trials as i64),
         });
     }
 

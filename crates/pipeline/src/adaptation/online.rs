@@ -191,9 +191,18 @@ pub fn run(
         Approach::Id,
         Some(identified.context),
         selection.solution,
+        2,
     );
     if let Some((s, _)) = &naive {
-        decisions.choice(&full, context_id, &requirements.name, Approach::Naive, None, s.solution);
+        decisions.choice(
+            &full,
+            context_id,
+            &requirements.name,
+            Approach::Naive,
+            None,
+            s.solution,
+            1,
+        );
     }
     let kept = if feedback.is_empty() {
         None
@@ -208,6 +217,7 @@ pub fn run(
             Approach::Feedback,
             Some(context),
             solution,
+            1 + tried.len(),
         );
         best.checked_sub(1)
     };

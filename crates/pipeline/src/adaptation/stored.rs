@@ -302,8 +302,7 @@ impl Reader<'_> {
                         torque: torque
                             .as_ref()
                             .and_then(|f| trial.penalized.get(f).copied().flatten()),
-                        // Not stored: a decision keeps the final choice only.
-                        trials: None,
+                        trials: d.trials.map(|t| t as usize),
                     });
                 }
             }

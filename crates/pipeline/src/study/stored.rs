@@ -50,12 +50,14 @@ pub fn tables(store: &Store, recipe: &Recipe, stage: u8) -> Result<Vec<Table>, E
     let Some(adaptation) = crate::adaptation::stored::read(store)? else { return Ok(ours) };
     if let Some(stored) = adaptation.evaluation {
         let evaluation = Evaluation {
-            variable: adaptation.variable,
+            variables: adaptation.variables,
             requirements: stored.requirements,
             torque: stored.torque,
             min_speed: SUCCESS_SPEED,
             oracle: false,
             zero_method: ZeroMethod::Pratt,
+            // A study runs adapt-eval with the default budget.
+            max_trials: crate::adaptation::evaluation::DEFAULT_MAX_TRIALS,
             results: stored.datasets.into_iter().map(|(_, results)| results).collect(),
             fallbacks: Vec::new(),
         };
