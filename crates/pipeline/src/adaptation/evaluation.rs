@@ -137,15 +137,23 @@ pub enum EvalEnd {
     Stopped,
 }
 
-/// One approach's choice at one unknown value.
+/// What one approach chose at one unknown context.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Chosen {
+    pub approach: Approach,
+    /// The context it chose at, if any.
+    pub theta: Option<ContextKey>,
+    pub solution: usize,
+    /// Trials the approach ran at the unknown context, x_id's included.
+    pub trials: usize,
+}
+
+/// One approach's choice at one unknown value, under the requirements at
+/// index `requirements`.
 #[derive(Debug, Clone, Copy)]
 struct Choice {
     requirements: usize,
-    approach: Approach,
-    theta: Option<ContextKey>,
-    solution: usize,
-    /// Trials the approach ran at the unknown value.
-    trials: usize,
+    chosen: Chosen,
 }
 
 /// The feedback approach at one unknown value, under one requirements.
@@ -290,13 +298,8 @@ pub fn run(
                 for (approach, theta, selection, trials, mut extra) in selections {
                     extra.extend(selection.fallbacks());
                     at_u(Some((r, approach)), extra);
-                    choices.push(Choice {
-                        requirements: r,
-                        approach,
-                        theta,
-                        solution: selection.solution,
-                        trials,
-                    });
+                    let chosen = Chosen { approach, theta, solution: selection.solution, trials };
+                    choices.push(Choice { requirements: r, chosen });
                 }
             }
             let identification = Identification {
@@ -314,7 +317,7 @@ pub fn run(
     }
     let finals: Vec<(usize, ContextKey)> = decided
         .iter()
-        .flat_map(|(_, i, choices)| choices.iter().map(|c| (c.solution, i.unknown)))
+        .flat_map(|(_, i, choices)| choices.iter().map(|c| (c.chosen.solution, i.unknown)))
         .collect();
     if !cache.run(store, &params, &finals, evaluator, observer)? {
         store.end_session(session)?;
@@ -324,12 +327,12 @@ pub fn run(
     // Stage 3: feedback, round by round (each round's trials in one batch).
     let mut loops: Vec<FeedbackLoop> = Vec::new();
     for (d, (_, i, choices)) in decided.iter().enumerate() {
-        for c in choices.iter().filter(|c| c.approach == Approach::Id) {
+        for c in choices.iter().filter(|c| c.chosen.approach == Approach::Id) {
             loops.push(FeedbackLoop {
                 decided: d,
                 requirements: c.requirements,
                 tried: Vec::new(),
-                pending: Some((i.theta_id, c.solution)),
+                pending: Some((i.theta_id, c.chosen.solution)),
             });
         }
     }
@@ -375,10 +378,12 @@ pub fn run(
         let kept = &feedback.tried[best];
         decided[feedback.decided].2.push(Choice {
             requirements: feedback.requirements,
-            approach: Approach::Feedback,
-            theta: Some(kept.context),
-            solution: kept.solution,
-            trials: 1 + feedback.tried.len(),
+            chosen: Chosen {
+                approach: Approach::Feedback,
+                theta: Some(kept.context),
+                solution: kept.solution,
+                trials: 1 + feedback.tried.len(),
+            },
         });
     }
 
@@ -393,7 +398,8 @@ pub fn run(
         .collect();
     for (v, identification, choices) in decided {
         let u = identification.unknown;
-        for &Choice { requirements: r, approach, theta, solution, trials } in &choices {
+        for &Choice { requirements: r, chosen } in &choices {
+            let Chosen { approach, theta, solution, trials } = chosen;
             let trial = cache.get(solution, u).expect("stage 2 stored it");
             results[v].runs.push(Run {
                 unknown: u,
@@ -407,15 +413,7 @@ pub fn run(
                 torque: torque.as_ref().and_then(|f| trial.penalized.get(f).copied().flatten()),
                 trials: Some(trials),
             });
-            decisions.choice(
-                &results[v].dataset,
-                cache.id(u),
-                &plan.requirements[r].name,
-                approach,
-                theta,
-                solution,
-                trials,
-            );
+            decisions.choice(&results[v].dataset, cache.id(u), &plan.requirements[r].name, chosen);
         }
         results[v].identifications.push(identification);
     }
@@ -475,20 +473,17 @@ impl Decisions {
         dataset: &DatasetVariant,
         test_context_id: i64,
         requirements: &str,
-        approach: Approach,
-        theta: Option<ContextKey>,
-        solution: usize,
-        trials: usize,
+        chosen: Chosen,
     ) {
         self.choices.push(Decision {
             settings: String::new(),
             dataset: dataset.clone(),
             test_context_id,
             requirements: requirements.to_owned(),
-            approach,
-            theta,
-            solution_id: solution as i64,
-            trials: Some(trials as i64),
+            approach: chosen.approach,
+            theta: chosen.theta,
+            solution_id: chosen.solution as i64,
+            trials: Some(chosen.trials as i64),
         });
     }
 

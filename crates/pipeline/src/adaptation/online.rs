@@ -14,7 +14,7 @@ use analysis::{
     select_id_solution, select_solution,
 };
 
-use super::evaluation::Decisions;
+use super::evaluation::{Chosen, Decisions};
 use super::{NamedRequirements, TrialCache, analysis_error, observation, settings_key};
 use crate::error::Error;
 use crate::sensitivity::dataset::Dataset;
@@ -184,25 +184,17 @@ pub fn run(
     let context_id = cache.id(unknown);
     let full = DatasetVariant::Full;
     decisions.identification(&full, context_id, &id_solution, &identified, None);
-    decisions.choice(
-        &full,
-        context_id,
-        &requirements.name,
-        Approach::Id,
-        Some(identified.context),
-        selection.solution,
-        2,
-    );
+    let id_choice = Chosen {
+        approach: Approach::Id,
+        theta: Some(identified.context),
+        solution: selection.solution,
+        trials: 2,
+    };
+    decisions.choice(&full, context_id, &requirements.name, id_choice);
     if let Some((s, _)) = &naive {
-        decisions.choice(
-            &full,
-            context_id,
-            &requirements.name,
-            Approach::Naive,
-            None,
-            s.solution,
-            1,
-        );
+        let naive =
+            Chosen { approach: Approach::Naive, theta: None, solution: s.solution, trials: 1 };
+        decisions.choice(&full, context_id, &requirements.name, naive);
     }
     let kept = if feedback.is_empty() {
         None
@@ -210,15 +202,13 @@ pub fn run(
         let best = analysis::best_tried(data, &requirements.requirements, &tried)
             .map_err(analysis_error)?;
         let (context, solution) = (tried[best].context, tried[best].solution);
-        decisions.choice(
-            &full,
-            context_id,
-            &requirements.name,
-            Approach::Feedback,
-            Some(context),
+        let kept = Chosen {
+            approach: Approach::Feedback,
+            theta: Some(context),
             solution,
-            1 + tried.len(),
-        );
+            trials: 1 + tried.len(),
+        };
+        decisions.choice(&full, context_id, &requirements.name, kept);
         best.checked_sub(1)
     };
     decisions.save(store, options)?;
