@@ -8,13 +8,17 @@
 //! The curves: straight lines, parabolas (least squares) or the
 //! piecewise-linear curves through the samples (a linear spline: exact at
 //! each sample, so a b_new equal to a row of B_id lands on its context, as
-//! with Alg. 7), one kind for all features, chosen by leave-one-context-out
+//! with Alg. 7), one kind for all features. The kind, and which of x_id's
+//! identification features to compare, are chosen by leave-one-context-out
 //! identification error: each sample of x_id is identified from the curves
-//! fitted to the others, and the kind whose estimates land nearest wins
-//! (ties to the simpler). Fewer than [`MIN_CONTEXTS_TO_CHOOSE`] contexts are
-//! too few to judge by (a parabola left out of one of four contexts is
-//! fitted to three points): the piecewise-linear curves are used then. For
-//! contexts of one variable (a number θ); points of several are not fitted.
+//! fitted to the others, and the choice whose estimates land nearest wins
+//! (ties to more features, then the simpler kind). A feature that does not
+//! follow θ from one sample to the next only adds noise, and this drops it.
+//! Fewer than [`MIN_CONTEXTS_TO_CHOOSE`] contexts are too few to judge a
+//! kind by (a parabola left out of one of four contexts is fitted to three
+//! points): the piecewise-linear curves are used then, the features still
+//! chosen. For contexts of one variable (a number θ); points of several are
+//! not fitted.
 
 use crate::identify::observed_features;
 use crate::{
@@ -132,6 +136,21 @@ fn least_squares(points: &[(f64, f64)], degree: usize) -> Option<Vec<f64>> {
 /// leave-one-context-out error.
 pub const MIN_CONTEXTS_TO_CHOOSE: usize = 5;
 
+/// The most identification features whose subsets are all tried (2^8 − 1);
+/// with more, all of them are compared.
+const MAX_FEATURES_TO_CHOOSE: usize = 8;
+
+/// The non-empty subsets of `n` columns, the larger first (the whole set
+/// first of all).
+fn subsets(n: usize) -> Vec<Vec<usize>> {
+    if n > MAX_FEATURES_TO_CHOOSE {
+        return vec![(0..n).collect()];
+    }
+    let mut masks: Vec<u32> = (1..1u32 << n).collect();
+    masks.sort_by_key(|m| (std::cmp::Reverse(m.count_ones()), std::cmp::Reverse(*m)));
+    masks.iter().map(|m| (0..n).filter(|c| m & (1 << c) != 0).collect()).collect()
+}
+
 /// x_id's samples: per sampled context θ (ascending), its normalized
 /// values of the compared features and whether it walked.
 struct Samples {
@@ -141,12 +160,21 @@ struct Samples {
 }
 
 impl Samples {
-    /// The curves of `kind`, one per compared feature (`None` where too few
-    /// samples define it), fitted to the samples other than `left_out`.
-    fn curves(&self, kind: FitKind, left_out: Option<usize>) -> Vec<Option<Curve>> {
+    /// The curves of `kind`, one per observed feature (`None` where too few
+    /// samples define it, or for a feature not in `columns`), fitted to the
+    /// samples other than `left_out`.
+    fn curves(
+        &self,
+        kind: FitKind,
+        columns: &[usize],
+        left_out: Option<usize>,
+    ) -> Vec<Option<Curve>> {
         let features = self.values.first().map_or(0, Vec::len);
         (0..features)
             .map(|f| {
+                if !columns.contains(&f) {
+                    return None;
+                }
                 let points: Vec<(f64, f64)> = (0..self.theta.len())
                     .filter(|&i| Some(i) != left_out)
                     .filter_map(|i| Some((self.theta[i], self.values[i][f]?)))
@@ -194,12 +222,13 @@ impl Samples {
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 
-    /// Mean |θ̂ − θ| of identifying each sample from the curves fitted to
-    /// the others; `None` when some sample cannot be.
-    fn loco_error(&self, kind: FitKind) -> Option<f64> {
+    /// Mean |θ̂ − θ| of identifying each sample from the curves (of the
+    /// features in `columns`) fitted to the others; `None` when some sample
+    /// cannot be.
+    fn loco_error(&self, kind: FitKind, columns: &[usize]) -> Option<f64> {
         let errors: Vec<f64> = (0..self.theta.len())
             .filter_map(|i| {
-                let curves = self.curves(kind, Some(i));
+                let curves = self.curves(kind, columns, Some(i));
                 let (theta, _) = self.nearest(&curves, &self.values[i], self.walked[i], Some(i))?;
                 Some((theta - self.theta[i]).abs())
             })
@@ -217,9 +246,11 @@ pub struct EstimatedContext {
     pub distance: f64,
     /// The kind of curve used.
     pub kind: FitKind,
-    /// Each kind's leave-one-context-out identification error, when the
-    /// kind was chosen by it (empty below [`MIN_CONTEXTS_TO_CHOOSE`]).
-    pub loco_errors: Vec<(FitKind, f64)>,
+    /// The features compared (indices in D_s).
+    pub features: Vec<usize>,
+    /// The chosen kind's and features' leave-one-context-out identification
+    /// error (θ's units); `None` when too few contexts to leave one out.
+    pub loco_error: Option<f64>,
 }
 
 /// θ̂: the grid point of [min Θ_s, max Θ_s] where x_id's curves are
@@ -248,23 +279,31 @@ pub fn estimate_context(
         walked: b_id.iter().map(|r| r.success).collect(),
     };
     let b: Vec<Option<f64>> = observed.iter().map(|&(_, b)| Some(b)).collect();
-    let loco_errors: Vec<(FitKind, f64)> = if samples.theta.len() >= MIN_CONTEXTS_TO_CHOOSE {
-        FitKind::ALL.into_iter().filter_map(|k| Some((k, samples.loco_error(k)?))).collect()
+    let kinds: &[FitKind] = if samples.theta.len() >= MIN_CONTEXTS_TO_CHOOSE {
+        &FitKind::ALL
     } else {
-        Vec::new()
+        &[FitKind::PiecewiseLinear]
     };
-    // `min_by` keeps the first of equal errors: the simpler kind.
-    let kind = loco_errors
-        .iter()
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(FitKind::PiecewiseLinear, |&(k, _)| k);
-    let curves = samples.curves(kind, None);
+    let every: Vec<usize> = (0..observed.len()).collect();
+    let mut chosen: (Option<f64>, FitKind, Vec<usize>) = (None, FitKind::PiecewiseLinear, every);
+    for &kind in kinds {
+        for columns in subsets(observed.len()) {
+            let Some(error) = samples.loco_error(kind, &columns) else { continue };
+            // Strictly better only: ties keep the earlier (more features, simpler kind).
+            if chosen.0.is_none_or(|best| error < best) {
+                chosen = (Some(error), kind, columns);
+            }
+        }
+    }
+    let (loco_error, kind, columns) = chosen;
+    let curves = samples.curves(kind, &columns, None);
     if curves.iter().all(Option::is_none) {
         return Ok(None);
     }
+    let features = columns.iter().map(|&c| observed[c].0).collect();
     Ok(samples
         .nearest(&curves, &b, observation.success, None)
-        .map(|(value, distance)| EstimatedContext { value, distance, kind, loco_errors }))
+        .map(|(value, distance)| EstimatedContext { value, distance, kind, features, loco_error }))
 }
 
 /// D_s's rows interpolated at θ (linearly between the two sampled contexts
@@ -356,7 +395,8 @@ mod tests {
         // Five contexts: the kind is chosen; every kind identifies the
         // inner samples of a line exactly, so the simplest wins.
         assert_eq!(estimate.kind, FitKind::Linear);
-        assert_eq!(estimate.loco_errors.len(), 3);
+        assert_eq!(estimate.features, [0]);
+        assert!(estimate.loco_error.is_some());
         // Four contexts are too few to choose by: the linear spline.
         let reduced = SensitivityData::new(
             vec!["v_mean".into()],
@@ -366,8 +406,32 @@ mod tests {
         let norm = Normalization::of(&reduced);
         let id = select_id_solution(&reduced, &norm, &options).unwrap();
         let estimate = estimate_context(&reduced, &norm, &id, &b_new).unwrap().unwrap();
-        assert_eq!((estimate.kind, estimate.loco_errors.len()), (FitKind::PiecewiseLinear, 0));
+        assert_eq!(estimate.kind, FitKind::PiecewiseLinear);
         assert!((estimate.value - 3.5).abs() < 0.021, "{}", estimate.value);
+    }
+
+    #[test]
+    fn a_feature_that_does_not_follow_theta_is_left_out() {
+        // v_mean falls with θ; cop_distance jumps between 0 and 1 from one
+        // sample to the next, whatever θ.
+        let rows = (0..7)
+            .map(|i| {
+                let c = 2.0 * i as f64;
+                let zigzag = (i % 2) as f64;
+                row(0, c, true, &[("v_mean", Some(0.4 - 0.02 * c)), ("cop_distance", Some(zigzag))])
+            })
+            .collect();
+        let data =
+            SensitivityData::new(vec!["v_mean".into(), "cop_distance".into()], rows).unwrap();
+        let norm = Normalization::of(&data);
+        let options =
+            IdentificationOptions { min_successes: 1, ..IdentificationOptions::friction() };
+        let id = select_id_solution(&data, &norm, &options).unwrap();
+        let features = [("v_mean".to_string(), Some(0.3)), ("cop_distance".to_string(), Some(0.9))];
+        let b_new = Observation { success: true, features: features.into() };
+        let estimate = estimate_context(&data, &norm, &id, &b_new).unwrap().unwrap();
+        assert_eq!(estimate.features, [0], "v_mean alone");
+        assert!((estimate.value - 5.0).abs() < 0.021, "{}", estimate.value);
     }
 
     #[test]
