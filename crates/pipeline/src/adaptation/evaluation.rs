@@ -32,12 +32,12 @@ use analysis::{
     Approach, ContextKey, DatasetResults, DatasetVariant, Fallback, IdSolution, Identification,
     IdentificationOptions, IdentifiedContext, Normalization, RobustOptions, Row, Run, Selection,
     SensitivityData, Tried, WilcoxonError, ZeroMethod, best_tried, estimate_context,
-    identify_context, mean, next_choice, random_context, rows_at, satisfied, select_at_context,
+    identify_context, mean, next_choice, random_context, rows_at, select_at_context,
     select_id_solution, select_robust, select_solution, summarize, wilcoxon,
 };
 use store::{Decision, IdentificationRow, Store};
 
-use super::{NamedRequirements, TrialCache, analysis_error, observation, settings_key};
+use super::{NamedRequirements, TrialCache, analysis_error, observation, settings_key, try_again};
 use crate::error::Error;
 use crate::seeds::derive_seed;
 use crate::sensitivity::dataset::Dataset;
@@ -347,10 +347,7 @@ pub fn run(
             }
             let last = cache.get(feedback.tried.last().expect("tried once").solution, u);
             let last = last.expect("stored");
-            let speed = last.measured.get("v_mean").copied().flatten();
-            if satisfied(last.success, speed, plan.min_speed)
-                || 1 + feedback.tried.len() >= plan.max_trials
-            {
+            if !try_again(last, feedback.tried.len(), plan.min_speed, plan.max_trials) {
                 continue;
             }
             let (_, data, norm, id) = &prepared[*v];
@@ -760,13 +757,16 @@ impl Evaluation {
     }
 }
 
-/// Column names of a quantity per context variable: `{name}` alone for
-/// one variable (`error`), `{variable}_{name}` for several (`height_error`).
+/// The column of a quantity of `variable`, one of `variables`: `{name}`
+/// alone for one variable (`error`), `{variable}_{name}` for several
+/// (`height_error`).
+fn column(variables: &[String], variable: &str, name: &str) -> String {
+    if variables.len() == 1 { name.to_owned() } else { format!("{variable}_{name}") }
+}
+
+/// [`column`] for each variable.
 fn per_variable(variables: &[String], name: &str) -> Vec<String> {
-    match variables {
-        [_] => vec![name.to_owned()],
-        several => several.iter().map(|v| format!("{v}_{name}")).collect(),
-    }
+    variables.iter().map(|v| column(variables, v, name)).collect()
 }
 
 /// Per variable: `{variable}_{name}`, for every number of variables.
@@ -774,9 +774,9 @@ fn named(variables: &[String], name: &str) -> Vec<String> {
     variables.iter().map(|v| format!("{v}_{name}")).collect()
 }
 
-/// One cell per variable: its value in `key` (empty for `None`), `decimals` places.
-fn cells(key: Option<ContextKey>, variables: usize, decimals: usize) -> Vec<Value> {
-    (0..variables).map(|v| Value::real(key.map(|k| k.values()[v]), decimals)).collect()
+/// One cell per variable: its value in `key`, `decimals` places.
+fn cells(key: ContextKey, decimals: usize) -> Vec<Value> {
+    key.values().iter().map(|&v| Value::Real(v, decimals)).collect()
 }
 
 /// Per variable, `a − b`.
@@ -816,9 +816,9 @@ fn identification_table(
         header,
     );
     for i in &results.identifications {
-        let mut row = cells(Some(i.unknown), n, 2);
-        row.extend(cells(Some(i.theta_id), n, 2));
-        row.extend(cells(Some(difference(i.theta_id, i.unknown)), n, 2));
+        let mut row = cells(i.unknown, 2);
+        row.extend(cells(i.theta_id, 2));
+        row.extend(cells(difference(i.theta_id, i.unknown), 2));
         if between {
             let real = i.unknown.scalar().expect("one variable");
             row.push(Value::real(i.theta_between, 2));
@@ -829,7 +829,7 @@ fn identification_table(
             Value::text(if i.id_walked { "yes" } else { "no" }),
             Value::Real(i.distance, 3),
         ]);
-        row.extend(cells(Some(i.random_theta), n, 2));
+        row.extend(cells(i.random_theta, 2));
         table.rows.push(row);
     }
     table
@@ -846,11 +846,8 @@ fn identification_error_table(
 ) -> Table {
     let n = variables.len();
     let mut header = vec!["method".to_owned(), "unknowns".to_owned()];
-    // `mean_abs_error` for one variable, `height_mean_abs_error` for several.
-    let column =
-        |v: &String, stat: &str| if n == 1 { stat.to_owned() } else { format!("{v}_{stat}") };
     for v in variables {
-        header.extend([column(v, "mean_abs_error"), column(v, "max_abs_error")]);
+        header.extend(["mean_abs_error", "max_abs_error"].map(|stat| column(variables, v, stat)));
     }
     let mut table = Table::new(
         format!("adapt-eval-identification-error{suffix}"),

@@ -60,6 +60,19 @@ pub(crate) fn analysis_error(error: AnalysisError) -> Error {
     Error::usage(error.to_string())
 }
 
+/// Whether the feedback tries again after the final trial `last`, `tried`
+/// final trials made so far (x_id's makes one more): `last` fell or walked
+/// slower than `min_speed`, and the budget of `max_trials` allows another.
+pub(crate) fn try_again(
+    last: &StoredTrial,
+    tried: usize,
+    min_speed: f64,
+    max_trials: usize,
+) -> bool {
+    let speed = last.measured.get("v_mean").copied().flatten();
+    !analysis::satisfied(last.success, speed, min_speed) && 1 + tried < max_trials
+}
+
 /// The observation (b_new) a stored trial makes, with penalized features as in D_s.
 pub fn observation(trial: &StoredTrial) -> Observation {
     Observation { success: trial.success, features: trial.penalized.clone() }
@@ -110,7 +123,7 @@ impl TrialCache {
     /// The context of the trials at `unknown`.
     fn context(&self, unknown: ContextKey) -> Context {
         let mut context = self.extra.clone();
-        context.extend(self.variables.iter().cloned().zip(unknown.values().iter().copied()));
+        context.extend(crate::sensitivity::dataset::context_of(&self.variables, unknown));
         context
     }
 

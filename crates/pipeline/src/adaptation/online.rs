@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use analysis::{
     Approach, ContextKey, DatasetVariant, IdSolution, IdentificationOptions, IdentifiedContext,
-    Normalization, Selection, Tried, identify_context, next_choice, satisfied, select_at_context,
+    Normalization, Selection, Tried, identify_context, next_choice, select_at_context,
     select_id_solution, select_solution,
 };
 
@@ -157,8 +157,7 @@ pub fn run(
     let mut feedback: Vec<FeedbackStep> = Vec::new();
     loop {
         let last = feedback.last().map_or(&final_trial, |step| &step.trial);
-        let speed = last.measured.get("v_mean").copied().flatten();
-        if satisfied(last.success, speed, min_speed) || 1 + tried.len() >= max_trials {
+        if !super::try_again(last, tried.len(), min_speed, max_trials) {
             break;
         }
         let start = Instant::now();

@@ -16,6 +16,7 @@ use store::{Decision, IdentificationRow, OnlineRow, Store, TrialSet};
 
 use super::TRIALS;
 use crate::error::Error;
+use crate::sensitivity::dataset::{context_of, key_of};
 use crate::sensitivity::torque_objective;
 use crate::solution_trials::StoredTrial;
 use analysis::{DatasetResults, Identification, Run};
@@ -54,7 +55,7 @@ pub struct StoredEvaluation {
 impl StoredAdaptation {
     /// The context of a key: D_s's variables with its values.
     pub fn context(&self, key: ContextKey) -> features::Context {
-        self.variables.iter().cloned().zip(key.values().iter().copied()).collect()
+        context_of(&self.variables, key)
     }
 
     /// `slope=3`, `height=1.75,mass=76.5`.
@@ -136,15 +137,8 @@ impl Reader<'_> {
         Error::Failed(format!("{}: {what}", self.store.path().display()))
     }
 
-    /// The key of a context's values of D_s's variables, if it sets them all.
-    fn key_of(&self, context: &features::Context) -> Option<ContextKey> {
-        let values: Option<Vec<f64>> =
-            self.variables.iter().map(|v| context.get(v).copied()).collect();
-        values.map(|v| ContextKey::point(&v))
-    }
-
     fn value(&self, test_context_id: i64) -> Result<ContextKey, Error> {
-        let key = self.unknown.get(&test_context_id).and_then(|c| self.key_of(c));
+        let key = self.unknown.get(&test_context_id).and_then(|c| key_of(&self.variables, c));
         key.ok_or_else(|| {
             self.corrupt(format!(
                 "adaptation context {test_context_id} has no value of {}",
@@ -338,7 +332,7 @@ impl Reader<'_> {
     fn sampled(&self) -> Result<Vec<ContextKey>, Error> {
         let contexts = self.store.test_contexts(TrialSet::Sensitivity)?;
         let mut keys: Vec<ContextKey> =
-            contexts.iter().filter_map(|(_, c)| self.key_of(c)).collect();
+            contexts.iter().filter_map(|(_, c)| key_of(&self.variables, c)).collect();
         keys.sort();
         Ok(keys)
     }

@@ -34,6 +34,18 @@ pub struct Dataset {
     pub solutions: Vec<SolutionInfo>,
 }
 
+/// The key of `context`'s values of `variables` (in their order); `None`
+/// when it does not set them all.
+pub fn key_of(variables: &[String], context: &Context) -> Option<ContextKey> {
+    let values: Option<Vec<f64>> = variables.iter().map(|v| context.get(v).copied()).collect();
+    values.map(|v| ContextKey::point(&v))
+}
+
+/// The context of `key`: `variables` with its values.
+pub fn context_of(variables: &[String], key: ContextKey) -> Context {
+    variables.iter().cloned().zip(key.values().iter().copied()).collect()
+}
+
 impl Dataset {
     /// The key of a context given (by `flag`, as `given`): it must set the
     /// variables D_s varies, and no other.
@@ -48,13 +60,12 @@ impl Dataset {
                 example.join(",")
             )));
         }
-        let values: Vec<f64> = self.variables.iter().map(|v| context[v]).collect();
-        Ok(ContextKey::point(&values))
+        Ok(key_of(&self.variables, context).expect("it sets every variable, checked above"))
     }
 
     /// The context of a key: its variables with their values.
     pub fn context(&self, key: ContextKey) -> Context {
-        self.variables.iter().cloned().zip(key.values().iter().copied()).collect()
+        context_of(&self.variables, key)
     }
 
     /// `slope=3`, `height=1.75,mass=76.5`: how people read a context.
@@ -132,7 +143,7 @@ pub fn load(store: &Store) -> Result<Dataset, Error> {
     }
     let value_of = |id: i64| {
         let (_, c) = contexts.iter().find(|(c, _)| *c == id)?;
-        Some(ContextKey::point(&variables.iter().map(|v| c[v]).collect::<Vec<_>>()))
+        key_of(&variables, c)
     };
     // The backend's features (an external one declares its own), in its order.
     let catalog = crate::setup::stored_catalog(store)?;
